@@ -1,0 +1,36 @@
+# cfdemrun: the only commands a newcomer needs.
+#   make demo   set up everything, then run the default scene (dry column collapse)
+#   make test   set up everything, then run the test suite
+#   make bench  set up everything, then run the benchmarks (results in bench-results/)
+BUILD  ?= build
+VENV   ?= .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed
+NP     ?= 2
+
+.PHONY: setup system venv demo test bench clean
+
+setup: system venv
+
+system:
+	@bash scripts/setup_system.sh $(BUILD)
+
+venv: $(STAMP)
+
+$(STAMP): pyproject.toml | system
+	@test -x $(PY) || python3 -m venv $(VENV)
+	@$(PY) -m pip install -q --upgrade pip
+	@$(PY) -m pip install -q -e '.[test]'
+	@touch $(STAMP)
+
+demo: setup
+	@$(VENV)/bin/cfdemrun collapse --np $(NP) --out runs/collapse --resume
+
+test: setup
+	@$(VENV)/bin/python -m pytest -q -ra
+
+bench: setup
+	@$(VENV)/bin/cfdemrun bench collapse --out bench-results
+
+clean:
+	rm -rf runs .pytest_cache

@@ -1,0 +1,150 @@
+"""The Python API: ``run(scene) -> Result``. The CLI is a thin layer over it."""
+from __future__ import annotations
+
+import json
+import re
+import shutil
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import pandas as pd
+
+from . import physics, render
+from .errors import RunError, SceneError
+from .plan import Plan, make_plan
+from .runner import Watch, mpi_command, run_engine
+from .scene import Scene
+
+STATUS = "status.json"
+
+
+@dataclass
+class Result:
+    """What a finished run left in its directory, with the headline numbers loaded."""
+
+    path: Path
+    summary: dict
+    tables: dict[str, pd.DataFrame] = field(default_factory=dict)
+
+    @property
+    def runout(self) -> pd.DataFrame:
+        return self.tables["runout"]
+
+
+def prepare_directory(scene: Scene, out: Path, force: bool, resume: bool) -> dict:
+    """Claims the run directory without destroying anything unless --force was given."""
+    scene_file = out / "scene.yaml"
+    if out.exists() and any(out.iterdir()):
+        if resume:
+            if not scene_file.exists():
+                raise SceneError([f"--resume: {out} holds no cfdemrun run (no scene.yaml)"])
+            if scene_file.read_text() != scene.to_yaml():
+                raise SceneError([f"--resume: the scene differs from the one run in {out}; "
+                                  "use --force to start it again"])
+            return _status(out)
+        if not force:
+            raise SceneError([f"out: {out} already holds files; use --force to replace them "
+                              "or --resume to continue the run"])
+        if scene_file.exists() or (out / STATUS).exists():
+            shutil.rmtree(out)
+        else:
+            raise SceneError([f"out: {out} is not a cfdemrun run directory; refusing to delete it"])
+    out.mkdir(parents=True, exist_ok=True)
+    scene_file.write_text(scene.to_yaml())
+    return {}
+
+
+def _status(out: Path) -> dict:
+    path = out / STATUS
+    return json.loads(path.read_text()) if path.exists() else {}
+
+
+def _save_status(out: Path, status: dict) -> None:
+    tmp = out / (STATUS + ".tmp")
+    tmp.write_text(json.dumps(status, indent=2))
+    tmp.replace(out / STATUS)
+
+
+def latest_release_restart(out: Path, log: Path) -> int:
+    """Step of the newest release restart that LIGGGHTS reported complete (0: none)."""
+    done = [int(s) for old in out.glob(log.name + "*")
+            for s in re.findall(r"cfdemrun: restart written at step (\d+)", old.read_text(errors="replace"))]
+    done = [s for s in done if (out / "restart" / f"release_{s}.restart").exists()]
+    return max(done, default=0)
+
+
+def run(scene: Scene, out: str | Path, np: int = 1, force: bool = False, resume: bool = False,
+        progress: bool = True) -> Result:
+    """Validate, plan, render, run the engines the scene needs, post-process, report."""
+    out = Path(out).resolve()
+    plan = make_plan(scene, np)
+    status = prepare_directory(scene, out, force, resume)
+    (out / "plan.json").write_text(json.dumps(plan.to_dict(), indent=2))
+    status.setdefault("wall_time_s", {})
+    t0 = time.monotonic()
+    if "dem" in plan.engines:
+        _run_dem(scene, plan, out, status, progress)
+    from .post.report import report
+
+    t_post = time.monotonic()
+    result = report(scene, plan, out, status)
+    status["wall_time_s"]["post"] = time.monotonic() - t_post
+    status["state"] = "done"
+    _save_status(out, status)
+    result.summary["timings_s"] = status["wall_time_s"]
+    (out / "summary.json").write_text(json.dumps(result.summary, indent=2))
+    return result
+
+
+def _max_kinetic_energy(scene: Scene, plan: Plan) -> float:
+    """All the potential energy the inserted grains could ever release, doubled."""
+    mass = plan.particles_inserted * scene.material.density * physics.sphere_volume(scene.material.diameter)
+    return 2.0 * mass * physics.G * max(plan.fill_top, plan.stages[1].box.hi[2])
+
+
+def _run_dem(scene: Scene, plan: Plan, out: Path, status: dict, progress: bool) -> None:
+    settle, release = plan.stages
+    watch = Watch(_max_kinetic_energy(scene, plan))
+    (out / "restart").mkdir(exist_ok=True)
+    if not status.get("settle_done"):
+        status["state"] = "settling"
+        _save_status(out, status)
+        script = render.render_settle(scene, plan, out)
+        wall = run_engine(mpi_command(settle.grid[0] * settle.grid[1] * settle.grid[2],
+                                      ["liggghts", "-in", script.name, "-log", "none", "-nocite"]),
+                          out, out / "log.settle", "settle (DEM)", settle.steps, watch=watch,
+                          show_progress=progress)
+        status["wall_time_s"]["settle"] = wall
+        status["settle_done"] = True
+        _save_status(out, status)
+
+    log = out / "log.release"
+    done_step = latest_release_restart(out, log) if status.get("release_started") else 0
+    if done_step >= release.steps:
+        return
+    status["state"] = "releasing"
+    status["release_started"] = True
+    _save_status(out, status)
+    if done_step > 0:
+        log.rename(out / f"log.release.until_{done_step}")
+        script = render.render_release(scene, plan, out, done_step, f"restart/release_{done_step}.restart")
+    else:
+        script = render.render_release(scene, plan, out)
+
+    def prune(line: str) -> None:
+        """Keep only the newest complete release restart."""
+        m = re.search(r"cfdemrun: restart written at step (\d+)", line)
+        if m:
+            for old in (out / "restart").glob("release_*.restart"):
+                if old.name != f"release_{m.group(1)}.restart":
+                    old.unlink()
+
+    wall = run_engine(mpi_command(plan.np, ["liggghts", "-in", script.name, "-log", "none", "-nocite"]),
+                      out, log, "release (DEM)", release.steps, first_step=0, watch=watch,
+                      on_line=prune, show_progress=progress)
+    status["wall_time_s"]["release"] = status["wall_time_s"].get("release", 0.0) + wall
+    status["particles"] = None
+    _save_status(out, status)
+    if latest_release_restart(out, log) < release.steps:
+        raise RunError(f"release: LIGGGHTS ended before the end time; log: {log}")

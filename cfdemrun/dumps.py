@@ -1,0 +1,36 @@
+"""Reader for LIGGGHTS text dumps (custom and local): one frame per file, as numpy arrays."""
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+
+
+def read_frame(path: Path) -> tuple[int, dict[str, np.ndarray]]:
+    """(timestep, {column: values}) of a one-frame dump written by dump/write_dump."""
+    with open(path) as f:
+        step, columns, n = None, None, 0
+        while True:
+            line = f.readline()
+            if not line:
+                raise ValueError(f"{path}: no ATOMS/ENTRIES section")
+            if line.startswith("ITEM: TIMESTEP"):
+                step = int(f.readline())
+            elif line.startswith(("ITEM: NUMBER OF ATOMS", "ITEM: NUMBER OF ENTRIES")):
+                n = int(f.readline())
+            elif line.startswith(("ITEM: ATOMS", "ITEM: ENTRIES")):
+                columns = line.split()[2:]
+                break
+        data = np.loadtxt(f, ndmin=2) if n else np.zeros((0, len(columns)))
+    if data.shape[0] != n:
+        raise ValueError(f"{path}: expected {n} rows, found {data.shape[0]} (truncated file?)")
+    return step, {c: data[:, i] for i, c in enumerate(columns)}
+
+
+def frames(directory: Path, pattern: str = "*.txt") -> list[Path]:
+    """Dump files sorted by the integer timestep in their names (not as strings)."""
+    def step_of(p: Path) -> int:
+        m = re.findall(r"\d+", p.stem)
+        return int(m[-1]) if m else -1
+    return sorted(Path(directory).glob(pattern), key=step_of)

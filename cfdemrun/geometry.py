@@ -1,0 +1,86 @@
+"""Walls, gate and insertion region of a scene, as LIGGGHTS commands and STL files."""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from .plan import Plan
+from .scene import Scene
+
+WALL = "fix {name} all wall/gran model hertz tangential history primitive type 2 {plane} {pos}"
+MESH_WALL = ("fix {name}_mesh all mesh/surface file {stl} type 2\n"
+             "fix {name} all wall/gran model hertz tangential history mesh n_meshes 1 meshes {name}_mesh")
+
+
+def write_stl(path: Path, name: str, quads: list[list[tuple[float, float, float]]]) -> None:
+    """ASCII STL of planar quads (corners in order), two triangles each."""
+    lines = [f"solid {name}"]
+    for a, b, c, d in quads:
+        for tri in ((a, b, c), (a, c, d)):
+            lines += ["facet normal 0 0 0", " outer loop"]
+            lines += [f"  vertex {x:.9g} {y:.9g} {z:.9g}" for x, y, z in tri]
+            lines += [" endloop", "endfacet"]
+    lines.append(f"endsolid {name}")
+    path.write_text("\n".join(lines) + "\n")
+
+
+def _xz_quad(x0, z0, x1, z1, width):
+    """A quad spanning the periodic width between the points (x0, z0) and (x1, z1)."""
+    return [(x0, 0.0, z0), (x0, width, z0), (x1, width, z1), (x1, 0.0, z1)]
+
+
+def incline_height(scene: Scene, x: float) -> float:
+    g = scene.geometry
+    return scene.slide_top - x * math.tan(math.radians(g.slope_angle_deg))
+
+
+def write_meshes(scene: Scene, plan: Plan, case: Path) -> dict[str, str]:
+    """STL files of the gate (and the incline of a slide); returns their paths by role."""
+    g, d = scene.geometry, scene.material.diameter
+    w = g.width
+    mesh = case / "mesh"
+    mesh.mkdir(exist_ok=True)
+    x_gate = g.column_length
+    if g.kind == "collapse":
+        z_bottom, z_top = 1e-6, g.column_height + 2 * d
+    else:
+        z_bottom, z_top = incline_height(scene, x_gate) + 1e-6, scene.slide_top + 2 * d
+    write_stl(mesh / "gate.stl", "gate", [_xz_quad(x_gate, z_bottom, x_gate, z_top, w)])
+    files = {"gate": "mesh/gate.stl"}
+    if g.kind == "slide":
+        toe = g.slope_toe
+        write_stl(mesh / "incline.stl", "incline", [_xz_quad(0.0, scene.slide_top, toe, 0.0, w)])
+        # The settling box only reaches the gate: its incline must stay inside it.
+        write_stl(mesh / "incline_settle.stl", "incline",
+                  [_xz_quad(1e-6, incline_height(scene, 1e-6), x_gate - 1e-6, incline_height(scene, x_gate - 1e-6), w)])
+        files.update(incline="mesh/incline.stl", incline_settle="mesh/incline_settle.stl")
+    return files
+
+
+def walls(scene: Scene, stage: str, meshes: dict[str, str]) -> list[str]:
+    """LIGGGHTS wall commands of a stage; the closed gate is a plane while settling."""
+    g = scene.geometry
+    out = [WALL.format(name="back", plane="xplane", pos=0.0)]
+    if stage == "settle":
+        out.append(WALL.format(name="gate_closed", plane="xplane", pos=g.column_length).replace("type 2", "type 3"))
+        if g.kind == "collapse":
+            out.append(WALL.format(name="floor", plane="zplane", pos=0.0))
+        else:
+            out.append(MESH_WALL.format(name="incline", stl=meshes["incline_settle"]))
+        return out
+    out.append(WALL.format(name="floor", plane="zplane", pos=0.0))
+    out.append(WALL.format(name="end", plane="xplane", pos=g.tank_length))
+    if g.kind == "slide":
+        out.append(MESH_WALL.format(name="incline", stl=meshes["incline"]))
+    return out
+
+
+def fill_region(scene: Scene, plan: Plan) -> list[float]:
+    """Block where particles are inserted loosely: above the column's footprint."""
+    g, r = scene.geometry, scene.material.diameter / 2
+    w = g.width
+    if g.kind == "collapse":
+        z0 = r
+    else:
+        z0 = scene.slide_top + r
+    return [r * 1.01, g.column_length - r * 1.01, 0.0, w, z0, plan.fill_top]

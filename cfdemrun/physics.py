@@ -1,0 +1,53 @@
+"""Closed-form physics used to plan runs and to check results (SI units)."""
+import math
+
+G = 9.81
+
+
+def sphere_volume(d: float) -> float:
+    return math.pi * d**3 / 6.0
+
+
+def shear_modulus(youngs: float, poisson: float) -> float:
+    return youngs / (2.0 * (1.0 + poisson))
+
+
+def rayleigh_time(d: float, density: float, youngs: float, poisson: float) -> float:
+    """Rayleigh wave time of a sphere: the largest stable DEM step scale (SCENES.md, 4.2.7)."""
+    g_mod = shear_modulus(youngs, poisson)
+    return math.pi * (d / 2) * math.sqrt(density / g_mod) / (0.1631 * poisson + 0.8766)
+
+
+def hertz_contact_time(d: float, density: float, youngs: float, poisson: float, v_impact: float) -> float:
+    """Duration of a Hertz collision of two equal spheres at relative speed v_impact."""
+    r_eff = d / 4.0
+    y_eff = youngs / (2.0 * (1.0 - poisson**2))
+    m_eff = density * sphere_volume(d) / 2.0
+    return 2.87 * (m_eff**2 / (r_eff * y_eff**2 * max(v_impact, 1e-9))) ** 0.2
+
+
+def hertz_impact_overlap(d: float, density: float, youngs: float, poisson: float, v_impact: float) -> float:
+    """Largest overlap of a Hertz collision of two equal spheres (relative to nothing: metres)."""
+    r_eff = d / 4.0
+    y_eff = youngs / (2.0 * (1.0 - poisson**2))
+    m_eff = density * sphere_volume(d) / 2.0
+    return (15.0 * m_eff * v_impact**2 / (16.0 * y_eff * math.sqrt(r_eff))) ** 0.4
+
+
+def time_unit(height: float) -> float:
+    """sqrt(h / g): the time scale of a collapsing column of height h."""
+    return math.sqrt(height / G)
+
+
+def regime_numbers(d: float, rho_p: float, rho_f: float, mu_f: float, sin_theta: float = 1.0) -> dict:
+    """Courrech du Pont et al. (2003) Stokes number St, density ratio r and Re = St / r."""
+    st = math.sqrt(rho_p * (rho_p - rho_f) * G * sin_theta * d**3) / (18.0 * math.sqrt(2.0) * mu_f)
+    r = math.sqrt(rho_p / rho_f)
+    re = st / r
+    if st > 10 and r > 4:
+        regime = "free-fall"
+    elif re > 2.5:
+        regime = "inertial"
+    else:
+        regime = "viscous"
+    return {"St": st, "r": r, "Re": re, "regime": regime}

@@ -1,0 +1,268 @@
+"""The plan: everything decided from a Scene before anything is launched.
+
+Pure Python and fast: which engines run, the DEM step from the Rayleigh criterion, how many
+particles, the stages and their step counts, the processor grids, and which outputs are
+computed. ``check_plan`` turns unstable or impossible settings into SceneErrors.
+"""
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import asdict, dataclass, field
+
+from . import physics
+from .errors import SceneError
+from .scene import Scene
+
+# Memory of one LIGGGHTS particle with its neighbour list and contact history, measured on
+# the collapse preset (about 35 k particles): the log's "Memory usage per processor".
+BYTES_PER_PARTICLE = 2500
+RELAX_TIME = 0.02  # s of settling after the top is trimmed flat
+
+
+@dataclass(frozen=True)
+class Box:
+    lo: tuple[float, float, float]
+    hi: tuple[float, float, float]
+
+    def size(self, axis: int) -> float:
+        return self.hi[axis] - self.lo[axis]
+
+
+@dataclass
+class Stage:
+    name: str
+    box: Box
+    grid: tuple[int, int, int]
+    balance: float  # ideal 1.0: the largest rank's share of the particles times the rank count
+    steps: int
+
+
+@dataclass
+class Event:
+    """Something the release stage does at a given time after the gate opens."""
+
+    time: float
+    step: int
+    actions: list[str]
+    label: str
+
+
+@dataclass
+class Plan:
+    engines: list[str]
+    models: dict
+    np: int
+    timestep: float
+    rayleigh_time: float
+    rayleigh_fraction: float
+    contact_time: float
+    steps_per_contact: float
+    impact_overlap_fraction: float
+    time_unit: float
+    release_time: float
+    gate_clear_time: float
+    particles_kept: int
+    particles_inserted: int
+    memory_mb: float
+    cutoff: float
+    fill_top: float
+    trim_height: float
+    stages: list[Stage]
+    events: list[Event]
+    runout_every_steps: int
+    outputs: dict
+    warnings: list[str] = field(default_factory=list)
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+def _mass_area(scene: Scene) -> float:
+    g = scene.geometry
+    if g.kind == "collapse":
+        return g.column_length * g.column_height
+    return 0.5 * g.column_length * scene.slide_mass_height
+
+
+def _mass_box(scene: Scene) -> tuple[tuple[float, float], tuple[float, float]]:
+    """x and z extent of the initial granular mass."""
+    g = scene.geometry
+    if g.kind == "collapse":
+        return (0.0, g.column_length), (0.0, g.column_height)
+    top = scene.slide_top
+    return (0.0, g.column_length), (top - scene.slide_mass_height, top)
+
+
+def processor_grid(nranks: int, box: Box, mass_lo, mass_hi, cutoff: float):
+    """The uniform grid that spreads the initial mass best (LIGGGHTS 3.8 has no balancer).
+
+    Each axis is cut into equal slices; a grid's share is the largest fraction of the mass
+    extent inside one cell (uniform density assumed). Cells thinner than the neighbour
+    cutoff are not allowed. Ties go to the grid with the thickest cells.
+    """
+    best = None
+    for grid in itertools.product(range(1, nranks + 1), repeat=3):
+        if math.prod(grid) != nranks:
+            continue
+        widths = [box.size(a) / grid[a] for a in range(3)]
+        if min(widths) < cutoff:
+            continue
+        share = 1.0
+        for a in range(3):
+            lo, hi = mass_lo[a], mass_hi[a]
+            extent = max(hi - lo, 1e-300)
+            slices = [
+                max(0.0, min(hi, box.lo[a] + (k + 1) * widths[a]) - max(lo, box.lo[a] + k * widths[a]))
+                for k in range(grid[a])
+            ]
+            share *= max(slices) / extent
+        key = (round(share, 9), -min(w / cutoff for w in widths))
+        if best is None or key < best[0]:
+            best = (key, grid, share)
+    if best is None:
+        return (1, 1, 1), 1.0
+    return best[1], best[2] * nranks
+
+
+def make_plan(scene: Scene, nranks: int = 1) -> Plan:
+    check_scene(scene, nranks)
+    m, g, num = scene.material, scene.geometry, scene.numerics
+    d = m.diameter
+    t_r = physics.rayleigh_time(d, m.density, m.youngs_modulus, m.poisson_ratio)
+    dt = num.timestep if num.timestep is not None else num.rayleigh_fraction * t_r
+    t_unit = physics.time_unit(scene.height_scale)
+    v_impact = math.sqrt(2 * physics.G * scene.height_scale)
+    t_c = physics.hertz_contact_time(d, m.density, m.youngs_modulus, m.poisson_ratio, v_impact)
+    overlap = physics.hertz_impact_overlap(d, m.density, m.youngs_modulus, m.poisson_ratio, v_impact)
+
+    v_p = physics.sphere_volume(d)
+    kept = int(round(num.expected_packing * _mass_area(scene) * g.width / v_p))
+    inserted = int(math.ceil(kept * num.fill_excess))
+    (mx0, mx1), (mz0, mz1) = _mass_box(scene)
+    fill_width = (mx1 - mx0) - d
+    fill_height = inserted * v_p / (num.fill_fraction * fill_width * g.width)
+    fill_bottom = mz1 if g.kind == "slide" else mz0
+    fill_top = fill_bottom + d / 2 + fill_height
+    cutoff = d * (1 + num.skin_fraction)
+
+    gate_top = mz1 + 2 * d
+    lift = (mz1 - mz0) + 3 * d
+    gate_clear = lift / scene.gate.speed
+    release_top = gate_top + lift + 2 * d
+    release_time = scene.end_T * t_unit
+
+    settle_box = Box((0.0, 0.0, mz0 - d if g.kind == "slide" else 0.0), (mx1, g.width, fill_top + d))
+    release_box = Box((0.0, 0.0, 0.0), (g.tank_length, g.width, release_top))
+    settle_grid, settle_bal = processor_grid(nranks, settle_box, (mx0, 0, mz0), (mx1, g.width, fill_top), cutoff)
+    release_grid, release_bal = processor_grid(nranks, release_box, (mx0, 0, mz0), (mx1, g.width, mz1), cutoff)
+    settle_steps = int(math.ceil((num.settle_time + RELAX_TIME) / dt))
+    release_steps = int(math.ceil(release_time / dt))
+    stages = [
+        Stage("settle", settle_box, settle_grid, settle_bal, settle_steps),
+        Stage("release", release_box, release_grid, release_bal, release_steps),
+    ]
+    events = release_events(scene, dt, t_unit, gate_clear, release_steps)
+    every = max(1, int(round(scene.outputs.runout_every_T * t_unit / dt)))
+
+    warnings = []
+    if max(settle_bal, release_bal) > 1.3 and nranks > 1:
+        warnings.append(
+            f"processor grid: the best uniform split leaves one rank {max(settle_bal, release_bal):.2f}x "
+            "its fair share of particles")
+    if overlap / d > 0.05:
+        warnings.append(f"material.youngs_modulus: impact overlap {overlap / d:.1%} of a diameter exceeds 5 %")
+
+    return Plan(
+        engines=["dem"],
+        models={"contact": "hertz, tangential history (Coulomb limit)", "gravity": True, "fluid": None},
+        np=nranks,
+        timestep=dt,
+        rayleigh_time=t_r,
+        rayleigh_fraction=dt / t_r,
+        contact_time=t_c,
+        steps_per_contact=t_c / dt,
+        impact_overlap_fraction=overlap / d,
+        time_unit=t_unit,
+        release_time=release_time,
+        gate_clear_time=gate_clear,
+        particles_kept=kept,
+        particles_inserted=inserted,
+        memory_mb=inserted * BYTES_PER_PARTICLE / 1e6,
+        cutoff=cutoff,
+        fill_top=fill_top,
+        trim_height=mz1 - d / 2,
+        stages=stages,
+        events=events,
+        runout_every_steps=every,
+        outputs={
+            "runout_every_T": scene.outputs.runout_every_T,
+            "snapshots_T": sorted({0.0, *scene.outputs.profiles_T, *scene.outputs.velocity_T, scene.end_T}),
+            "forces_T": sorted(set(scene.outputs.forces_T)),
+            "vtk": scene.outputs.vtk,
+            "plots": scene.outputs.plots,
+        },
+        warnings=warnings,
+    )
+
+
+def release_events(scene: Scene, dt: float, t_unit: float, gate_clear: float, release_steps: int) -> list[Event]:
+    """Snapshots, force dumps, the gate's removal and restart points, in time order."""
+    acts: dict[int, set[str]] = {}
+
+    def add(step: int, action: str):
+        acts.setdefault(min(max(step, 0), release_steps), set()).add(action)
+
+    for T in {0.0, *scene.outputs.profiles_T, *scene.outputs.velocity_T, scene.end_T}:
+        add(int(round(T * t_unit / dt)), "snapshot")
+    for T in scene.outputs.forces_T:
+        add(int(round(T * t_unit / dt)), "forces")
+    add(int(math.ceil(gate_clear / dt)), "gate_off")
+    T = 1.0
+    while T < scene.end_T:
+        if T * t_unit > gate_clear:
+            add(int(round(T * t_unit / dt)), "restart")
+        T += 1.0
+    add(release_steps, "restart")
+    order = ["gate_off", "snapshot", "forces", "restart"]
+    return [
+        Event(step * dt, step, sorted(a, key=order.index), f"T{step * dt / t_unit:.2f}")
+        for step, a in sorted(acts.items())
+    ]
+
+
+def check_scene(scene: Scene, nranks: int) -> None:
+    """Cross-field checks that pydantic's per-field ranges cannot express."""
+    m, g, num = scene.material, scene.geometry, scene.numerics
+    d = m.diameter
+    problems = []
+    if nranks < 1 or nranks > 1024:
+        problems.append(f"np: {nranks} must lie in [1, 1024]")
+    t_r = physics.rayleigh_time(d, m.density, m.youngs_modulus, m.poisson_ratio)
+    if num.timestep is not None and num.timestep > t_r:
+        problems.append(
+            f"numerics.timestep: {num.timestep:.3g} s exceeds the Rayleigh limit {t_r:.3g} s "
+            f"(allowed (0, {t_r:.3g}]; 0.1-0.3 of it is usual)")
+    if g.width < 2 * d:
+        problems.append(f"geometry.width: {g.width:.3g} m must be at least 2 particle diameters ({2 * d:.3g} m)")
+    if g.kind == "collapse":
+        if g.column_length >= g.tank_length:
+            problems.append(
+                f"geometry.column_length: {g.column_length:.3g} m must be shorter than "
+                f"geometry.tank_length ({g.tank_length:.3g} m)")
+        for key in ("column_length", "column_height"):
+            if getattr(g, key) < 4 * d:
+                problems.append(f"geometry.{key}: {getattr(g, key):.3g} m must be at least 4 diameters ({4 * d:.3g} m)")
+    else:
+        if g.column_length >= g.slope_toe:
+            problems.append(
+                f"geometry.column_length: the gate ({g.column_length:.3g} m) must stand on the incline, "
+                f"before its toe (geometry.slope_toe = {g.slope_toe:.3g} m)")
+        if g.slope_toe >= g.tank_length:
+            problems.append(
+                f"geometry.slope_toe: {g.slope_toe:.3g} m must lie inside the tank "
+                f"(geometry.tank_length = {g.tank_length:.3g} m)")
+        if scene.slide_mass_height < 4 * d:
+            problems.append(f"geometry.column_length: the mass must be at least 4 diameters high")
+    if problems:
+        raise SceneError(problems)

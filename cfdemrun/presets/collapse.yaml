@@ -1,0 +1,14 @@
+# Dry granular column collapse (thesis 2.4.1): glass beads, a = h0 / l0 = 0.5, gate up at 1 m/s.
+# Friction set no. 1 of Table 2-2 (particle-wall 0.4, particle-gate 0.6), the thesis's best fit.
+name: collapse
+geometry:
+  kind: collapse
+  column_length: 0.0975
+  column_height: 0.049
+  tank_length: 0.2925      # 3 l0
+  width: 0.0032            # periodic slab, 4 diameters
+end_T: 7.0
+outputs:
+  profiles_T: [0, 2, 4]
+  velocity_T: [1, 2, 3]
+  forces_T: [2]

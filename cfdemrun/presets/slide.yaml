@@ -1,0 +1,15 @@
+# Dry granular slide (thesis 2.4.2; geometry of 4.4.3): a triangular mass, base 0.06 m and
+# height 0.06 m, behind a gate on a 45 degree incline whose toe is 0.2 m from the back wall.
+name: slide
+geometry:
+  kind: slide
+  column_length: 0.06      # gate position = base of the triangle
+  slope_angle_deg: 45
+  slope_toe: 0.2
+  tank_length: 0.7
+  width: 0.0032
+end_T: 10.0
+outputs:
+  profiles_T: [1, 2, 3]
+  velocity_T: [1, 2, 3]
+  forces_T: [1, 3]

@@ -1,0 +1,127 @@
+"""Fills case_templates/ into a run directory. Nothing else writes case files."""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import jinja2
+
+from . import geometry
+from .physics import G
+from .plan import Plan
+from .scene import Scene
+
+TEMPLATES = Path(os.environ.get("CFDEMRUN_TEMPLATES", Path(__file__).resolve().parent.parent / "case_templates"))
+
+
+def environment() -> jinja2.Environment:
+    return jinja2.Environment(
+        loader=jinja2.FileSystemLoader(str(TEMPLATES)),
+        undefined=jinja2.StrictUndefined,
+        keep_trailing_newline=True,
+        trim_blocks=True,
+        lstrip_blocks=True,
+        comment_start_string="{##",
+        comment_end_string="##}",
+    )
+
+
+def _matrix(pp: float, pw: float, pg: float) -> str:
+    """3x3 type-pair matrix: 1 particle, 2 walls, 3 gate (wall-gate pairs never meet)."""
+    rows = [[pp, pw, pg], [pw, pw, pw], [pg, pw, pg]]
+    return " ".join(f"{v:g}" for row in rows for v in row)
+
+
+def _box(stage) -> list[float]:
+    lo, hi = stage.box.lo, stage.box.hi
+    return [lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]]
+
+
+def common_context(scene: Scene, plan: Plan) -> dict:
+    m = scene.material
+    return {
+        "scene_name": scene.name,
+        "skin": m.diameter * scene.numerics.skin_fraction,
+        "youngs": m.youngs_modulus,
+        "poisson": m.poisson_ratio,
+        "restitution_matrix": _matrix(m.restitution, m.restitution, m.restitution),
+        "friction_matrix": _matrix(m.friction_particle, m.friction_wall, m.friction_gate),
+        "dt": plan.timestep,
+        "gravity": G,
+        "thermo_every": max(1, int(round(0.005 / plan.timestep))),
+    }
+
+
+def render_settle(scene: Scene, plan: Plan, case: Path) -> Path:
+    meshes = geometry.write_meshes(scene, plan, case)
+    settle, release = plan.stages
+    seed = scene.numerics.seed
+    ctx = common_context(scene, plan) | {
+        "walls": geometry.walls(scene, "settle", meshes),
+        "grid": settle.grid,
+        "box": _box(settle),
+        "release_box": _box(release),
+        "density": scene.material.density,
+        "radius": scene.material.diameter / 2,
+        "seed1": _prime_seed(seed, 1), "seed2": _prime_seed(seed, 2), "seed3": _prime_seed(seed, 3),
+        "fill": geometry.fill_region(scene, plan),
+        "inserted": plan.particles_inserted,
+        "settle_steps": int(round(scene.numerics.settle_time / plan.timestep)),
+        "relax_steps": settle.steps - int(round(scene.numerics.settle_time / plan.timestep)),
+        "trim_height": plan.trim_height,
+        "restart_out": "restart/settle.restart",
+    }
+    return _write(case / "in.settle", environment().get_template("liggghts/in.settle.j2").render(ctx))
+
+
+def render_release(scene: Scene, plan: Plan, case: Path, start_step: int = 0, restart_in: str | None = None) -> Path:
+    """The release script from step 0 (after settling) or resumed from a later restart."""
+    meshes = geometry.write_meshes(scene, plan, case)
+    release = plan.stages[1]
+    events, previous = [], start_step
+    for ev in plan.events:
+        if ev.step <= start_step and start_step > 0:
+            continue
+        events.append({"step": ev.step, "delta": ev.step - previous, "actions": ev.actions})
+        previous = ev.step
+    gate_off = next(ev.step for ev in plan.events if "gate_off" in ev.actions)
+    for sub in ("front", "snapshots", "forces", "restart"):
+        (case / sub).mkdir(exist_ok=True)
+    ctx = common_context(scene, plan) | {
+        "walls": geometry.walls(scene, "release", meshes),
+        "grid": release.grid,
+        "resume": start_step > 0,
+        "start_step": start_step,
+        "restart_in": restart_in or "restart/settle.restart",
+        "gate_open": start_step < gate_off,
+        "gate_stl": meshes["gate"],
+        "gate_speed": scene.gate.speed,
+        "front_every": plan.runout_every_steps,
+        "events": events,
+    }
+    name = "in.release" if start_step == 0 else f"in.release.resume_{start_step}"
+    return _write(case / name, environment().get_template("liggghts/in.release.j2").render(ctx))
+
+
+def _prime_seed(seed: int, k: int) -> int:
+    """LIGGGHTS wants prime seeds above 10000: the k-th prime after a scene-derived start."""
+    n = 10007 + (seed * 7919 + k * 104729) % 10_000_000
+    while not _is_prime(n):
+        n += 1
+    return n
+
+
+def _is_prime(n: int) -> bool:
+    if n < 2 or n % 2 == 0:
+        return n == 2
+    f = 3
+    while f * f <= n:
+        if n % f == 0:
+            return False
+        f += 2
+    return True
+
+
+def _write(path: Path, text: str) -> Path:
+    path.write_text(text)
+    return path

@@ -1,0 +1,182 @@
+"""Launches engines, streams their logs to files, shows progress and stops a diverging run."""
+from __future__ import annotations
+
+import math
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+from .errors import RunError
+
+THERMO = re.compile(r"^\s*(\d+)\s+(\d+)\s+(\S+)\s+(\S+)\s*$")
+
+
+def engine_env() -> dict:
+    """Environment for LIGGGHTS/OpenFOAM under OpenMPI, also as root (CI runs as root)."""
+    env = dict(os.environ)
+    env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
+    env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+    env.setdefault("OMPI_MCA_rmaps_base_oversubscribe", "1")
+    env.setdefault("WM_PROJECT_DIR", "/usr/share/openfoam")
+    return env
+
+
+def mpi_command(nranks: int, argv: list[str]) -> list[str]:
+    """mpirun with unbound ranks (concurrent runs must not pile onto one core).
+
+    stdbuf keeps the engine's output line-buffered: LIGGGHTS otherwise loses its last
+    lines, the error message included, when MPI aborts.
+    """
+    return ["mpirun", "-np", str(nranks), "--bind-to", "none", "stdbuf", "-oL", "-eL", *argv]
+
+
+@dataclass
+class Thermo:
+    step: int
+    atoms: int
+    kinetic_energy: float
+
+
+class Watch:
+    """Checks on thermo lines that stop a run: NaN, runaway kinetic energy, lost particles."""
+
+    def __init__(self, max_kinetic_energy: float, atoms: int | None = None):
+        self.max_kinetic_energy = max_kinetic_energy
+        self.atoms = atoms
+
+    def check(self, t: Thermo) -> str | None:
+        if not math.isfinite(t.kinetic_energy):
+            return f"kinetic energy is {t.kinetic_energy} at step {t.step} (numerical blow-up)"
+        if t.kinetic_energy > self.max_kinetic_energy:
+            return (f"kinetic energy {t.kinetic_energy:.3g} J at step {t.step} exceeds the potential energy "
+                    f"available to the grains ({self.max_kinetic_energy:.3g} J): the DEM diverged")
+        if self.atoms is not None and t.atoms not in (0, self.atoms):
+            return f"particle count changed from {self.atoms} to {t.atoms} at step {t.step}"
+        return None
+
+
+def run_engine(
+    argv: list[str],
+    cwd: Path,
+    log: Path,
+    label: str,
+    total_steps: int,
+    first_step: int = 0,
+    watch: Watch | None = None,
+    on_line: Callable[[str], None] | None = None,
+    show_progress: bool = True,
+) -> float:
+    """Run one engine process to completion; returns its wall time in seconds."""
+    if shutil.which(argv[0]) is None:
+        raise RunError(f"{label}: '{argv[0]}' is not installed; run 'make setup' (or 'cfdemrun doctor')")
+    start = time.monotonic()
+    with open(log, "w") as out:
+        proc = subprocess.Popen(argv, cwd=cwd, stdout=out, stderr=subprocess.STDOUT,
+                                env=engine_env(), start_new_session=True)
+    bar = _Progress(label, total_steps, show_progress)
+    reason = None
+    try:
+        with open(log) as f:
+            while True:
+                line = f.readline()
+                if not line:
+                    if proc.poll() is not None:
+                        rest = f.read()
+                        for extra in rest.splitlines():
+                            reason = reason or _handle(extra, watch, bar, first_step, on_line)
+                        break
+                    time.sleep(0.2)
+                    continue
+                reason = _handle(line, watch, bar, first_step, on_line)
+                if reason:
+                    _kill(proc)
+                    break
+    except KeyboardInterrupt:
+        _kill(proc)
+        bar.close()
+        raise
+    bar.close()
+    wall = time.monotonic() - start
+    if reason:
+        raise RunError(f"{label}: stopped, {reason}; log: {log}")
+    if proc.returncode != 0:
+        raise RunError(f"{label}: engine failed (exit {proc.returncode}): {_first_error(log)}; log: {log}")
+    return wall
+
+
+def _handle(line, watch, bar, first_step, on_line):
+    if on_line:
+        on_line(line)
+    m = THERMO.match(line)
+    if not m:
+        return None
+    try:
+        t = Thermo(int(m.group(1)), int(m.group(2)), float(m.group(3)))
+    except ValueError:
+        return None
+    bar.update(t.step - first_step)
+    return watch.check(t) if watch else None
+
+
+def _kill(proc: subprocess.Popen) -> None:
+    try:
+        os.killpg(proc.pid, signal.SIGTERM)
+        proc.wait(timeout=10)
+    except (ProcessLookupError, subprocess.TimeoutExpired):
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+    proc.wait()
+
+
+def _first_error(log: Path) -> str:
+    lines = log.read_text(errors="replace").splitlines()
+    for line in lines:
+        if "ERROR" in line or "FOAM FATAL" in line:
+            return line.strip()
+    for line in lines:
+        if "Segmentation fault" in line or "signal" in line.lower():
+            return line.strip()
+    return (lines[-1].strip() if lines else "no output")
+
+
+class _Progress:
+    """A rich progress bar on a terminal; a line every 10 % elsewhere (CI logs stay readable)."""
+
+    def __init__(self, label: str, total: int, enabled: bool):
+        self.total, self.label, self.enabled = max(total, 1), label, enabled
+        self.tty = enabled and sys.stderr.isatty()
+        self.next_report = 0.1
+        self.start = time.monotonic()
+        if self.tty:
+            from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+            self.rich = Progress(TextColumn("{task.description}"), BarColumn(),
+                                 TextColumn("{task.percentage:>5.1f}%"), TimeRemainingColumn(),
+                                 transient=False)
+            self.task = self.rich.add_task(label, total=self.total)
+            self.rich.start()
+
+    def update(self, done: int) -> None:
+        if not self.enabled:
+            return
+        frac = min(max(done / self.total, 0.0), 1.0)
+        if self.tty:
+            self.rich.update(self.task, completed=done)
+        elif frac >= self.next_report:
+            elapsed = time.monotonic() - self.start
+            eta = elapsed * (1 - frac) / frac if frac > 0 else float("nan")
+            print(f"  {self.label}: {frac:5.1%}  elapsed {elapsed:6.0f} s  ETA {eta:6.0f} s", file=sys.stderr, flush=True)
+            self.next_report = math.floor(frac * 10 + 1) / 10
+
+    def close(self) -> None:
+        if self.tty:
+            self.rich.stop()

@@ -1,0 +1,229 @@
+"""The Scene: a typed, validated description of one simulation (the single source of truth).
+
+Every field is SI. Presets (presets/*.yaml) give the thesis's values; YAML files and
+``--set key.path=value`` override any field. Unknown keys and out-of-range values are
+refused with one line per problem naming the dotted field and the allowed range.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Literal
+
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from .errors import SceneError
+
+Pos = dict(gt=0)
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class Material(_Strict):
+    """Glass beads (thesis Tables 2-1 and 4-1). Friction is per pair of materials."""
+
+    diameter: float = Field(8e-4, gt=0, le=0.05, description="particle diameter [m]")
+    density: float = Field(2500.0, gt=0, description="particle density [kg/m3]")
+    youngs_modulus: float = Field(
+        5e6, gt=0, le=1e12,
+        description="Young's modulus [Pa]; the thesis ran a value far below the 60 GPa of glass "
+                    "to afford a larger DEM step",
+    )
+    poisson_ratio: float = Field(0.45, gt=0, lt=0.5)
+    restitution: float = Field(0.9, gt=0, le=1)
+    friction_particle: float = Field(0.4, ge=0, le=10, description="particle-particle")
+    friction_wall: float = Field(0.4, ge=0, le=10, description="particle-wall (floor, walls, incline)")
+    friction_gate: float = Field(0.6, ge=0, le=10, description="particle-gate")
+
+
+class Geometry(_Strict):
+    """A quasi-2D slab of the lab tank: periodic across its width, walls elsewhere.
+
+    collapse: a rectangular column (column_length x column_height) against the back wall
+    x = 0 of a flat tank, held by a gate at x = column_length.
+    slide: a triangular mass in the corner between the back wall and a 45 degree incline
+    whose toe is at x = slope_toe (the incline runs from height slope_toe * tan(angle) at x = 0
+    to the floor); the gate stands at x = column_length, the mass fills up to the
+    incline's top height.
+    """
+
+    kind: Literal["collapse", "slide"] = "collapse"
+    column_length: float = Field(0.0975, gt=0, description="l0 [m]: column length / gate position")
+    column_height: float = Field(0.049, gt=0, description="h0 [m] (collapse); for a slide it follows from the incline")
+    tank_length: float = Field(0.2925, gt=0, description="[m]")
+    width: float = Field(3.2e-3, gt=0, description="periodic slab width [m]")
+    slope_angle_deg: float = Field(45.0, gt=0, lt=90)
+    slope_toe: float = Field(0.2, gt=0, description="x of the incline's toe [m] (slide)")
+
+
+class Gate(_Strict):
+    speed: float = Field(1.0, gt=0, le=100, description="upward gate speed [m/s]")
+
+
+class Numerics(_Strict):
+    """How the DEM is integrated; the step follows from the Rayleigh criterion unless set."""
+
+    rayleigh_fraction: float = Field(0.2, gt=0, le=1, description="DEM step / Rayleigh time")
+    timestep: float | None = Field(None, gt=0, description="explicit DEM step [s]; must stay below the Rayleigh limit")
+    skin_fraction: float = Field(0.25, gt=0, le=2, description="neighbour skin / diameter")
+    fill_fraction: float = Field(0.3, gt=0, le=0.4, description="solid fraction of the random insertion before settling")
+    fill_excess: float = Field(1.12, ge=1.0, le=2.0, description="particles inserted / particles kept after trimming the top")
+    expected_packing: float = Field(0.6, gt=0.3, lt=0.74, description="settled solid fraction used to size the insertion")
+    settle_time: float = Field(0.25, gt=0, description="settling stage duration [s]")
+    seed: int = Field(5731, gt=0, lt=2**31)
+
+
+class Outputs(_Strict):
+    """What post-processing computes; times are dimensionless T = t / sqrt(h0 / g)."""
+
+    runout_every_T: float = Field(0.1, gt=0, description="sampling of the runout time series")
+    profiles_T: list[float] = Field(default_factory=lambda: [0.0, 2.0, 4.0])
+    velocity_T: list[float] = Field(default_factory=lambda: [1.0, 2.0, 3.0])
+    forces_T: list[float] = Field(default_factory=lambda: [2.0])
+    vtk: bool = True
+    plots: bool = True
+
+
+class Scene(_Strict):
+    name: str = Field("collapse", min_length=1, max_length=80, pattern=r"^[A-Za-z0-9_.-]+$")
+    material: Material = Material()
+    geometry: Geometry = Geometry()
+    gate: Gate = Gate()
+    numerics: Numerics = Numerics()
+    outputs: Outputs = Outputs()
+    end_T: float = Field(7.0, gt=0, le=1000, description="end time in units of sqrt(h0/g) after the gate opens")
+    fluid: None = Field(None, description="dry scenes only for now; submerged scenes come with cfdemSolverVOF")
+
+    @model_validator(mode="after")
+    def _times_inside_run(self):
+        for key in ("profiles_T", "velocity_T", "forces_T"):
+            for t in getattr(self.outputs, key):
+                if not 0 <= t <= self.end_T:
+                    raise ValueError(f"outputs.{key}: {t} must lie in [0, end_T = {self.end_T}]")
+        return self
+
+    # ---- derived geometry (one place, used by plan, render and post) ----
+    @property
+    def height_scale(self) -> float:
+        """h0 for T = t / sqrt(h0 / g): the column height (collapse) or the mass height (slide)."""
+        g = self.geometry
+        return g.column_height if g.kind == "collapse" else self.slide_mass_height
+
+    @property
+    def slide_top(self) -> float:
+        import math
+        g = self.geometry
+        return g.slope_toe * math.tan(math.radians(g.slope_angle_deg))
+
+    @property
+    def slide_mass_height(self) -> float:
+        import math
+        g = self.geometry
+        return g.column_length * math.tan(math.radians(g.slope_angle_deg))
+
+    def to_yaml(self) -> str:
+        return yaml.safe_dump(self.model_dump(mode="json"), sort_keys=False)
+
+
+def format_validation_error(exc: ValidationError) -> list[str]:
+    """One line per problem: 'dotted.field: what is wrong (got VALUE)'."""
+    lines = []
+    for err in exc.errors():
+        loc = ".".join(str(p) for p in err["loc"]) or "scene"
+        msg = err["msg"].removeprefix("Value error, ")
+        if msg.startswith("outputs."):
+            lines.append(msg)
+            continue
+        got = err.get("input")
+        got_txt = "" if err["type"] == "missing" or isinstance(got, dict) else f" (got {got!r})"
+        lines.append(f"{loc}: {msg}{got_txt}")
+    return lines
+
+
+def build_scene(data: dict) -> Scene:
+    try:
+        return Scene.model_validate(data)
+    except ValidationError as exc:
+        raise SceneError(format_validation_error(exc)) from None
+
+
+def deep_merge(base: dict, override: dict) -> dict:
+    out = dict(base)
+    for key, value in override.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = deep_merge(out[key], value)
+        else:
+            out[key] = value
+    return out
+
+
+def parse_value(text: str):
+    """A --set value: YAML scalars and lists, with numbers like '1e-6' read as numbers."""
+    try:
+        return float(text) if _looks_numeric(text) else yaml.safe_load(text)
+    except yaml.YAMLError:
+        return text
+
+
+def _looks_numeric(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return not text.strip().lstrip("+-").isdigit()
+
+
+def coerce_numbers(value):
+    """PyYAML reads '1e-6' as a string: turn such strings into floats, recursively."""
+    if isinstance(value, dict):
+        return {k: coerce_numbers(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [coerce_numbers(v) for v in value]
+    if isinstance(value, str) and _looks_numeric(value):
+        return float(value)
+    return value
+
+
+def apply_sets(data: dict, assignments: list[str]) -> dict:
+    """Apply 'a.b.c=value' overrides; a malformed one is a SceneError."""
+    problems = []
+    for item in assignments:
+        key, sep, raw = item.partition("=")
+        if not sep or not key.strip():
+            problems.append(f"--set {item!r}: expected key.path=value")
+            continue
+        nested: dict = {}
+        cursor = nested
+        parts = key.strip().split(".")
+        for part in parts[:-1]:
+            cursor = cursor.setdefault(part, {})
+        cursor[parts[-1]] = parse_value(raw)
+        data = deep_merge(data, nested)
+    if problems:
+        raise SceneError(problems)
+    return data
+
+
+def load_preset(name: str) -> dict:
+    path = Path(__file__).with_name("presets") / f"{name}.yaml"
+    if not path.exists():
+        raise SceneError([f"preset: unknown scene {name!r}"])
+    return coerce_numbers(yaml.safe_load(path.read_text()) or {})
+
+
+def load_yaml(path: str | Path) -> dict:
+    """A scene file: either a full scene or 'preset: NAME' plus overrides."""
+    path = Path(path)
+    if not path.exists():
+        raise SceneError([f"scene file: {path} does not exist"])
+    try:
+        data = yaml.safe_load(path.read_text()) or {}
+    except yaml.YAMLError as exc:
+        raise SceneError([f"scene file: {path} is not valid YAML ({exc.__class__.__name__})"]) from None
+    if not isinstance(data, dict):
+        raise SceneError([f"scene file: {path} must hold a mapping of fields"])
+    data = coerce_numbers(data)
+    preset = data.pop("preset", None)
+    return deep_merge(load_preset(preset), data) if preset else data
