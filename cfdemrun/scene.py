@@ -68,7 +68,7 @@ class Numerics(_Strict):
     rayleigh_fraction: float = Field(0.2, gt=0, le=1, description="DEM step / Rayleigh time")
     timestep: float | None = Field(None, gt=0, description="explicit DEM step [s]; must stay below the Rayleigh limit")
     skin_fraction: float = Field(0.25, gt=0, le=2, description="neighbour skin / diameter")
-    fill_fraction: float = Field(0.3, gt=0, le=0.4, description="solid fraction of the random insertion before settling")
+    fill_fraction: float = Field(0.25, gt=0, le=0.35, description="solid fraction of the random insertion before settling")
     fill_excess: float = Field(1.12, ge=1.0, le=2.0, description="particles inserted / particles kept after trimming the top")
     expected_packing: float = Field(0.6, gt=0.3, lt=0.74, description="settled solid fraction used to size the insertion")
     settle_time: float = Field(0.25, gt=0, description="settling stage duration [s]")

@@ -1,0 +1,104 @@
+"""Command line: a thin layer over cfdemrun.api. Exit codes: 0 ok, 2 bad input, 3 solver failure."""
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import click
+
+from . import api
+from .errors import RunError, SceneError
+from .plan import make_plan
+from .scene import apply_sets, build_scene, load_preset, load_yaml
+
+
+def _fail(exc: Exception) -> None:
+    lines = exc.problems if isinstance(exc, SceneError) else [str(exc)]
+    for line in lines:
+        click.echo(f"error: {line}", err=True)
+    sys.exit(exc.exit_code)
+
+
+def common_options(f):
+    f = click.option("--np", "nranks", type=click.IntRange(1, 1024), default=1, show_default=True,
+                     help="MPI ranks")(f)
+    f = click.option("--out", type=click.Path(file_okay=False, path_type=Path), default=None,
+                     help="run directory [default: runs/<scene name>]")(f)
+    f = click.option("--set", "sets", multiple=True, metavar="KEY.PATH=VALUE",
+                     help="override a scene field (repeatable), e.g. --set material.friction_wall=0.2")(f)
+    f = click.option("--dry-run", is_flag=True, help="print the plan, launch nothing")(f)
+    f = click.option("--force", is_flag=True, help="replace an existing run directory")(f)
+    f = click.option("--resume", is_flag=True, help="continue an interrupted run from its last restart")(f)
+    return f
+
+
+def _execute(data: dict, nranks, out, sets, dry_run, force, resume):
+    try:
+        scene = build_scene(apply_sets(data, list(sets)))
+        if dry_run:
+            plan = make_plan(scene, nranks)
+            click.echo(json.dumps({"scene": scene.model_dump(mode="json"), "plan": plan.to_dict()}, indent=2))
+            return
+        out = out or Path("runs") / scene.name
+        result = api.run(scene, out, np=nranks, force=force, resume=resume)
+    except (SceneError, RunError) as exc:
+        _fail(exc)
+    except KeyboardInterrupt:
+        click.echo(f"interrupted: what was written is kept in {out}; continue with --resume", err=True)
+        sys.exit(130)
+    s = result.summary
+    click.echo(f"results: {result.path}")
+    click.echo(f"  summary.json, runout.csv/.png, profiles.csv/.png, velocity_T*.png, forces_T*.png, vtk/")
+    click.echo(f"  final runout {s['final_runout']:.3f}, final height / h0 {s['final_height_ratio']:.3f}, "
+               f"{s['particles']['final']} particles, wall time {sum(s['timings_s'].values()):.0f} s")
+
+
+@click.group()
+@click.version_option(package_name="cfdemrun")
+def main():
+    """Set up, run and post-process CFD-DEM simulations of gravity-driven granular flows."""
+
+
+@main.command()
+@common_options
+def collapse(nranks, out, sets, dry_run, force, resume):
+    """Dry granular column collapse (thesis 2.4.1), DEM only."""
+    _execute(_preset("collapse"), nranks, out, sets, dry_run, force, resume)
+
+
+@main.command()
+@common_options
+def slide(nranks, out, sets, dry_run, force, resume):
+    """Dry granular slide down a 45 degree incline (thesis 2.4.2), DEM only."""
+    _execute(_preset("slide"), nranks, out, sets, dry_run, force, resume)
+
+
+@main.command("run")
+@click.argument("scene_file", type=click.Path(dir_okay=False, path_type=Path))
+@common_options
+def run_file(scene_file, nranks, out, sets, dry_run, force, resume):
+    """Run a scene from a YAML file (a full scene, or 'preset: NAME' plus overrides)."""
+    try:
+        data = load_yaml(scene_file)
+    except SceneError as exc:
+        _fail(exc)
+    _execute(data, nranks, out, sets, dry_run, force, resume)
+
+
+@main.command()
+def doctor():
+    """Versions of every engine, what is missing and the command that fixes it."""
+    from .doctor import checks
+
+    rows = checks()
+    for row in rows:
+        click.echo(f"[{'ok' if row['ok'] else 'MISSING'}] {row['name']}: {row['detail']}")
+    sys.exit(0 if all(r["ok"] for r in rows) else 1)
+
+
+def _preset(name: str) -> dict:
+    try:
+        return load_preset(name)
+    except SceneError as exc:
+        _fail(exc)

@@ -1,0 +1,80 @@
+"""PNG figures of a run, each next to its reference where one exists."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+
+def runout_plot(path: Path, runout: pd.DataFrame, label: str, reference: float | None,
+                reference_label: str, regimes: tuple[float, float] | None, ylabel: str) -> None:
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot(runout["T"], runout["runout"], "o-", ms=3, label=label)
+    if reference is not None:
+        ax.axhline(reference, color="k", ls="--", lw=1, label=reference_label)
+    if regimes:
+        for T in regimes:
+            ax.axvline(T, color="grey", ls=":", lw=1)
+        ymax = ax.get_ylim()[1]
+        for x, txt in ((regimes[0] / 2, "accel."), (sum(regimes) / 2, "steady"),
+                       (regimes[1] + 0.6, "decel.")):
+            ax.text(x, 0.95 * ymax, txt, ha="center", va="top", fontsize=8, color="grey")
+    ax.set_xlabel(r"$T = t / \sqrt{h_0 / g}$")
+    ax.set_ylabel(ylabel)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="lower right")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def profiles_plot(path: Path, profiles: pd.DataFrame, floor: tuple[np.ndarray, np.ndarray] | None) -> None:
+    fig, ax = plt.subplots(figsize=(7, 3.2))
+    for label, g in profiles.groupby("label", sort=False):
+        ax.plot(g["x"], g["height"], label=label)
+    if floor is not None:
+        ax.plot(*floor, "k-", lw=1)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("surface height [m]")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def velocity_plot(path: Path, grid: pd.DataFrame, cell: float, title: str) -> None:
+    fig, ax = plt.subplots(figsize=(7, 3))
+    sc = ax.scatter(grid["x"], grid["z"], c=grid["speed"], s=8, marker="s", cmap="viridis")
+    moving = grid[grid["yielded"]]
+    ax.quiver(moving["x"], moving["z"], moving["vx"], moving["vz"], scale_units="xy",
+              scale=max(np.hypot(moving["vx"], moving["vz"]).max(), 1e-9) / (2 * cell), width=0.002)
+    fig.colorbar(sc, ax=ax, label="|v| [m/s]")
+    ax.set_aspect("equal")
+    ax.set_title(title, fontsize=9)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("z [m]")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def forces_plot(path: Path, contacts: pd.DataFrame, title: str) -> None:
+    fig, ax = plt.subplots(figsize=(7, 3))
+    order = np.argsort(contacts["fn"].values)
+    c = contacts.iloc[order]
+    sc = ax.scatter(c["x"], c["z"], c=c["fn"], s=2, cmap="inferno_r")
+    fig.colorbar(sc, ax=ax, label="normal contact force [N]")
+    ax.set_aspect("equal")
+    ax.set_title(title, fontsize=9)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("z [m]")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)

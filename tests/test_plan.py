@@ -1,0 +1,62 @@
+"""The plan: time step from the Rayleigh criterion, particle counts, grids, events."""
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from cfdemrun import physics
+from cfdemrun.plan import Box, make_plan, processor_grid
+from cfdemrun.scene import apply_sets, build_scene, load_preset
+
+REFDATA = Path(__file__).resolve().parents[1].parent / "shared" / "refdata"
+
+
+def collapse(*sets):
+    return build_scene(apply_sets(load_preset("collapse"), list(sets)))
+
+
+@pytest.mark.skipif(not (REFDATA / "dem_rayleigh_timestep.csv").exists(), reason="shared/refdata not present")
+def test_rayleigh_time_matches_reference_table():
+    table = pd.read_csv(REFDATA / "dem_rayleigh_timestep.csv", comment="#")
+    for row in table.itertuples():
+        assert physics.rayleigh_time(row.d_m, 2500, row.Y_Pa, row.nu) == pytest.approx(row.t_Rayleigh_s, rel=1e-4)
+
+
+def test_timestep_is_the_stated_fraction_of_rayleigh():
+    plan = make_plan(collapse(), 1)
+    assert plan.rayleigh_fraction == pytest.approx(0.2)
+    assert plan.timestep == pytest.approx(0.2 * physics.rayleigh_time(8e-4, 2500, 5e6, 0.45))
+
+
+def test_dry_scene_runs_the_dem_only():
+    plan = make_plan(collapse(), 2)
+    assert plan.engines == ["dem"]
+    assert plan.models["fluid"] is None
+
+
+def test_particle_count_follows_packing():
+    plan = make_plan(collapse(), 1)
+    expected = 0.6 * 0.0975 * 0.049 * 0.0032 / physics.sphere_volume(8e-4)
+    assert plan.particles_kept == pytest.approx(expected, rel=1e-3)
+    assert plan.particles_inserted > plan.particles_kept
+
+
+def test_processor_grid_balances_the_mass():
+    plan = make_plan(collapse(), 2)
+    settle, release = plan.stages
+    assert settle.grid == (2, 1, 1)  # the settling box is the column itself
+    assert release.grid == (1, 2, 1)  # a split along x would leave the column on one rank
+    assert release.balance == pytest.approx(1.0)
+    grid, balance = processor_grid(2, Box((0, 0, 0), (3, 0.6, 1)), (0, 0, 0), (1, 0.6, 1), cutoff=0.4)
+    assert grid == (1, 1, 2) and balance == pytest.approx(1.0)  # y too thin for two ranks
+
+
+def test_events_are_ordered_and_gate_removed_after_it_clears_the_column():
+    scene = collapse()
+    plan = make_plan(scene, 1)
+    steps = [e.step for e in plan.events]
+    assert steps == sorted(steps)
+    gate = next(e for e in plan.events if "gate_off" in e.actions)
+    assert gate.time * scene.gate.speed > scene.geometry.column_height
+    assert plan.events[-1].step == plan.stages[1].steps
+    assert "restart" in plan.events[-1].actions

@@ -1,0 +1,58 @@
+"""Post-processing on synthetic particles, where the right answer is known."""
+import numpy as np
+import pytest
+
+from cfdemrun.dumps import frames, read_frame
+from cfdemrun.post import mass
+from cfdemrun.vtk import write_particles
+
+D = 1e-3
+
+
+def row_of_particles(n, x0=0.0):
+    return np.column_stack([x0 + D * np.arange(n), np.full(n, 0.5 * D), np.full(n, D / 2)])
+
+
+def test_isolated_grains_are_not_part_of_the_front():
+    pile = row_of_particles(20)
+    stray = np.array([[0.05, 0.5 * D, D / 2]])
+    xyz = np.vstack([pile, stray])
+    mask = mass.connected_mass(xyz, D, width=2 * D)
+    assert mask.sum() == 20 and not mask[-1]
+    assert mass.front_position(xyz, D, 2 * D) == pytest.approx(19 * D + D / 2)
+
+
+def test_contacts_across_the_periodic_width_connect():
+    a = np.array([[0.0, 0.05 * D, 0.0], [D * 0.5, 1.95 * D, 0.0]])  # 0.1 D apart across y = 0
+    assert mass.connected_mass(a, D, width=2 * D).all()
+
+
+def test_surface_profile_and_deposit_angle_of_a_wedge():
+    x = np.linspace(0, 0.1, 400)
+    xs, zs = np.meshgrid(x, np.linspace(0, 0.05, 200))
+    keep = zs <= 0.05 - 0.5 * xs  # a wedge of slope 0.5
+    xc, top = mass.surface_profile(xs[keep], zs[keep] - D / 2, D, 0.1)
+    assert np.nanmax(top) == pytest.approx(0.05, abs=D)
+    assert mass.deposit_angle(xc, top) == pytest.approx(np.degrees(np.arctan(0.5)), abs=1.0)
+
+
+def test_dump_frames_sorted_by_integer_step(tmp_path):
+    for step in (1000, 200, 30):
+        (tmp_path / f"front_{step}.txt").write_text(
+            f"ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS ff pp ff\n0 1\n0 1\n0 1\n"
+            "ITEM: ATOMS id x y z\n1 0.1 0.2 0.3\n")
+    paths = frames(tmp_path)
+    assert [p.name for p in paths] == ["front_30.txt", "front_200.txt", "front_1000.txt"]
+    step, f = read_frame(paths[-1])
+    assert step == 1000 and f["z"][0] == pytest.approx(0.3)
+
+
+def test_vtp_is_readable_by_pyvista(tmp_path):
+    pv = pytest.importorskip("pyvista")
+    n = 5
+    frame = {"id": np.arange(1, n + 1), "x": np.arange(n) * 1.0, "y": np.zeros(n), "z": np.ones(n),
+             "vx": np.ones(n), "vy": np.zeros(n), "vz": -np.ones(n), "radius": np.full(n, 0.5)}
+    write_particles(tmp_path / "p.vtp", frame)
+    mesh = pv.read(tmp_path / "p.vtp")
+    assert mesh.n_points == n
+    assert np.allclose(mesh["velocity"][:, 2], -1) and np.allclose(mesh.points[:, 0], np.arange(n))
