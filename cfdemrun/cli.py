@@ -102,3 +102,7 @@ def _preset(name: str) -> dict:
         return load_preset(name)
     except SceneError as exc:
         _fail(exc)
+
+
+if __name__ == "__main__":
+    main()

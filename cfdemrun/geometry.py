@@ -4,6 +4,8 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+import numpy as np
+
 from .plan import Plan
 from .scene import Scene
 
@@ -12,16 +14,33 @@ MESH_WALL = ("fix {name}_mesh all mesh/surface file {stl} type 2\n"
              "fix {name} all wall/gran model hertz tangential history mesh n_meshes 1 meshes {name}_mesh")
 
 
-def write_stl(path: Path, name: str, quads: list[list[tuple[float, float, float]]]) -> None:
-    """ASCII STL of planar quads (corners in order), two triangles each."""
+def write_stl(path: Path, name: str, quads: list[list[tuple[float, float, float]]], max_edge: float) -> None:
+    """ASCII STL of planar quads (corners in order), cut into strips no longer than max_edge.
+
+    Small elements matter: LIGGGHTS bins mesh elements by their size over the whole domain,
+    and elements much larger than a thin periodic slab break that binning (an "assertion
+    failed" in region_neighbor_list at setup).
+    """
     lines = [f"solid {name}"]
     for a, b, c, d in quads:
-        for tri in ((a, b, c), (a, c, d)):
-            lines += ["facet normal 0 0 0", " outer loop"]
-            lines += [f"  vertex {x:.9g} {y:.9g} {z:.9g}" for x, y, z in tri]
-            lines += [" endloop", "endfacet"]
+        a, b, c, d = (np.asarray(p, float) for p in (a, b, c, d))
+        n = max(1, int(np.ceil(np.linalg.norm(d - a) / max_edge)))
+        for k in range(n):
+            s0, s1 = k / n, (k + 1) / n
+            p0, p1 = a + s0 * (d - a), b + s0 * (c - b)
+            p2, p3 = b + s1 * (c - b), a + s1 * (d - a)
+            lines += _facets(p0, p1, p2, p3)
     lines.append(f"endsolid {name}")
     path.write_text("\n".join(lines) + "\n")
+
+
+def _facets(a, b, c, d) -> list[str]:
+    lines = []
+    for tri in ((a, b, c), (a, c, d)):
+        lines += ["facet normal 0 0 0", " outer loop"]
+        lines += [f"  vertex {x:.9g} {y:.9g} {z:.9g}" for x, y, z in tri]
+        lines += [" endloop", "endfacet"]
+    return lines
 
 
 def _xz_quad(x0, z0, x1, z1, width):
@@ -45,14 +64,14 @@ def write_meshes(scene: Scene, plan: Plan, case: Path) -> dict[str, str]:
         z_bottom, z_top = 1e-6, g.column_height + 2 * d
     else:
         z_bottom, z_top = incline_height(scene, x_gate) + 1e-6, scene.slide_top + 2 * d
-    write_stl(mesh / "gate.stl", "gate", [_xz_quad(x_gate, z_bottom, x_gate, z_top, w)])
+    write_stl(mesh / "gate.stl", "gate", [_xz_quad(x_gate, z_bottom, x_gate, z_top, w)], w)
     files = {"gate": "mesh/gate.stl"}
     if g.kind == "slide":
         toe = g.slope_toe
-        write_stl(mesh / "incline.stl", "incline", [_xz_quad(0.0, scene.slide_top, toe, 0.0, w)])
+        write_stl(mesh / "incline.stl", "incline", [_xz_quad(0.0, scene.slide_top, toe, 0.0, w)], w)
         # The settling box only reaches the gate: its incline must stay inside it.
         write_stl(mesh / "incline_settle.stl", "incline",
-                  [_xz_quad(1e-6, incline_height(scene, 1e-6), x_gate - 1e-6, incline_height(scene, x_gate - 1e-6), w)])
+                  [_xz_quad(1e-6, incline_height(scene, 1e-6), x_gate - 1e-6, incline_height(scene, x_gate - 1e-6), w)], w)
         files.update(incline="mesh/incline.stl", incline_settle="mesh/incline_settle.stl")
     return files
 

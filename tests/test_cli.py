@@ -1,0 +1,67 @@
+"""The command line: bad input exits 2 with one line per problem and touches nothing."""
+import json
+import os
+
+from click.testing import CliRunner
+
+from cfdemrun.cli import main
+
+
+def invoke(*args, env=None):
+    return CliRunner().invoke(main, list(args), env=env)
+
+
+def test_dry_run_prints_the_plan_and_launches_nothing(tmp_path):
+    res = invoke("collapse", "--dry-run", "--np", "2", "--out", str(tmp_path / "r"))
+    assert res.exit_code == 0, res.output
+    plan = json.loads(res.output)["plan"]
+    assert plan["engines"] == ["dem"] and plan["np"] == 2
+    assert not (tmp_path / "r").exists()
+
+
+def test_bad_scene_exit_code_2_one_line_each(tmp_path):
+    res = invoke("collapse", "--out", str(tmp_path / "r"), "--set", "material.diameter=-1",
+                 "--set", "material.friction_particle=-0.2", "--set", "geometry.bogus=1")
+    assert res.exit_code == 2
+    lines = [l for l in res.output.splitlines() if l.startswith("error:")]
+    assert len(lines) == 3
+    assert any("material.diameter" in l and "greater than 0" in l for l in lines)
+    assert not (tmp_path / "r").exists()
+
+
+def test_existing_results_are_never_overwritten(tmp_path):
+    out = tmp_path / "r"
+    out.mkdir()
+    (out / "summary.json").write_text("precious")
+    res = invoke("collapse", "--out", str(out))
+    assert res.exit_code == 2 and "--force" in res.output
+    assert (out / "summary.json").read_text() == "precious"
+    # --force refuses to delete a directory that is not a cfdemrun run
+    res = invoke("collapse", "--out", str(out), "--force")
+    assert res.exit_code == 2 and (out / "summary.json").read_text() == "precious"
+
+
+def test_bad_scene_with_force_keeps_the_old_run(tmp_path):
+    out = tmp_path / "r"
+    out.mkdir()
+    (out / "scene.yaml").write_text("old")
+    res = invoke("collapse", "--out", str(out), "--force", "--set", "numerics.timestep=1")
+    assert res.exit_code == 2 and "Rayleigh" in res.output
+    assert (out / "scene.yaml").read_text() == "old"
+
+
+def test_scene_file_errors(tmp_path):
+    f = tmp_path / "s.yaml"
+    f.write_text("preset: collapse\ngeometry:\n  column_length: 0.5\n")
+    res = invoke("run", str(f), "--dry-run")
+    assert res.exit_code == 2 and "geometry.column_length" in res.output
+    res = invoke("run", str(tmp_path / "missing.yaml"))
+    assert res.exit_code == 2 and "does not exist" in res.output
+
+
+def test_doctor_names_the_fix_when_engines_are_missing(tmp_path):
+    res = invoke("doctor", env={"PATH": str(tmp_path), "WM_PROJECT_DIR": str(tmp_path)})
+    assert res.exit_code == 1
+    assert "[MISSING] interFoam (OpenFOAM)" in res.output
+    assert "make setup" in res.output and "apt-get install openfoam" in res.output
+    assert "[MISSING] liggghts (DEM)" in res.output

@@ -1,0 +1,103 @@
+"""Real LIGGGHTS runs of small dry scenes, checked against physics, not 'it ran'."""
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from cfdemrun import api
+from cfdemrun.scene import apply_sets, build_scene, load_preset
+
+from .conftest import SMALL_COLLAPSE, SMALL_SLIDE, needs_liggghts
+
+pytestmark = [needs_liggghts, pytest.mark.engine]
+
+
+@pytest.fixture(scope="module")
+def collapse_run(tmp_path_factory):
+    scene = build_scene(apply_sets(load_preset("collapse"), SMALL_COLLAPSE))
+    return api.run(scene, tmp_path_factory.mktemp("collapse") / "run", np=2, progress=False)
+
+
+def test_particle_count_conserved(collapse_run):
+    p = collapse_run.summary["particles"]
+    assert p["conserved"] and p["initial"] > 1000
+    assert (collapse_run.runout["particles"] == p["initial"]).all()
+
+
+def test_initial_column_settled_to_target(collapse_run):
+    s = collapse_run.summary
+    assert s["initial_height_m"] == pytest.approx(s["h0_m"], rel=0.03)
+    assert 0.55 <= s["initial_packing_fraction"] <= 0.64
+
+
+def test_deposit_at_rest_and_final_height_is_h0(collapse_run):
+    s = collapse_run.summary
+    assert s["at_rest"], s["final_mean_speed_m_s"]
+    assert s["final_height_ratio"] == pytest.approx(1.0, abs=0.05)  # Lube 2005: H_inf = h0 for a < 1.15
+
+
+def test_runout_monotone_and_of_published_size(collapse_run):
+    r = collapse_run.runout
+    assert r["runout"].iloc[0] == pytest.approx(0.0, abs=0.05)
+    # the front never recedes by more than one grain diameter
+    assert (np.diff(r["front_x"].values) > -8e-4).all()
+    lo, hi = 0.45, 1.1  # 1.2 a .. 1.8 a with a = 0.5, widened for a 19-grain-high column
+    assert lo < collapse_run.summary["final_runout"] < hi
+
+
+def test_outputs_written(collapse_run):
+    out = collapse_run.path
+    for name in ("summary.json", "runout.csv", "runout.png", "profiles.csv", "profiles.png",
+                 "velocity.csv", "forces_T2.csv", "plan.json", "scene.yaml", "log.settle", "log.release"):
+        assert (out / name).exists(), name
+    assert len(list((out / "vtk").glob("*.vtp"))) >= 4
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["engines"] == ["dem"]
+    # normal contact forces are largest at the bottom of the mass
+    layers = summary["normal_force_by_layer"]["T2"]["mean_fn"]
+    assert layers[0] > layers[-1]
+
+
+def test_dry_scene_starts_no_openfoam(collapse_run):
+    logs = sorted(p.name for p in collapse_run.path.glob("log.*"))
+    assert logs == ["log.release", "log.settle"]
+    assert not (collapse_run.path / "system").exists()
+
+
+def test_slide_runs_and_the_front_travels_down_the_incline(tmp_path):
+    scene = build_scene(apply_sets(load_preset("slide"), SMALL_SLIDE))
+    res = api.run(scene, tmp_path / "slide", np=1, progress=False)
+    r = res.runout
+    assert res.summary["particles"]["conserved"]
+    assert (np.diff(r["front_x"].values) > -8e-4).all()
+    # the front passes the toe of the incline (x = 0.05) and spreads on the floor
+    assert r["front_x"].iloc[-1] > scene.geometry.slope_toe
+    assert res.summary["at_rest"]
+
+
+def test_interrupted_run_resumes_from_its_last_restart(tmp_path):
+    out = tmp_path / "r"
+    cmd = [sys.executable, "-m", "cfdemrun.cli", "collapse", "--out", str(out), "--np", "1",
+           *sum((["--set", s] for s in SMALL_COLLAPSE), [])]
+    env = dict(os.environ)
+    proc = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    deadline = time.time() + 600
+    log = out / "log.release"
+    while time.time() < deadline:
+        if log.exists() and "restart written at step" in log.read_text(errors="replace"):
+            break
+        time.sleep(0.5)
+    os.killpg(proc.pid, signal.SIGINT)
+    proc.wait(timeout=60)
+    assert (out / "restart" / "settle.restart").exists()
+    res = subprocess.run(cmd + ["--resume"], env=env, capture_output=True, text=True, timeout=900)
+    assert res.returncode == 0, res.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["particles"]["conserved"]
+    assert list(out.glob("in.release.resume_*")), "the release was resumed, not restarted"

@@ -1,0 +1,36 @@
+"""The runner's divergence checks and failure messages, on real processes."""
+import sys
+
+import pytest
+
+from cfdemrun.errors import RunError
+from cfdemrun.runner import Thermo, Watch, run_engine
+
+
+def test_watch_flags_nan_runaway_energy_and_lost_particles():
+    w = Watch(max_kinetic_energy=1.0, atoms=100)
+    assert w.check(Thermo(10, 100, 0.5)) is None
+    assert "blow-up" in w.check(Thermo(10, 100, float("nan")))
+    assert "diverged" in w.check(Thermo(10, 100, 5.0))
+    assert "particle count" in w.check(Thermo(10, 99, 0.1))
+
+
+def test_divergence_stops_the_process_and_names_the_log(tmp_path):
+    script = "import time\nprint('  100 50 0.1 0.0', flush=True)\nprint('  200 50 9e9 0.1', flush=True)\ntime.sleep(60)\n"
+    with pytest.raises(RunError) as info:
+        run_engine([sys.executable, "-c", script], tmp_path, tmp_path / "log.x", "test", 1000,
+                   watch=Watch(1.0), show_progress=False)
+    msg = str(info.value)
+    assert "diverged" in msg and str(tmp_path / "log.x") in msg
+
+
+def test_engine_error_line_is_reported(tmp_path):
+    script = "print('ERROR: Lost atoms: original 10 current 9'); raise SystemExit(1)"
+    with pytest.raises(RunError) as info:
+        run_engine([sys.executable, "-c", script], tmp_path, tmp_path / "log.y", "test", 10, show_progress=False)
+    assert "Lost atoms" in str(info.value) and "log.y" in str(info.value)
+
+
+def test_missing_engine_says_how_to_install(tmp_path):
+    with pytest.raises(RunError, match="make setup"):
+        run_engine(["no-such-engine-xyz"], tmp_path, tmp_path / "log", "x", 1, show_progress=False)
