@@ -1,0 +1,63 @@
+"""Lobovsky et al. (2014) measurements from shared/refdata and the comparisons made with them.
+
+The repository is checked out next to shared/; CFDEMRUN_REFDATA overrides the location.
+Without the files every comparison is skipped (returns None), never an error.
+"""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+REFDATA = Path(os.environ.get("CFDEMRUN_REFDATA",
+                              Path(__file__).resolve().parents[2] / ".." / "shared" / "refdata"))
+PRESSURE = "lobovsky2014_tnl_sph/lobovsky2014_H300_pressure_single_run.csv"
+LEVELS = "lobovsky2014_tnl_sph/lobovsky2014_H300_water_levels.csv"
+PEAKS = "lobovsky2014_table2_peak_pressure_H300.csv"
+SENSOR_COLUMNS = ["pstar_S1_z3mm", "pstar_S2_z15mm", "pstar_S3_z30mm", "pstar_S4_z80mm"]
+ONSET_PSTAR = 0.5  # impact onset: the first time p* at a sensor exceeds this
+
+
+def _read(name: str) -> pd.DataFrame | None:
+    path = REFDATA / name
+    return pd.read_csv(path, comment="#") if path.exists() else None
+
+
+def measured_pressure() -> pd.DataFrame | None:
+    return _read(PRESSURE)
+
+
+def measured_levels() -> pd.DataFrame | None:
+    return _read(LEVELS)
+
+
+def peak_band() -> pd.DataFrame | None:
+    """Table 2: median and 2.5-97.5 % band of the peak p* over 100 runs, per sensor."""
+    return _read(PEAKS)
+
+
+def level_columns(levels: pd.DataFrame, probe: int) -> list[str]:
+    return [c for c in levels.columns if c.startswith(f"h_over_H_H{probe}_")]
+
+
+def onset_T(T: np.ndarray, pstar: np.ndarray, threshold: float = ONSET_PSTAR) -> float:
+    above = np.nonzero(pstar > threshold)[0]
+    return float(T[above[0]]) if above.size else float("nan")
+
+
+def peak(T: np.ndarray, pstar: np.ndarray) -> tuple[float, float]:
+    i = int(np.nanargmax(pstar))
+    return float(pstar[i]), float(T[i])
+
+
+def rmse(T_ref, y_ref, T_sim, y_sim, window: tuple[float, float]) -> float:
+    """RMSE of the simulation interpolated onto the measured times inside the window
+    (and inside the simulated time range)."""
+    T_ref, y_ref = np.asarray(T_ref), np.asarray(y_ref)
+    keep = (T_ref >= window[0]) & (T_ref <= min(window[1], np.max(T_sim))) & np.isfinite(y_ref)
+    if not keep.any():
+        return float("nan")
+    sim = np.interp(T_ref[keep], T_sim, y_sim)
+    return float(np.sqrt(np.mean((sim - y_ref[keep]) ** 2)))
