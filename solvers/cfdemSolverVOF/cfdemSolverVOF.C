@@ -1,0 +1,91 @@
+/*---------------------------------------------------------------------------*\
+Application
+    cfdemSolverVOF
+
+Description
+    Unresolved CFD-DEM with a VOF free surface: two incompressible fluids
+    (water, air) and DEM particles (LIGGGHTS as a library, same MPI job).
+
+    Volume-averaged Navier-Stokes in the void fraction eps; the phase
+    fraction alpha1 (water / fluid volume) is transported as eps*alpha1 with
+    MULES; the pressure equation carries d(eps)/dt; particle drag enters the
+    fluid momentum implicitly through Ksl. PIMPLE loop, fixed time step.
+\*---------------------------------------------------------------------------*/
+
+#include "fvCFD.H"
+#include "CMULES.H"
+#include "immiscibleIncompressibleTwoPhaseMixture.H"
+#include "pimpleControl.H"
+
+#include "particleCloud.H"
+#include "phaseTimer.H"
+
+int main(int argc, char *argv[])
+{
+    argList::addNote
+    (
+        "Coupled CFD-DEM solver (LIGGGHTS) for particles in two immiscible"
+        " incompressible fluids with a VOF interface"
+    );
+
+    #include "setRootCaseLists.H"
+    #include "createTime.H"
+    #include "createMesh.H"
+
+    pimpleControl pimple(mesh);
+
+    #include "createFields.H"
+
+    phaseTimer timer(runTime.globalPath());
+    particleCloud cloud(mesh, voidfraction, Ksl, KslUs, timer);
+    cloud.checkTimeStep();
+
+    Info<< "\nStarting time loop\n" << endl;
+
+    while (runTime.run())
+    {
+        #include "CourantNo.H"
+
+        ++runTime;
+
+        Info<< "Time = " << runTime.timeName() << nl << endl;
+
+        // Particles first: they see the fluid of the last step, the fluid
+        // then sees the new void fraction and Ksl
+        cloud.evolve(U, p, rho, mixture.mu()());
+
+        while (pimple.loop())
+        {
+            timer.start(phaseTimer::ALPHA);
+            #include "alphaEqn.H"
+            mixture.correct();
+            rho == alpha1*rho1 + alpha2*rho2;
+            rhoEps == rho*voidfraction;
+            timer.stop();
+
+            timer.start(phaseTimer::U);
+            #include "UEqn.H"
+            timer.stop();
+
+            timer.start(phaseTimer::P);
+            while (pimple.correct())
+            {
+                #include "pEqn.H"
+            }
+            timer.stop();
+        }
+
+        runTime.write();
+        if (runTime.writeTime())
+        {
+            timer.write(runTime.value());
+        }
+
+        runTime.printExecutionTime(Info);
+    }
+
+    timer.write(runTime.value());
+    Info<< "Timing: " << timer.summary().c_str() << nl << "End\n" << endl;
+
+    return 0;
+}

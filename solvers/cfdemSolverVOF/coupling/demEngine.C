@@ -1,0 +1,116 @@
+#include "demEngine.H"
+#include "error.H"
+
+#include "library.h"
+#include "library_cfd_coupling.h"
+
+namespace Foam
+{
+
+void demEngine::table::resize(int n, int k)
+{
+    data.assign(std::size_t(n > 0 ? n : 1)*k, 0.0);
+    rows.resize(n > 0 ? n : 1);
+    for (std::size_t i = 0; i < rows.size(); ++i)
+    {
+        rows[i] = &data[i*k];
+    }
+}
+
+
+demEngine::demEngine(const std::string& script, const std::string& logFile)
+:
+    lmp_(nullptr),
+    ownsMPI_(false),
+    setupDone_(false),
+    nParticles_(0)
+{
+    // A serial OpenFOAM run does not start MPI, but LIGGGHTS needs it
+    int started = 0;
+    MPI_Initialized(&started);
+    if (!started)
+    {
+        MPI_Init(nullptr, nullptr);
+        ownsMPI_ = true;
+    }
+
+    std::string a0("liggghts"), a1("-log"), a2(logFile), a3("-screen"), a4("none");
+    char* argv[] = {&a0[0], &a1[0], &a2[0], &a3[0], &a4[0]};
+    lammps_open(5, argv, MPI_COMM_WORLD, &lmp_);
+    if (!lmp_)
+    {
+        FatalErrorInFunction
+            << "LIGGGHTS could not be opened as a library" << exit(FatalError);
+    }
+    lammps_file(lmp_, script.c_str());
+}
+
+
+demEngine::~demEngine()
+{
+    if (lmp_)
+    {
+        lammps_close(lmp_);
+    }
+    if (ownsMPI_)
+    {
+        MPI_Finalize();
+    }
+}
+
+
+double demEngine::timeStep() const
+{
+    void* dt = lammps_extract_global(lmp_, const_cast<char*>("dt"));
+    return dt ? *static_cast<double*>(dt) : -1.0;
+}
+
+
+void demEngine::run(int nSteps)
+{
+    // Full set-up only once; later runs keep neighbour lists and fixes
+    std::string cmd = "run " + std::to_string(nSteps);
+    if (setupDone_)
+    {
+        cmd += " pre no post no";
+    }
+    lammps_command(lmp_, &cmd[0]);
+    setupDone_ = true;
+}
+
+
+void demEngine::pull()
+{
+    const int n = liggghts_get_maxtag(lmp_);
+    if (n != nParticles_)
+    {
+        nParticles_ = n;
+        x_.resize(n, 3);
+        v_.resize(n, 3);
+        r_.resize(n, 1);
+        f_.resize(n, 3);
+    }
+    if (n == 0)
+    {
+        return;
+    }
+    void* p = x_.rows.data();
+    data_liggghts_to_of("x", "vector-atom", lmp_, p, "double");
+    p = v_.rows.data();
+    data_liggghts_to_of("v", "vector-atom", lmp_, p, "double");
+    p = r_.rows.data();
+    data_liggghts_to_of("radius", "scalar-atom", lmp_, p, "double");
+    std::fill(f_.data.begin(), f_.data.end(), 0.0);
+}
+
+
+void demEngine::push()
+{
+    if (nParticles_ == 0)
+    {
+        return;
+    }
+    data_of_to_liggghts("dragforce", "vector-atom", lmp_, f_.rows.data(), "double");
+}
+
+} // End namespace Foam

@@ -1,0 +1,68 @@
+/*---------------------------------------------------------------------------*\
+    cfdemSolverVOF - LIGGGHTS opened as a library inside the CFD's MPI job.
+
+    Owns the LIGGGHTS instance and the flat per-particle buffers exchanged
+    with it through the CFD-coupling interface (fix couple/cfd ... mpi and
+    fix couple/cfd/force in the DEM script). Buffers are indexed by atom tag
+    and hold every particle on every rank (the library Allreduces them).
+\*---------------------------------------------------------------------------*/
+
+#ifndef demEngine_H
+#define demEngine_H
+
+#include <mpi.h>
+#include <string>
+#include <vector>
+
+namespace Foam
+{
+
+class demEngine
+{
+    void* lmp_;
+    bool ownsMPI_;
+    bool setupDone_;
+    int nParticles_;
+
+    // Contiguous [n][k] storage with row pointers, as the library expects
+    struct table
+    {
+        std::vector<double> data;
+        std::vector<double*> rows;
+        void resize(int n, int k);
+    };
+
+    table x_, v_, r_, f_;
+
+public:
+
+    //- Open LIGGGHTS on MPI_COMM_WORLD (initialising MPI in a serial run),
+    //  screen off, log to logFile, then read the DEM script
+    demEngine(const std::string& script, const std::string& logFile);
+
+    ~demEngine();
+
+    //- DEM time step from the script [s]
+    double timeStep() const;
+
+    //- Advance the DEM by nSteps steps
+    void run(int nSteps);
+
+    //- Pull positions, velocities, radii of all particles (after run)
+    void pull();
+
+    int size() const { return nParticles_; }
+    const double* x(int i) const { return x_.rows[i]; }
+    const double* v(int i) const { return v_.rows[i]; }
+    double radius(int i) const { return r_.rows[i][0]; }
+
+    //- Force buffer; only one rank may fill it (the library sums ranks)
+    double* force(int i) { return f_.rows[i]; }
+
+    //- Send the force buffer; fix couple/cfd/force adds it each DEM step
+    void push();
+};
+
+} // End namespace Foam
+
+#endif

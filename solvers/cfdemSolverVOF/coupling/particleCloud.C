@@ -1,0 +1,302 @@
+#include "particleCloud.H"
+#include "mathematicalConstants.H"
+
+#include <cmath>
+
+namespace Foam
+{
+
+static fileName caseFile(const fvMesh& mesh, const fileName& f)
+{
+    return f.isAbsolute() ? f : mesh.time().globalPath()/f;
+}
+
+
+particleCloud::particleCloud
+(
+    const fvMesh& mesh,
+    volScalarField& eps,
+    volScalarField& Ksl,
+    volVectorField& KslUs,
+    phaseTimer& timer
+)
+:
+    mesh_(mesh),
+    dict_
+    (
+        IOobject
+        (
+            "couplingProperties", mesh.time().constant(), mesh,
+            IOobject::MUST_READ, IOobject::NO_WRITE
+        )
+    ),
+    couplingInterval_(dict_.get<label>("couplingInterval")),
+    epsMin_(dict_.getOrDefault<scalar>("voidFractionMin", 0.3)),
+    twoWay_(dict_.getOrDefault<bool>("twoWayCoupling", true)),
+    dem_
+    (
+        caseFile(mesh, dict_.get<fileName>("demScript")),
+        caseFile(mesh, dict_.getOrDefault<fileName>("demLog", "log.liggghts"))
+    ),
+    voidFraction_(voidFractionModel::New(dict_, mesh)),
+    drag_(dragModel::New(dict_)),
+    timer_(timer),
+    eps_(eps),
+    Ksl_(Ksl),
+    KslUs_(KslUs),
+    clippedTotal_(0)
+{
+    if (couplingInterval_ < 1)
+    {
+        FatalIOErrorInFunction(dict_)
+            << "couplingInterval must be a positive number of DEM steps, got "
+            << couplingInterval_ << exit(FatalIOError);
+    }
+    Info<< "Coupling: " << voidFraction_->name() << " void fraction, "
+        << drag_->name() << " drag, " << couplingInterval_
+        << " DEM steps per CFD step, "
+        << (twoWay_ ? "two-way" : "one-way") << " momentum coupling" << endl;
+}
+
+
+void particleCloud::checkTimeStep() const
+{
+    const Time& runTime = mesh_.time();
+    const scalar dtCfd = runTime.deltaTValue();
+    const scalar dtDem = dem_.timeStep();
+    const scalar expected = couplingInterval_*dtDem;
+
+    if (runTime.controlDict().getOrDefault<bool>("adjustTimeStep", false))
+    {
+        FatalErrorInFunction
+            << "adjustTimeStep is on in system/controlDict, but the coupled"
+            << " solver needs a fixed CFD step equal to couplingInterval x"
+            << " the DEM step. Switch it off." << exit(FatalError);
+    }
+    if (dtDem <= 0 || mag(dtCfd - expected) > 1e-6*dtCfd)
+    {
+        FatalErrorInFunction
+            << "The CFD time step (deltaT " << dtCfd << " s in"
+            << " system/controlDict) must be an integer multiple of the DEM"
+            << " step: couplingInterval (" << couplingInterval_ << ") x DEM"
+            << " timestep (" << dtDem << " s in the LIGGGHTS script) = "
+            << expected << " s. Change deltaT, couplingInterval or the DEM"
+            << " timestep so that they match." << exit(FatalError);
+    }
+}
+
+
+void particleCloud::evolve
+(
+    const volVectorField& U,
+    const volScalarField& p,
+    const volScalarField& rho,
+    const volScalarField& mu
+)
+{
+    timer_.start(phaseTimer::DEM);
+    dem_.run(couplingInterval_);
+    timer_.stop();
+
+    timer_.start(phaseTimer::EXCHANGE);
+    dem_.pull();
+    timer_.stop();
+
+    timer_.start(phaseTimer::LOCATE);
+    locate();
+    timer_.stop();
+
+    timer_.start(phaseTimer::VOIDFRACTION);
+    buildVoidFraction();
+    timer_.stop();
+
+    computeForces(U, p, rho, mu);
+
+    timer_.start(phaseTimer::EXCHANGE);
+    dem_.push();
+    timer_.stop();
+}
+
+
+void particleCloud::locate()
+{
+    const label n = dem_.size();
+    cells_.clear();
+    weights_.clear();
+    start_.setSize(n + 1);
+    start_[0] = 0;
+
+    for (label i = 0; i < n; ++i)
+    {
+        const point x(dem_.x(i)[0], dem_.x(i)[1], dem_.x(i)[2]);
+        const scalar r = dem_.radius(i);
+        const label c = (r > 0 ? mesh_.findCell(x) : -1);
+        if (r > 0)
+        {
+            voidFraction_->checkSize(2*r, c);
+            voidFraction_->stencil(x, r, c, cells_, weights_);
+        }
+        start_[i + 1] = cells_.size();
+    }
+
+    // Normalise each stencil over all ranks
+    scalarList sums(n, Zero);
+    for (label i = 0; i < n; ++i)
+    {
+        for (label k = start_[i]; k < start_[i + 1]; ++k)
+        {
+            sums[i] += weights_[k];
+        }
+    }
+    Pstream::listCombineGather(sums, plusEqOp<scalar>());
+    Pstream::listCombineScatter(sums);
+
+    label outside = 0;
+    for (label i = 0; i < n; ++i)
+    {
+        if (sums[i] <= 0)
+        {
+            if (dem_.radius(i) > 0) ++outside;
+            continue;
+        }
+        for (label k = start_[i]; k < start_[i + 1]; ++k)
+        {
+            weights_[k] /= sums[i];
+        }
+    }
+    if (outside)
+    {
+        Info<< "Coupling: " << outside << " particle(s) outside the CFD mesh"
+            << " feel no fluid force" << endl;
+    }
+}
+
+
+void particleCloud::buildVoidFraction()
+{
+    scalarField& e = eps_.primitiveFieldRef();
+    const scalarField& V = mesh_.V();
+    e = 1;
+
+    const label n = dem_.size();
+    for (label i = 0; i < n; ++i)
+    {
+        const scalar Vp =
+            4.0/3.0*constant::mathematical::pi*pow3(dem_.radius(i));
+        for (label k = start_[i]; k < start_[i + 1]; ++k)
+        {
+            e[cells_[k]] -= Vp*weights_[k]/V[cells_[k]];
+        }
+    }
+
+    // Floor keeps the fluid equations solvable; say how much was lost
+    scalar clipped = 0;
+    forAll(e, c)
+    {
+        if (e[c] < epsMin_)
+        {
+            clipped += (epsMin_ - e[c])*V[c];
+            e[c] = epsMin_;
+        }
+    }
+    reduce(clipped, sumOp<scalar>());
+    if (clipped > 0)
+    {
+        clippedTotal_ += clipped;
+        Info<< "Coupling: void fraction floor " << epsMin_ << " clipped "
+            << clipped << " m3 of particle volume this step ("
+            << clippedTotal_ << " m3 summed over steps)" << endl;
+    }
+    eps_.correctBoundaryConditions();
+}
+
+
+void particleCloud::computeForces
+(
+    const volVectorField& U,
+    const volScalarField& p,
+    const volScalarField& rho,
+    const volScalarField& mu
+)
+{
+    timer_.start(phaseTimer::FORCES);
+    const volVectorField gradp(fvc::grad(p));
+
+    // Fluid seen by each particle: stencil-weighted U, grad p, eps, rho, mu
+    const label n = dem_.size();
+    const label nq = 10;
+    scalarList s(n*nq, Zero);
+    for (label i = 0; i < n; ++i)
+    {
+        scalar* q = &s[i*nq];
+        for (label k = start_[i]; k < start_[i + 1]; ++k)
+        {
+            const label c = cells_[k];
+            const scalar w = weights_[k];
+            for (direction d = 0; d < 3; ++d)
+            {
+                q[d] += w*U[c][d];
+                q[3 + d] += w*gradp[c][d];
+            }
+            q[6] += w*eps_[c];
+            q[7] += w*rho[c];
+            q[8] += w*mu[c];
+            q[9] += w;
+        }
+    }
+    timer_.stop();
+
+    timer_.start(phaseTimer::EXCHANGE);
+    Pstream::listCombineGather(s, plusEqOp<scalar>());
+    Pstream::listCombineScatter(s);
+    timer_.stop();
+
+    timer_.start(phaseTimer::FORCES);
+    scalarField& K = Ksl_.primitiveFieldRef();
+    vectorField& KU = KslUs_.primitiveFieldRef();
+    K = 0;
+    KU = Zero;
+    const scalarField& V = mesh_.V();
+
+    for (label i = 0; i < n; ++i)
+    {
+        const scalar* q = &s[i*nq];
+        if (q[9] < 0.5)
+        {
+            continue;   // outside the mesh
+        }
+        const vector Uf(q[0], q[1], q[2]);
+        const vector gp(q[3], q[4], q[5]);
+        const vector Up(dem_.v(i)[0], dem_.v(i)[1], dem_.v(i)[2]);
+        const scalar d = 2*dem_.radius(i);
+        const scalar Vp = constant::mathematical::pi/6*pow3(d);
+
+        const scalar beta = drag_->beta(d, q[7], q[8], q[6], mag(Uf - Up));
+        const vector F = beta*(Uf - Up) - Vp*gp;
+
+        // Every rank knows F; one writes it, as the library sums ranks
+        if (Pstream::master())
+        {
+            double* f = dem_.force(i);
+            f[0] = F.x();
+            f[1] = F.y();
+            f[2] = F.z();
+        }
+
+        if (twoWay_)
+        {
+            for (label k = start_[i]; k < start_[i + 1]; ++k)
+            {
+                const label c = cells_[k];
+                const scalar b = beta*weights_[k]/V[c];
+                K[c] += b;
+                KU[c] += b*Up;
+            }
+        }
+    }
+    Ksl_.correctBoundaryConditions();
+    KslUs_.correctBoundaryConditions();
+    timer_.stop();
+}
+
+} // End namespace Foam

@@ -1,0 +1,86 @@
+/*---------------------------------------------------------------------------*\
+    cfdemSolverVOF - the particle side of one CFD time step.
+
+    evolve() advances the DEM by couplingInterval steps, pulls the particles,
+    locates them, rebuilds the void fraction, samples the fluid with each
+    particle's stencil, computes drag (implicit on the fluid side through
+    Ksl) plus the pressure-gradient force -V_p grad(p) (which holds the
+    buoyancy with the local mixture density, since p includes rho g h),
+    and pushes the forces back to LIGGGHTS.
+
+    constant/couplingProperties:
+        demScript          in.liggghts;   // LIGGGHTS input, case-relative
+        demLog             log.liggghts;
+        couplingInterval   10;            // DEM steps per CFD step
+        voidFractionModel  centre | divided | bigParticle;
+        bigParticleCoeffs  { smoothingRadius 7.5e-4; }
+        dragModel          DiFelice | SchillerNaumann;
+        voidFractionMin    0.3;           // floor; clipped volume reported
+        twoWayCoupling     true;          // false: fluid ignores particles
+\*---------------------------------------------------------------------------*/
+
+#ifndef particleCloud_H
+#define particleCloud_H
+
+#include "fvCFD.H"
+#include "IOdictionary.H"
+
+#include "demEngine.H"
+#include "voidFractionModel.H"
+#include "dragModel.H"
+#include "phaseTimer.H"
+
+namespace Foam
+{
+
+class particleCloud
+{
+    const fvMesh& mesh_;
+    IOdictionary dict_;
+    label couplingInterval_;
+    scalar epsMin_;
+    bool twoWay_;
+    demEngine dem_;
+    autoPtr<voidFractionModel> voidFraction_;
+    autoPtr<dragModel> drag_;
+    phaseTimer& timer_;
+
+    volScalarField& eps_;
+    volScalarField& Ksl_;
+    volVectorField& KslUs_;
+
+    // Stencils of all particles, compressed rows: particle i owns
+    // cells_[start_[i] .. start_[i+1])
+    DynamicList<label> cells_;
+    DynamicList<scalar> weights_;
+    labelList start_;
+
+    scalar clippedTotal_;
+
+    void locate();
+    void buildVoidFraction();
+    void computeForces(const volVectorField& U, const volScalarField& p,
+        const volScalarField& rho, const volScalarField& mu);
+
+public:
+
+    particleCloud
+    (
+        const fvMesh& mesh,
+        volScalarField& eps,
+        volScalarField& Ksl,
+        volVectorField& KslUs,
+        phaseTimer& timer
+    );
+
+    //- Stop unless deltaT = couplingInterval x DEM step, and fixed
+    void checkTimeStep() const;
+
+    //- One coupling step; fluid fields are those of the last CFD step
+    void evolve(const volVectorField& U, const volScalarField& p,
+        const volScalarField& rho, const volScalarField& mu);
+};
+
+} // End namespace Foam
+
+#endif

@@ -1,0 +1,105 @@
+#include "phaseTimer.H"
+#include "Pstream.H"
+#include "OSspecific.H"
+
+#include <sstream>
+#include <iomanip>
+
+namespace Foam
+{
+
+static const char* phaseNames[] =
+    {"DEM", "locate", "voidFraction", "forces", "exchange", "alpha", "U", "p"};
+
+
+phaseTimer::phaseTimer(const fileName& caseDir)
+:
+    running_(N)
+{
+    for (double& s : seconds_)
+    {
+        s = 0;
+    }
+    if (Pstream::master())
+    {
+        mkDir(caseDir/"postProcessing");
+        file_.reset(new OFstream(caseDir/"postProcessing"/"timing.dat"));
+        file_() << "# time";
+        for (const char* n : phaseNames)
+        {
+            file_() << ' ' << n << "_s";
+        }
+        file_() << " total_s";
+        for (const char* n : phaseNames)
+        {
+            file_() << ' ' << n << "_pct";
+        }
+        file_() << endl;
+    }
+}
+
+
+void phaseTimer::start(phase p)
+{
+    running_ = p;
+    started_ = std::chrono::steady_clock::now();
+}
+
+
+void phaseTimer::stop()
+{
+    if (running_ < N)
+    {
+        seconds_[running_] += std::chrono::duration<double>
+        (
+            std::chrono::steady_clock::now() - started_
+        ).count();
+    }
+    running_ = N;
+}
+
+
+void phaseTimer::write(scalar time)
+{
+    if (!file_.valid())
+    {
+        return;
+    }
+    double total = 0;
+    for (double s : seconds_)
+    {
+        total += s;
+    }
+    file_() << time;
+    for (double s : seconds_)
+    {
+        file_() << ' ' << s;
+    }
+    file_() << ' ' << total;
+    for (double s : seconds_)
+    {
+        file_() << ' ' << (total > 0 ? 100*s/total : 0);
+    }
+    file_() << endl;
+}
+
+
+string phaseTimer::summary() const
+{
+    double total = 0;
+    for (double s : seconds_)
+    {
+        total += s;
+    }
+    std::ostringstream os;
+    os << std::fixed << std::setprecision(1);
+    for (int i = 0; i < N; ++i)
+    {
+        os << phaseNames[i] << ' ' << (total > 0 ? 100*seconds_[i]/total : 0)
+           << "% ";
+    }
+    os << "(of " << total << " s)";
+    return os.str();
+}
+
+} // End namespace Foam

@@ -1,0 +1,120 @@
+Info<< "Reading field p_rgh\n" << endl;
+volScalarField p_rgh
+(
+    IOobject("p_rgh", runTime.timeName(), mesh,
+        IOobject::MUST_READ, IOobject::AUTO_WRITE),
+    mesh
+);
+
+Info<< "Reading field U (interstitial fluid velocity)\n" << endl;
+volVectorField U
+(
+    IOobject("U", runTime.timeName(), mesh,
+        IOobject::MUST_READ, IOobject::AUTO_WRITE),
+    mesh
+);
+
+// Fluid volume / cell volume; rebuilt from the particles every step
+volScalarField voidfraction
+(
+    IOobject("voidfraction", runTime.timeName(), mesh,
+        IOobject::NO_READ, IOobject::AUTO_WRITE),
+    mesh,
+    dimensionedScalar("one", dimless, 1.0),
+    "zeroGradient"
+);
+voidfraction.oldTime();
+
+// Superficial volume flux eps U . Sf
+surfaceScalarField phi
+(
+    IOobject("phi", runTime.timeName(), mesh,
+        IOobject::READ_IF_PRESENT, IOobject::AUTO_WRITE),
+    fvc::interpolate(voidfraction)*fvc::flux(U)
+);
+
+Info<< "Reading transportProperties\n" << endl;
+immiscibleIncompressibleTwoPhaseMixture mixture(U, phi);
+
+volScalarField& alpha1(mixture.alpha1());
+volScalarField& alpha2(mixture.alpha2());
+const dimensionedScalar& rho1 = mixture.rho1();
+const dimensionedScalar& rho2 = mixture.rho2();
+
+volScalarField rho
+(
+    IOobject("rho", runTime.timeName(), mesh,
+        IOobject::NO_READ, IOobject::NO_WRITE),
+    alpha1*rho1 + alpha2*rho2
+);
+
+// eps*rho with its old time, for ddt(eps rho U)
+volScalarField rhoEps
+(
+    IOobject("rhoEps", runTime.timeName(), mesh,
+        IOobject::NO_READ, IOobject::NO_WRITE),
+    rho*voidfraction
+);
+rhoEps.oldTime();
+
+surfaceScalarField alphaPhi1
+(
+    IOobject("alphaPhi1", runTime.timeName(), mesh,
+        IOobject::NO_READ, IOobject::NO_WRITE),
+    phi*fvc::interpolate(alpha1)
+);
+
+surfaceScalarField rhoPhi
+(
+    IOobject("rhoPhi", runTime.timeName(), mesh,
+        IOobject::NO_READ, IOobject::NO_WRITE),
+    fvc::interpolate(rho)*phi
+);
+
+// Particle drag on the fluid: Ksl (Us - U), Ksl implicit
+volScalarField Ksl
+(
+    IOobject("Ksl", runTime.timeName(), mesh,
+        IOobject::NO_READ, IOobject::AUTO_WRITE),
+    mesh,
+    dimensionedScalar(dimDensity/dimTime, Zero),
+    "zeroGradient"
+);
+
+volVectorField KslUs
+(
+    IOobject("KslUs", runTime.timeName(), mesh,
+        IOobject::NO_READ, IOobject::NO_WRITE),
+    mesh,
+    dimensionedVector(dimDensity*dimVelocity/dimTime, Zero),
+    "zeroGradient"
+);
+
+#include "readGravitationalAcceleration.H"
+#include "readhRef.H"
+#include "gh.H"
+
+volScalarField p
+(
+    IOobject("p", runTime.timeName(), mesh,
+        IOobject::NO_READ, IOobject::AUTO_WRITE),
+    p_rgh + rho*gh
+);
+
+label pRefCell = 0;
+scalar pRefValue = 0.0;
+setRefCell(p, p_rgh, pimple.dict(), pRefCell, pRefValue);
+
+if (p_rgh.needReference())
+{
+    p += dimensionedScalar
+    (
+        "p", p.dimensions(), pRefValue - getRefCellValue(p, pRefCell)
+    );
+    p_rgh = p - rho*gh;
+}
+
+mesh.setFluxRequired(p_rgh.name());
+mesh.setFluxRequired(alpha1.name());
+
+#include "createMRF.H"
