@@ -106,3 +106,41 @@ def _preset(name: str) -> dict:
 
 if __name__ == "__main__":
     main()
+
+
+@main.command()
+@click.option("--cell", type=float, default=None, help="uniform cell size [m] (default 0.01; mesh study 0.015/0.01/0.005)")
+@click.option("--2d/--3d", "two_d", default=None, help="one cell thick (default) or the 0.15 m wide tank")
+@common_options
+def dambreak(cell, two_d, nranks, out, sets, dry_run, force, resume):
+    """Dam break of Lobovsky et al. 2014 (SCENES.md scene 3): interFoam VOF only, no DEM."""
+    from .dambreak import api as dambreak_api
+    from .dambreak.plan import make_plan as make_dambreak_plan
+    from .dambreak.scene import build_scene as build_dambreak_scene
+
+    try:
+        data = apply_sets({}, list(sets))
+        if cell is not None:
+            data.setdefault("mesh", {})["cell"] = cell
+        if two_d is not None:
+            data.setdefault("tank", {})["dims"] = "2d" if two_d else "3d"
+        scene = build_dambreak_scene(data)
+        plan = make_dambreak_plan(scene, nranks)
+        if dry_run:
+            click.echo(json.dumps({"scene": scene.model_dump(mode="json"), "plan": plan.to_dict()}, indent=2))
+            return
+        out = out or Path("runs") / scene.name
+        result = dambreak_api.run(scene, out, np=nranks, force=force, resume=resume)
+    except (SceneError, RunError) as exc:
+        _fail(exc)
+    except KeyboardInterrupt:
+        click.echo(f"interrupted: what was written is kept in {out}; continue with --resume", err=True)
+        sys.exit(130)
+    s, s1 = result.summary, result.summary["pressure"]["S1"]
+    click.echo(f"results: {result.path}")
+    click.echo("  summary.json, pressure/water_levels/front/profiles/volume .csv and .png")
+    click.echo(f"  sensor 1 peak p/(rho g H) {s1['peak_pstar']:.2f} at T = {s1['peak_T']:.2f}"
+               + (f" (Lobovsky band {s1['band_2.5_97.5'][0]:.2f}-{s1['band_2.5_97.5'][1]:.2f})"
+                  if "band_2.5_97.5" in s1 else ""))
+    click.echo(f"  water volume error {s['volume']['max_rel_error']:.1e}, {s['cells']} cells, "
+               f"wall time {s['wall_time_s']:.0f} s")

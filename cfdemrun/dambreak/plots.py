@@ -42,7 +42,8 @@ def levels_plot(path: Path, sim: pd.DataFrame, xs: list[float], measured: pd.Dat
     for k, ax in enumerate(axes[:, 0]):
         if measured is not None:
             for col in reference.level_columns(measured, k + 1):
-                ax.plot(measured["T"], measured[col], color="0.6", lw=0.8, label="measured " + col.split("_")[-2])
+                name = reference.campaign(col).replace("_", " ")
+                ax.plot(measured["T"], measured[col], color="0.6", lw=0.8, label=f"measured {name}")
         ax.plot(sim["T"], sim[f"hstar_H{k + 1}"], "C0", lw=1, label=label)
         ax.set_ylabel(f"h/H at x={xs[k]:g} m")
         ax.grid(alpha=0.3)
@@ -71,7 +72,7 @@ def front_plot(path: Path, front: pd.DataFrame, x0_star: float, tank_star: float
 def profiles_plot(path: Path, profiles: pd.DataFrame, length: float, height: float) -> None:
     groups = list(profiles.groupby("T", sort=True))
     n = max(len(groups), 1)
-    fig, axes = plt.subplots(n, 1, figsize=(7, 1.6 * n), sharex=True, squeeze=False)
+    fig, axes = plt.subplots(n, 1, figsize=(7, 2.4 * n), sharex=True, squeeze=False)
     for ax, (T, g) in zip(axes[:, 0], groups):
         for _, seg in g.groupby("segment"):
             ax.plot(seg["x"], seg["z"], "C0", lw=1)

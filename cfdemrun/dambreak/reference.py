@@ -42,6 +42,12 @@ def level_columns(levels: pd.DataFrame, probe: int) -> list[str]:
     return [c for c in levels.columns if c.startswith(f"h_over_H_H{probe}_")]
 
 
+def campaign(column: str) -> str:
+    """'h_over_H_H2_x0.865_ETSIN_02_fileH2_3' -> 'ETSIN_02' (the measurement series)."""
+    parts = column.split("_")
+    return "_".join(parts[5:7]) if len(parts) > 6 else column
+
+
 def onset_T(T: np.ndarray, pstar: np.ndarray, threshold: float = ONSET_PSTAR) -> float:
     above = np.nonzero(pstar > threshold)[0]
     return float(T[above[0]]) if above.size else float("nan")

@@ -45,7 +45,7 @@ def levels_summary(sim: pd.DataFrame, scene: DamBreakScene, measured) -> dict:
     for k, x in enumerate(scene.sensors.wave_probe_x):
         row = {"x_m": x, "max_hstar": float(sim[f"hstar_H{k + 1}"].max())}
         if measured is not None:
-            errs = {c.split("_")[-2] + "_" + c.split("_")[-1]: _num(reference.rmse(
+            errs = {reference.campaign(c): _num(reference.rmse(
                 measured["T"], measured[c], sim["T"], sim[f"hstar_H{k + 1}"], scene.outputs.rmse_window_T))
                 for c in reference.level_columns(measured, k + 1)}
             row["rmse_hstar"] = errs

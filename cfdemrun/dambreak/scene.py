@@ -23,12 +23,14 @@ class Tank(_Strict):
     """Lobovsky's tank; x along the tank from the upstream wall, z up, y across."""
 
     length: float = Field(1.61, gt=0, le=20, description="[m] downstream wall at x = length")
-    height: float = Field(0.6, gt=0, le=20, description="[m] (the paper's tank is open on top)")
+    height: float = Field(0.6, gt=0, le=20, description="[m]")
     width: float = Field(0.15, gt=0, le=5, description="[m] used by the 3D option only")
     column_length: float = Field(0.6, gt=0, le=20, description="[m] water column against x = 0")
     column_height: float = Field(0.3, gt=0, le=20, description="H [m]: the height scale of p* and T")
     dims: Literal["2d", "3d"] = "2d"
-    top: Literal["open", "closed"] = Field("open", description="open: atmosphere patch; closed: a lid wall")
+    top: Literal["open", "closed"] = Field(
+        "closed", description="closed: a lid at tank.height (the wall run-up reaches 2H > 0.6 m at T ~ 3.5, "
+                              "an open top lets ~1 % of the water out); open: an atmosphere patch")
 
 
 class Fluids(_Strict):
