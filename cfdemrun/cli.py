@@ -104,10 +104,6 @@ def _preset(name: str) -> dict:
         _fail(exc)
 
 
-if __name__ == "__main__":
-    main()
-
-
 @main.command()
 @click.option("--cell", type=float, default=None, help="uniform cell size [m] (default 0.01; mesh study 0.015/0.01/0.005)")
 @click.option("--2d/--3d", "two_d", default=None, help="one cell thick (default) or the 0.15 m wide tank")
@@ -144,3 +140,7 @@ def dambreak(cell, two_d, nranks, out, sets, dry_run, force, resume):
                   if "band_2.5_97.5" in s1 else ""))
     click.echo(f"  water volume error {s['volume']['max_rel_error']:.1e}, {s['cells']} cells, "
                f"wall time {s['wall_time_s']:.0f} s")
+
+
+if __name__ == "__main__":
+    main()
