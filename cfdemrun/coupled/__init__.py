@@ -1,0 +1,1 @@
+"""Coupled CFD-DEM runs with cfdemSolverVOF (LIGGGHTS inside OpenFOAM)."""

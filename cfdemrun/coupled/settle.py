@@ -1,0 +1,248 @@
+"""Scene 4 (thesis 4.4.1): one glass bead released in air above a water pool, run with
+cfdemSolverVOF and compared with the single-sphere equation of motion (analytic.py).
+
+render -> blockMesh, setFields (decomposePar) -> cfdemSolverVOF -> trajectory -> compare.
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import shutil
+from dataclasses import asdict, dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import RunError, SceneError
+from ..render import TEMPLATES, environment
+from ..runner import mpi_command, run_engine
+from . import analytic
+from .analytic import Fluid
+
+ROOT = Path(__file__).resolve().parents[2]
+TEMPLATE_DIR = "cfdem/settle"
+TRAJECTORY = "particle_trajectory.dat"
+
+
+@dataclass(frozen=True)
+class SettleCase:
+    """Every number of the case; the templates only receive these (SI units)."""
+
+    box: tuple[float, float, float] = (4e-3, 4e-3, 8e-3)
+    water_depth: float = 4e-3
+    cell: float = 0.25e-3
+    diameter: float = 2e-4
+    density: float = 2500.0
+    drop_height: float = 1e-3          # centre above the free surface at release
+    water: Fluid = field(default_factory=lambda: Fluid(1000.0, 1e-3))
+    air: Fluid = field(default_factory=lambda: Fluid(1.0, 1e-5))
+    sigma: float = 0.07
+    dt_dem: float = 1e-5
+    coupling_interval: int = 10        # CFD step = 10 DEM steps = 1e-4 s (capillary limit ~1.3e-4 s)
+    end_time: float = 0.2
+    write_interval: float = 0.02
+    void_fraction_model: str = "bigParticle"
+    smoothing_radius: float = 0.75e-3  # bigParticle: 3 cells, so a lone bead keeps eps ~ 1
+    drag_model: str = "DiFelice"
+    two_way: bool = True
+    void_fraction_min: float = 0.3
+    youngs: float = 5e6
+    poisson: float = 0.45
+    restitution: float = 0.9
+    friction: float = 0.4
+    n_correctors: int = 2
+
+    @property
+    def dt_cfd(self) -> float:
+        return self.coupling_interval * self.dt_dem
+
+    @property
+    def release_height(self) -> float:
+        return self.water_depth + self.drop_height
+
+    def check(self) -> None:
+        problems = []
+        cells = [b / self.cell for b in self.box]
+        if any(abs(n - round(n)) > 1e-6 for n in cells):
+            problems.append(f"box {self.box} is not a whole number of cells of {self.cell} m")
+        if not 0 < self.water_depth < self.release_height < self.box[2] - self.diameter:
+            problems.append("release point must lie between the free surface and the top of the box")
+        if self.void_fraction_model not in ("centre", "divided", "bigParticle"):
+            problems.append(f"void_fraction_model '{self.void_fraction_model}': centre, divided or bigParticle")
+        if self.drag_model not in ("DiFelice", "SchillerNaumann"):
+            problems.append(f"drag_model '{self.drag_model}': DiFelice or SchillerNaumann")
+        if self.end_time < self.dt_cfd:
+            problems.append("end_time is shorter than one CFD step")
+        if problems:
+            raise SceneError(problems)
+
+
+def solver_path() -> Path:
+    return Path(os.environ.get("CFDEMRUN_SOLVER", ROOT / "build" / "bin" / "cfdemSolverVOF"))
+
+
+def _grids(nranks: int) -> tuple[list[int], list[int]]:
+    """CFD and DEM split the box the same way: slabs along z."""
+    return [1, 1, nranks], [1, 1, nranks]
+
+
+def context(case: SettleCase, nranks: int) -> dict:
+    cfd_grid, dem_grid = _grids(nranks)
+    return {
+        "box": list(case.box),
+        "cells": [int(round(b / case.cell)) for b in case.box],
+        "water_depth": case.water_depth,
+        "end_time": case.end_time,
+        "dt_cfd": case.dt_cfd,
+        "dt_dem": case.dt_dem,
+        "write_interval": case.write_interval,
+        "n_correctors": case.n_correctors,
+        "nranks": nranks,
+        "cfd_grid": cfd_grid,
+        "dem_grid": dem_grid,
+        "water": {"rho": case.water.rho, "nu": case.water.nu},
+        "air": {"rho": case.air.rho, "nu": case.air.nu},
+        "sigma": case.sigma,
+        "gravity": analytic.G,
+        "coupling_interval": case.coupling_interval,
+        "void_fraction_model": case.void_fraction_model,
+        "centre_max_ratio": 0.35,
+        "divided_max_ratio": 1.0,
+        "smoothing_radius": case.smoothing_radius,
+        "drag_model": case.drag_model,
+        "void_fraction_min": case.void_fraction_min,
+        "two_way": case.two_way,
+        "skin": case.diameter,
+        "youngs": case.youngs,
+        "poisson": case.poisson,
+        "restitution": case.restitution,
+        "friction": case.friction,
+        "start": [case.box[0] / 2, case.box[1] / 2, case.release_height],
+        "diameter": case.diameter,
+        "density": case.density,
+        "print_every": case.coupling_interval,
+        "trajectory_file": TRAJECTORY,
+        "thermo_every": 100 * case.coupling_interval,
+    }
+
+
+def render(case: SettleCase, out: Path, nranks: int = 1) -> Path:
+    """Writes the OpenFOAM case and the LIGGGHTS script into out."""
+    case.check()
+    env = environment()
+    ctx = context(case, nranks)
+    base = TEMPLATES / TEMPLATE_DIR
+    for src in sorted(base.rglob("*.j2")):
+        rel = src.relative_to(base).with_suffix("")
+        target = out / rel
+        target.parent.mkdir(parents=True, exist_ok=True)
+        target.write_text(env.get_template(f"{TEMPLATE_DIR}/{src.relative_to(base).as_posix()}").render(**ctx))
+    return out
+
+
+def run(case_dir: Path, nranks: int = 1, show_progress: bool = False) -> dict:
+    """blockMesh, setFields, (decomposePar), cfdemSolverVOF; returns wall times [s]."""
+    solver = solver_path()
+    if not os.access(solver, os.X_OK):
+        raise RunError(f"cfdemSolverVOF not built at {solver}: run 'scripts/build_solver.sh build'")
+    logs = case_dir / "logs"
+    logs.mkdir(exist_ok=True)
+    walls = {}
+
+    def step(name: str, argv: list[str]) -> None:
+        walls[name] = run_engine(argv, case_dir, logs / f"{name}.log", name, 1, show_progress=False)
+
+    step("blockMesh", ["blockMesh"])
+    step("setFields", ["setFields"])
+    if nranks > 1:
+        step("decomposePar", ["decomposePar", "-force"])
+        argv = mpi_command(nranks, [str(solver), "-parallel"])
+    else:
+        argv = ["stdbuf", "-oL", str(solver)]
+    step("cfdemSolverVOF", argv)
+    return walls
+
+
+def read_trajectory(case_dir: Path) -> np.ndarray:
+    """Columns t [s], z [m], w [m/s] from the LIGGGHTS fix print file (duplicates dropped)."""
+    path = case_dir / TRAJECTORY
+    if not path.exists():
+        raise RunError(f"no particle trajectory at {path}; see {case_dir / 'log.liggghts'}")
+    data = np.loadtxt(path, comments="#", ndmin=2)
+    _, keep = np.unique(data[:, 0], return_index=True)
+    return data[np.sort(keep)]
+
+
+def read_timing(case_dir: Path) -> dict:
+    """Last line of postProcessing/timing.dat: seconds and share per solver phase."""
+    path = case_dir / "postProcessing" / "timing.dat"
+    lines = [l for l in path.read_text().splitlines() if l.strip()]
+    names = lines[0].lstrip("#").split()
+    values = [float(v) for v in lines[-1].split()]
+    return dict(zip(names, values))
+
+
+def compare(case: SettleCase, traj: np.ndarray) -> dict:
+    """Terminal velocity in the settling window and trajectory error against the ODE."""
+    t, z, w = traj[:, 0], traj[:, 1], traj[:, 2]
+    law = case.drag_model
+    v_t = analytic.terminal_velocity(law, case.diameter, case.density, case.water)
+    tau = analytic.relaxation_time(law, case.diameter, case.density, case.water)
+    z_ref, w_ref = analytic.fall(law, case.diameter, case.density, case.release_height,
+                                 case.water_depth, case.water, case.air, t)
+
+    # Settled: 8 relaxation times after the centre crossed the surface, 2 cells off the floor
+    below = np.nonzero(z < case.water_depth)[0]
+    if len(below) == 0:
+        raise RunError("the particle never reached the water; run longer")
+    t_entry = t[below[0]]
+    window = (t > t_entry + 8 * tau) & (z > 2 * case.cell + case.diameter)
+    if window.sum() < 5:
+        raise RunError("too few samples in the settling window; run longer")
+    v_meas = float(-np.mean(w[window]))
+    entry_ref = np.nonzero(z_ref < case.water_depth)[0]
+    return {
+        "drag_law": law,
+        "terminal_velocity_analytic_m_s": v_t,
+        "terminal_velocity_measured_m_s": v_meas,
+        "terminal_velocity_rel_error": (v_meas - v_t) / v_t,
+        "relaxation_time_s": tau,
+        "entry_time_s": float(t_entry),
+        "entry_time_analytic_s": float(t[entry_ref[0]]) if len(entry_ref) else math.nan,
+        "impact_speed_m_s": float(-w[below[0]]),
+        "height_rmse_m": float(np.sqrt(np.mean((z - z_ref) ** 2))),
+        "window_s": [float(t[window][0]), float(t[window][-1])],
+    }
+
+
+def settle(out: Path, nranks: int = 1, case: SettleCase | None = None, force: bool = False) -> dict:
+    """Render, run and compare scene 4; writes trajectory.csv and summary.json into out."""
+    case = case or SettleCase()
+    out = Path(out)
+    if out.exists() and any(out.iterdir()):
+        if not force:
+            raise SceneError([f"{out} is not empty: choose another directory or pass force"])
+        shutil.rmtree(out)
+    out.mkdir(parents=True, exist_ok=True)
+    render(case, out, nranks)
+    walls = run(out, nranks)
+    traj = read_trajectory(out)
+    summary = {"scene": "settle", "nranks": nranks, "case": _jsonable(case), "wall_s": walls}
+    summary |= compare(case, traj)
+    summary["timing"] = read_timing(out)
+    z_ref, w_ref = analytic.fall(case.drag_model, case.diameter, case.density, case.release_height,
+                                 case.water_depth, case.water, case.air, traj[:, 0])
+    np.savetxt(out / "trajectory.csv", np.column_stack([traj, z_ref, w_ref]), delimiter=",",
+               header="t_s,z_m,w_m_s,z_analytic_m,w_analytic_m_s", comments="")
+    (out / "summary.json").write_text(json.dumps(summary, indent=2))
+    return summary
+
+
+def _jsonable(case: SettleCase) -> dict:
+    d = asdict(case)
+    d["dt_cfd"] = case.dt_cfd
+    return d
+
+
+__all__ = ["SettleCase", "settle", "render", "run", "read_trajectory", "compare", "replace"]
