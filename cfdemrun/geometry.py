@@ -10,8 +10,6 @@ from .plan import Plan
 from .scene import Scene
 
 WALL = "fix {name} all wall/gran model hertz tangential history primitive type 2 {plane} {pos}"
-MESH_WALL = ("fix {name}_mesh all mesh/surface file {stl} type 2\n"
-             "fix {name} all wall/gran model hertz tangential history mesh n_meshes 1 meshes {name}_mesh")
 
 
 def write_stl(path: Path, name: str, quads: list[list[tuple[float, float, float]]], max_edge: float) -> None:
@@ -65,7 +63,9 @@ def write_meshes(scene: Scene, plan: Plan, case: Path) -> dict[str, str]:
     else:
         z_bottom, z_top = incline_height(scene, x_gate) + 1e-6, scene.slide_top + 2 * d
     write_stl(mesh / "gate.stl", "gate", [_xz_quad(x_gate, z_bottom, x_gate, z_top, w)], w)
-    files = {"gate": "mesh/gate.stl"}
+    lift = plan.gate_lift
+    write_stl(mesh / "gate_raised.stl", "gate", [_xz_quad(x_gate, z_bottom + lift, x_gate, z_top + lift, w)], w)
+    files = {"gate": "mesh/gate.stl", "gate_raised": "mesh/gate_raised.stl"}
     if g.kind == "slide":
         toe = g.slope_toe
         write_stl(mesh / "incline.stl", "incline", [_xz_quad(0.0, scene.slide_top, toe, 0.0, w)], w)
@@ -76,22 +76,29 @@ def write_meshes(scene: Scene, plan: Plan, case: Path) -> dict[str, str]:
     return files
 
 
-def walls(scene: Scene, stage: str, meshes: dict[str, str]) -> list[str]:
-    """LIGGGHTS wall commands of a stage; the closed gate is a plane while settling."""
+def walls(scene: Scene, stage: str) -> list[str]:
+    """Plane walls of a stage; the closed gate is a plane while settling."""
     g = scene.geometry
     out = [WALL.format(name="back", plane="xplane", pos=0.0)]
     if stage == "settle":
         out.append(WALL.format(name="gate_closed", plane="xplane", pos=g.column_length).replace("type 2", "type 3"))
         if g.kind == "collapse":
             out.append(WALL.format(name="floor", plane="zplane", pos=0.0))
-        else:
-            out.append(MESH_WALL.format(name="incline", stl=meshes["incline_settle"]))
         return out
     out.append(WALL.format(name="floor", plane="zplane", pos=0.0))
     out.append(WALL.format(name="end", plane="xplane", pos=g.tank_length))
-    if g.kind == "slide":
-        out.append(MESH_WALL.format(name="incline", stl=meshes["incline"]))
     return out
+
+
+def static_meshes(scene: Scene, stage: str, meshes: dict[str, str]) -> list[dict]:
+    """Fixed mesh walls (the incline of a slide); LIGGGHTS takes all mesh walls in one fix."""
+    if scene.geometry.kind != "slide":
+        return []
+    # Distinct ids per stage: LIGGGHTS restores a mesh from the restart by its fix id and
+    # would otherwise keep the short settling incline for the release.
+    if stage == "settle":
+        return [{"name": "incline_settle_mesh", "stl": meshes["incline_settle"]}]
+    return [{"name": "incline_mesh", "stl": meshes["incline"]}]
 
 
 def fill_region(scene: Scene, plan: Plan) -> list[float]:

@@ -18,6 +18,9 @@ from .scene import Scene
 # the collapse preset (about 35 k particles): the log's "Memory usage per processor".
 BYTES_PER_PARTICLE = 2500
 RELAX_TIME = 0.02  # s of settling after the top is trimmed flat
+# Diameters between the raised gate's lower edge and the column top: the gate stops there
+# and stays (LIGGGHTS loses a mesh wall that is re-created mid-run, so it is never removed).
+GATE_CLEARANCE = 5
 
 
 @dataclass(frozen=True)
@@ -62,6 +65,7 @@ class Plan:
     time_unit: float
     release_time: float
     gate_clear_time: float
+    gate_lift: float
     particles_kept: int
     particles_inserted: int
     memory_mb: float
@@ -147,7 +151,7 @@ def make_plan(scene: Scene, nranks: int = 1) -> Plan:
     cutoff = d * (1 + num.skin_fraction)
 
     gate_top = mz1 + 2 * d
-    lift = (mz1 - mz0) + 3 * d
+    lift = (mz1 - mz0) + GATE_CLEARANCE * d
     gate_clear = lift / scene.gate.speed
     release_top = gate_top + lift + 2 * d
     release_time = scene.end_T * t_unit
@@ -186,6 +190,7 @@ def make_plan(scene: Scene, nranks: int = 1) -> Plan:
         time_unit=t_unit,
         release_time=release_time,
         gate_clear_time=gate_clear,
+        gate_lift=lift,
         particles_kept=kept,
         particles_inserted=inserted,
         memory_mb=inserted * BYTES_PER_PARTICLE / 1e6,
@@ -207,7 +212,7 @@ def make_plan(scene: Scene, nranks: int = 1) -> Plan:
 
 
 def release_events(scene: Scene, dt: float, t_unit: float, gate_clear: float, release_steps: int) -> list[Event]:
-    """Snapshots, force dumps, the gate's removal and restart points, in time order."""
+    """Snapshots, force dumps, the gate's stop and restart points, in time order."""
     acts: dict[int, set[str]] = {}
 
     def add(step: int, action: str):
@@ -217,14 +222,14 @@ def release_events(scene: Scene, dt: float, t_unit: float, gate_clear: float, re
         add(int(round(T * t_unit / dt)), "snapshot")
     for T in scene.outputs.forces_T:
         add(int(round(T * t_unit / dt)), "forces")
-    add(int(math.ceil(gate_clear / dt)), "gate_off")
+    add(int(math.ceil(gate_clear / dt)), "gate_stop")
     T = 1.0
     while T < scene.end_T:
         if T * t_unit > gate_clear:
             add(int(round(T * t_unit / dt)), "restart")
         T += 1.0
     add(release_steps, "restart")
-    order = ["gate_off", "snapshot", "forces", "restart"]
+    order = ["gate_stop", "snapshot", "forces", "restart"]
     return [
         Event(step * dt, step, sorted(a, key=order.index), f"T{step * dt / t_unit:.2f}")
         for step, a in sorted(acts.items())

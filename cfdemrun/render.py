@@ -57,7 +57,9 @@ def render_settle(scene: Scene, plan: Plan, case: Path) -> Path:
     settle, release = plan.stages
     seed = scene.numerics.seed
     ctx = common_context(scene, plan) | {
-        "walls": geometry.walls(scene, "settle", meshes),
+        "walls": geometry.walls(scene, "settle"),
+        "static_meshes": geometry.static_meshes(scene, "settle", meshes),
+        "gate_stl": "",
         "grid": settle.grid,
         "box": _box(settle),
         "release_box": _box(release),
@@ -84,17 +86,18 @@ def render_release(scene: Scene, plan: Plan, case: Path, start_step: int = 0, re
             continue
         events.append({"step": ev.step, "delta": ev.step - previous, "actions": ev.actions})
         previous = ev.step
-    gate_off = next(ev.step for ev in plan.events if "gate_off" in ev.actions)
+    gate_stop = next(ev.step for ev in plan.events if "gate_stop" in ev.actions)
     for sub in ("front", "snapshots", "forces", "restart"):
         (case / sub).mkdir(exist_ok=True)
     ctx = common_context(scene, plan) | {
-        "walls": geometry.walls(scene, "release", meshes),
+        "walls": geometry.walls(scene, "release"),
+        "static_meshes": geometry.static_meshes(scene, "release", meshes),
         "grid": release.grid,
         "resume": start_step > 0,
         "start_step": start_step,
         "restart_in": restart_in or "restart/settle.restart",
-        "gate_open": start_step < gate_off,
-        "gate_stl": meshes["gate"],
+        "gate_moving": start_step < gate_stop,
+        "gate_stl": meshes["gate"] if start_step < gate_stop else meshes["gate_raised"],
         "gate_speed": scene.gate.speed,
         "front_every": plan.runout_every_steps,
         "events": events,

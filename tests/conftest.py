@@ -11,6 +11,6 @@ SMALL_COLLAPSE = [
 ]
 # A small slide: 2 cm triangle on a 45 degree incline with its toe 5 cm from the back wall.
 SMALL_SLIDE = [
-    "geometry.column_length=0.02", "geometry.slope_toe=0.05", "geometry.tank_length=0.15",
+    "geometry.column_length=0.02", "geometry.slope_toe=0.05", "geometry.tank_length=0.3",
     "numerics.settle_time=0.12", "end_T=8",
 ]

@@ -56,7 +56,7 @@ def test_events_are_ordered_and_gate_removed_after_it_clears_the_column():
     plan = make_plan(scene, 1)
     steps = [e.step for e in plan.events]
     assert steps == sorted(steps)
-    gate = next(e for e in plan.events if "gate_off" in e.actions)
+    gate = next(e for e in plan.events if "gate_stop" in e.actions)
     assert gate.time * scene.gate.speed > scene.geometry.column_height
     assert plan.events[-1].step == plan.stages[1].steps
     assert "restart" in plan.events[-1].actions
