@@ -9,6 +9,7 @@ import json
 import math
 import os
 import shutil
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
@@ -43,7 +44,9 @@ class SettleCase:
     end_time: float = 0.2
     write_interval: float = 0.02
     void_fraction_model: str = "bigParticle"
-    smoothing_radius: float = 0.75e-3  # bigParticle: 3 cells, so a lone bead keeps eps ~ 1
+    # bigParticle: 5 cells. A lone bead then keeps eps ~ 1 and sees little of its own wake
+    # (terminal velocity +5.2 % at 3 cells, +2.5 % at 4, +1.8 % at 5 on the 0.25 mm mesh)
+    smoothing_radius: float = 1.25e-3
     drag_model: str = "DiFelice"
     two_way: bool = True
     void_fraction_min: float = 0.3
@@ -160,8 +163,23 @@ def run(case_dir: Path, nranks: int = 1, show_progress: bool = False) -> dict:
         argv = mpi_command(nranks, [str(solver), "-parallel"])
     else:
         argv = ["stdbuf", "-oL", str(solver)]
-    step("cfdemSolverVOF", argv)
+    with _yielding_mpi():
+        step("cfdemSolverVOF", argv)
     return walls
+
+
+@contextmanager
+def _yielding_mpi():
+    """Idle MPI ranks yield the core: on a loaded 2-core machine busy-polling ranks made a
+    2-rank run 7x slower. Scoped to the solver launch; the caller's setting wins."""
+    key = "OMPI_MCA_mpi_yield_when_idle"
+    had = key in os.environ
+    os.environ.setdefault(key, "1")
+    try:
+        yield
+    finally:
+        if not had:
+            os.environ.pop(key, None)
 
 
 def read_trajectory(case_dir: Path) -> np.ndarray:

@@ -1,0 +1,79 @@
+"""cfdemSolverVOF on scene 4 (one bead from air into water): real runs, serial and 2 ranks.
+
+Shortened to 0.05 s of physical time (entry at ~15 ms, settled after ~40 ms) so the
+suite stays around a minute on 2 cores; the box, mesh and bead are the thesis's.
+"""
+import math
+import re
+import shutil
+
+import pytest
+
+from cfdemrun.coupled import analytic
+from cfdemrun.coupled.settle import SettleCase, render, run, settle, solver_path
+from cfdemrun.errors import RunError
+
+pytestmark = [
+    pytest.mark.skipif(not solver_path().exists(), reason="build/bin/cfdemSolverVOF missing (scripts/build_solver.sh)"),
+    pytest.mark.skipif(shutil.which("mpirun") is None, reason="mpirun not installed"),
+]
+
+SHORT = SettleCase(end_time=0.05, write_interval=0.025)
+
+
+@pytest.fixture(scope="module")
+def serial(tmp_path_factory):
+    return settle(tmp_path_factory.mktemp("settle1") / "run", 1, SHORT)
+
+
+@pytest.fixture(scope="module")
+def parallel(tmp_path_factory):
+    return settle(tmp_path_factory.mktemp("settle2") / "run", 2, SHORT)
+
+
+def test_reference_terminal_velocity_matches_refdata():
+    # Di Felice (eps = 1) for the 0.2 mm bead in nominal water: 21.1 mm/s (shared/refdata)
+    v = analytic.terminal_velocity("DiFelice", 2e-4, 2500, analytic.Fluid(1000, 1e-3))
+    assert v == pytest.approx(0.0211259, rel=1e-4)
+
+
+def test_serial_terminal_velocity_within_3_percent(serial):
+    assert abs(serial["terminal_velocity_rel_error"]) < 0.03, serial
+    # it did fall through air first and entered the water near the free-fall time
+    assert serial["entry_time_s"] == pytest.approx(serial["entry_time_analytic_s"], abs=2e-3)
+
+
+def test_two_ranks_agree_with_serial(serial, parallel):
+    v1 = serial["terminal_velocity_measured_m_s"]
+    v2 = parallel["terminal_velocity_measured_m_s"]
+    assert abs(v2 - v1) / v1 < 0.01
+    assert abs(parallel["terminal_velocity_rel_error"]) < 0.03
+
+
+def test_timing_breakdown_covers_every_phase(serial):
+    t = serial["timing"]
+    phases = ["DEM", "locate", "voidFraction", "forces", "exchange", "alpha", "U", "p"]
+    assert all(f"{p}_s" in t for p in phases)
+    assert sum(t[f"{p}_pct"] for p in phases) == pytest.approx(100, abs=0.5)
+    assert t["total_s"] > 0
+
+
+def _solver_failure(case_dir, nranks=1):
+    with pytest.raises(RunError):
+        run(case_dir, nranks)
+    return (case_dir / "logs" / "cfdemSolverVOF.log").read_text()
+
+
+def test_refuses_cfd_step_that_is_not_a_multiple_of_the_dem_step(tmp_path):
+    case = render(SettleCase(end_time=0.001), tmp_path)
+    props = case / "constant" / "couplingProperties"
+    props.write_text(re.sub(r"couplingInterval\s+\d+;", "couplingInterval 7;", props.read_text()))
+    log = _solver_failure(case)
+    assert "must be an integer multiple of the DEM" in log
+
+
+def test_refuses_centre_model_for_a_bead_this_large(tmp_path):
+    # d / dx = 0.8: the centre model would put the whole bead in one cell
+    case = render(SettleCase(end_time=0.001, void_fraction_model="centre"), tmp_path)
+    log = _solver_failure(case)
+    assert "'centre' void fraction model is only valid up to" in log
