@@ -72,7 +72,7 @@ def front_plot(path: Path, front: pd.DataFrame, x0_star: float, tank_star: float
 def profiles_plot(path: Path, profiles: pd.DataFrame, length: float, height: float) -> None:
     groups = list(profiles.groupby("T", sort=True))
     n = max(len(groups), 1)
-    fig, axes = plt.subplots(n, 1, figsize=(7, 2.4 * n), sharex=True, squeeze=False)
+    fig, axes = plt.subplots(n, 1, figsize=(9, 1.9 * n), sharex=True, squeeze=False)
     for ax, (T, g) in zip(axes[:, 0], groups):
         for _, seg in g.groupby("segment"):
             ax.plot(seg["x"], seg["z"], "C0", lw=1)
