@@ -77,3 +77,21 @@ def test_refuses_centre_model_for_a_bead_this_large(tmp_path):
     case = render(SettleCase(end_time=0.001, void_fraction_model="centre"), tmp_path)
     log = _solver_failure(case)
     assert "'centre' void fraction model is only valid up to" in log
+
+
+def test_drag_law_is_selected_at_run_time(tmp_path, serial):
+    # Schiller-Naumann settles 8 % faster than Di Felice: the dictionary switch must show
+    sn = settle(tmp_path / "sn", 1, SettleCase(end_time=0.05, write_interval=0.025,
+                                              drag_model="SchillerNaumann"))
+    assert abs(sn["terminal_velocity_rel_error"]) < 0.03, sn
+    assert sn["terminal_velocity_measured_m_s"] > 1.04 * serial["terminal_velocity_measured_m_s"]
+
+
+def test_void_fraction_floor_reports_the_clipped_volume(tmp_path):
+    # divided model: the bead fills ~27 % of its cell, so a 0.95 floor must clip
+    case = render(SettleCase(end_time=0.0005, void_fraction_model="divided", void_fraction_min=0.95), tmp_path)
+    run(case, 1)
+    log = (case / "logs" / "cfdemSolverVOF.log").read_text()
+    clipped = [float(m) for m in re.findall(r"void fraction floor 0\.95 clipped (\S+) m3", log)]
+    bead = math.pi / 6 * (2e-4) ** 3
+    assert clipped and 0 < clipped[-1] < bead

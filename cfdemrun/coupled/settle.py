@@ -81,6 +81,31 @@ class SettleCase:
             raise SceneError(problems)
 
 
+def case_from_overrides(pairs: list[str]) -> SettleCase:
+    """SettleCase from 'field=value' strings (CLI), numbers coerced to the field's type."""
+    case = SettleCase()
+    changes = {}
+    problems = []
+    for pair in pairs:
+        key, sep, text = pair.partition("=")
+        if not sep or not hasattr(case, key) or key in ("water", "air", "box"):
+            problems.append(f"'{pair}': expected field=value with a scalar field of SettleCase")
+            continue
+        kind = type(getattr(case, key))
+        try:
+            if kind is bool:
+                if text.lower() not in ("true", "false"):
+                    raise ValueError(text)
+                changes[key] = text.lower() == "true"
+            else:
+                changes[key] = kind(float(text)) if kind is int else kind(text)
+        except ValueError:
+            problems.append(f"{key}: '{text}' is not a valid {kind.__name__}")
+    if problems:
+        raise SceneError(problems)
+    return replace(case, **changes)
+
+
 def solver_path() -> Path:
     return Path(os.environ.get("CFDEMRUN_SOLVER", ROOT / "build" / "bin" / "cfdemSolverVOF"))
 
@@ -263,4 +288,4 @@ def _jsonable(case: SettleCase) -> dict:
     return d
 
 
-__all__ = ["SettleCase", "settle", "render", "run", "read_trajectory", "compare", "replace"]
+__all__ = ["SettleCase", "case_from_overrides", "settle", "render", "run", "read_trajectory", "compare"]
