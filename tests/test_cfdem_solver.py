@@ -67,9 +67,9 @@ def _solver_failure(case_dir, nranks=1):
 def test_refuses_cfd_step_that_is_not_a_multiple_of_the_dem_step(tmp_path):
     case = render(SettleCase(end_time=0.001), tmp_path)
     props = case / "constant" / "couplingProperties"
-    props.write_text(re.sub(r"couplingInterval\s+\d+;", "couplingInterval 7;", props.read_text()))
+    props.write_text(re.sub(r"couplingInterval\s+\d+;", "couplingInterval 15;", props.read_text()))
     log = _solver_failure(case)
-    assert "must be an integer multiple of the DEM" in log
+    assert "must be an integer multiple of the CFD time step" in log
 
 
 def test_refuses_centre_model_for_a_bead_this_large(tmp_path):

@@ -52,7 +52,10 @@ int main(int argc, char *argv[])
 
         // Particles first: they see the fluid of the last step, the fluid
         // then sees the new void fraction and Ksl
-        cloud.evolve(U, p, rho, mixture.mu()());
+        if (cloud.couplingDue())
+        {
+            cloud.evolve(U, p, rho, mixture.mu()());
+        }
 
         while (pimple.loop())
         {

@@ -31,6 +31,7 @@ particleCloud::particleCloud
         )
     ),
     couplingInterval_(dict_.get<label>("couplingInterval")),
+    cfdStepsPerCoupling_(1),
     epsMin_(dict_.getOrDefault<scalar>("voidFractionMin", 0.3)),
     twoWay_(dict_.getOrDefault<bool>("twoWayCoupling", true)),
     dem_
@@ -54,35 +55,43 @@ particleCloud::particleCloud
     }
     Info<< "Coupling: " << voidFraction_->name() << " void fraction, "
         << drag_->name() << " drag, " << couplingInterval_
-        << " DEM steps per CFD step, "
+        << " DEM steps per exchange, "
         << (twoWay_ ? "two-way" : "one-way") << " momentum coupling" << endl;
 }
 
 
-void particleCloud::checkTimeStep() const
+void particleCloud::checkTimeStep()
 {
     const Time& runTime = mesh_.time();
     const scalar dtCfd = runTime.deltaTValue();
     const scalar dtDem = dem_.timeStep();
-    const scalar expected = couplingInterval_*dtDem;
+    const scalar couplingTime = couplingInterval_*dtDem;
 
     if (runTime.controlDict().getOrDefault<bool>("adjustTimeStep", false))
     {
         FatalErrorInFunction
             << "adjustTimeStep is on in system/controlDict, but the coupled"
-            << " solver needs a fixed CFD step equal to couplingInterval x"
-            << " the DEM step. Switch it off." << exit(FatalError);
+            << " solver needs a fixed CFD step that divides the coupling time"
+            << " (couplingInterval x DEM step). Switch it off."
+            << exit(FatalError);
     }
-    if (dtDem <= 0 || mag(dtCfd - expected) > 1e-6*dtCfd)
+
+    const scalar ratio = couplingTime/dtCfd;
+    const label n = label(std::round(ratio));
+    if (dtDem <= 0 || n < 1 || mag(ratio - n) > 1e-6*n)
     {
         FatalErrorInFunction
-            << "The CFD time step (deltaT " << dtCfd << " s in"
-            << " system/controlDict) must be an integer multiple of the DEM"
-            << " step: couplingInterval (" << couplingInterval_ << ") x DEM"
-            << " timestep (" << dtDem << " s in the LIGGGHTS script) = "
-            << expected << " s. Change deltaT, couplingInterval or the DEM"
-            << " timestep so that they match." << exit(FatalError);
+            << "The coupling time, couplingInterval (" << couplingInterval_
+            << ") x DEM timestep (" << dtDem << " s in the LIGGGHTS script)"
+            << " = " << couplingTime << " s, must be an integer multiple of"
+            << " the CFD time step (deltaT " << dtCfd << " s in"
+            << " system/controlDict); it is " << ratio << " CFD steps."
+            << " Change deltaT, couplingInterval or the DEM timestep."
+            << exit(FatalError);
     }
+    cfdStepsPerCoupling_ = n;
+    Info<< "Coupling: particles exchanged every " << n << " CFD step(s) of "
+        << dtCfd << " s" << endl;
 }
 
 

@@ -11,7 +11,7 @@
     constant/couplingProperties:
         demScript          in.liggghts;   // LIGGGHTS input, case-relative
         demLog             log.liggghts;
-        couplingInterval   10;            // DEM steps per CFD step
+        couplingInterval   10;            // DEM steps per exchange
         voidFractionModel  centre | divided | bigParticle;
         bigParticleCoeffs  { smoothingRadius 7.5e-4; }
         dragModel          DiFelice | SchillerNaumann;
@@ -38,6 +38,7 @@ class particleCloud
     const fvMesh& mesh_;
     IOdictionary dict_;
     label couplingInterval_;
+    label cfdStepsPerCoupling_;
     scalar epsMin_;
     bool twoWay_;
     demEngine dem_;
@@ -73,8 +74,15 @@ public:
         phaseTimer& timer
     );
 
-    //- Stop unless deltaT = couplingInterval x DEM step, and fixed
-    void checkTimeStep() const;
+    //- Stop unless couplingInterval x DEM step is a whole number of
+    //  (fixed) CFD steps
+    void checkTimeStep();
+
+    //- Whether this CFD step starts a coupling interval
+    bool couplingDue() const
+    {
+        return (mesh_.time().timeIndex() - 1) % cfdStepsPerCoupling_ == 0;
+    }
 
     //- One coupling step; fluid fields are those of the last CFD step
     void evolve(const volVectorField& U, const volScalarField& p,
