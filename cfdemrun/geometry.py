@@ -9,7 +9,6 @@ import numpy as np
 from .plan import Plan
 from .scene import Scene
 
-WALL = "fix {name} all wall/gran model hertz tangential history primitive type 2 {plane} {pos}"
 
 
 def write_stl(path: Path, name: str, quads: list[list[tuple[float, float, float]]], max_edge: float) -> None:
@@ -76,18 +75,20 @@ def write_meshes(scene: Scene, plan: Plan, case: Path) -> dict[str, str]:
     return files
 
 
-def walls(scene: Scene, stage: str) -> list[str]:
-    """Plane walls of a stage; the closed gate is a plane while settling."""
+def walls(scene: Scene, stage: str) -> list[dict]:
+    """Plane walls of a stage (material 2; the closed gate, material 3, is a plane while settling)."""
     g = scene.geometry
-    out = [WALL.format(name="back", plane="xplane", pos=0.0)]
+
+    def plane(name, axis, pos, material=2):
+        return {"name": name, "plane": axis, "pos": pos, "type": material}
+
+    out = [plane("back", "xplane", 0.0)]
     if stage == "settle":
-        out.append(WALL.format(name="gate_closed", plane="xplane", pos=g.column_length).replace("type 2", "type 3"))
+        out.append(plane("gate_closed", "xplane", g.column_length, material=3))
         if g.kind == "collapse":
-            out.append(WALL.format(name="floor", plane="zplane", pos=0.0))
+            out.append(plane("floor", "zplane", 0.0))
         return out
-    out.append(WALL.format(name="floor", plane="zplane", pos=0.0))
-    out.append(WALL.format(name="end", plane="xplane", pos=g.tank_length))
-    return out
+    return out + [plane("floor", "zplane", 0.0), plane("end", "xplane", g.tank_length)]
 
 
 def static_meshes(scene: Scene, stage: str, meshes: dict[str, str]) -> list[dict]:

@@ -36,6 +36,11 @@ class Material(_Strict):
     friction_particle: float = Field(0.4, ge=0, le=10, description="particle-particle")
     friction_wall: float = Field(0.4, ge=0, le=10, description="particle-wall (floor, walls, incline)")
     friction_gate: float = Field(0.6, ge=0, le=10, description="particle-gate")
+    rolling_friction: float = Field(
+        0.0, ge=0, le=1,
+        description="rolling resistance coefficient (LIGGGHTS 'cdt' model) for every contact; "
+                    "0 switches the model off",
+    )
 
 
 class Geometry(_Strict):
@@ -71,7 +76,7 @@ class Numerics(_Strict):
     fill_fraction: float = Field(0.25, gt=0, le=0.35, description="solid fraction of the random insertion before settling")
     fill_excess: float = Field(1.12, ge=1.0, le=2.0, description="particles inserted / particles kept after trimming the top")
     expected_packing: float = Field(0.6, gt=0.3, lt=0.74, description="settled solid fraction used to size the insertion")
-    settle_time: float = Field(0.25, gt=0, description="settling stage duration [s]")
+    settle_time: float = Field(0.2, gt=0, description="settling stage duration [s]")
     seed: int = Field(5731, gt=0, lt=2**31)
 
 

@@ -12,7 +12,7 @@ import pytest
 from cfdemrun import api
 from cfdemrun.scene import apply_sets, build_scene, load_preset
 
-from .conftest import SMALL_COLLAPSE, SMALL_SLIDE, needs_liggghts
+from small_scenes import SMALL_COLLAPSE, SMALL_SLIDE, needs_liggghts
 
 pytestmark = [needs_liggghts, pytest.mark.engine]
 

@@ -6,7 +6,7 @@ geometry:
   column_length: 0.0975
   column_height: 0.049
   tank_length: 0.2925      # 3 l0
-  width: 0.0032            # periodic slab, 4 diameters
+  width: 0.0024            # periodic slab, 3 diameters
 end_T: 7.0
 outputs:
   profiles_T: [0, 2, 4]

@@ -7,7 +7,7 @@ geometry:
   slope_angle_deg: 45
   slope_toe: 0.2
   tank_length: 0.7
-  width: 0.0032
+  width: 0.0024
 end_T: 10.0
 outputs:
   profiles_T: [1, 2, 3]

@@ -1,0 +1,17 @@
+"""Small versions of the presets that run in about a minute on 2 cores."""
+import shutil
+
+import pytest
+
+needs_liggghts = pytest.mark.skipif(shutil.which("liggghts") is None, reason="liggghts not installed (make setup)")
+
+# A small a = 0.5 collapse: 3 cm x 1.5 cm column, 4-diameter periodic slab (~2.7 k beads).
+SMALL_COLLAPSE = [
+    "geometry.column_length=0.03", "geometry.column_height=0.015", "geometry.tank_length=0.09",
+    "numerics.settle_time=0.12", "end_T=6", "outputs.profiles_T=[0,2,4]",
+]
+# A small slide: 2 cm triangle on a 45 degree incline with its toe 5 cm from the back wall.
+SMALL_SLIDE = [
+    "geometry.column_length=0.02", "geometry.slope_toe=0.05", "geometry.tank_length=0.3",
+    "numerics.settle_time=0.12", "end_T=8",
+]
