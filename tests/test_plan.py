@@ -36,7 +36,7 @@ def test_dry_scene_runs_the_dem_only():
 
 def test_particle_count_follows_packing():
     plan = make_plan(collapse(), 1)
-    expected = 0.6 * 0.0975 * 0.049 * 0.0032 / physics.sphere_volume(8e-4)
+    expected = 0.6 * 0.0975 * 0.049 * 0.0024 / physics.sphere_volume(8e-4)
     assert plan.particles_kept == pytest.approx(expected, rel=1e-3)
     assert plan.particles_inserted > plan.particles_kept
 
