@@ -134,12 +134,14 @@ void particleCloud::locate()
     weights_.clear();
     start_.setSize(n + 1);
     start_[0] = 0;
+    centreCell_.setSize(n);
 
     for (label i = 0; i < n; ++i)
     {
         const point x(dem_.x(i)[0], dem_.x(i)[1], dem_.x(i)[2]);
         const scalar r = dem_.radius(i);
         const label c = (r > 0 ? mesh_.findCell(x) : -1);
+        centreCell_[i] = c;
         if (r > 0)
         {
             voidFraction_->checkSize(2*r, c);
@@ -231,9 +233,10 @@ void particleCloud::computeForces
     timer_.start(phaseTimer::FORCES);
     const volVectorField gradp(fvc::grad(p));
 
-    // Fluid seen by each particle: stencil-weighted U, grad p, eps, rho, mu
+    // Fluid seen by each particle: stencil-weighted U and eps; rho, mu and
+    // grad p of the centre cell (falls back on the stencil off the mesh)
     const label n = dem_.size();
-    const label nq = 10;
+    const label nq = 16;
     scalarList s(n*nq, Zero);
     for (label i = 0; i < n; ++i)
     {
@@ -251,6 +254,17 @@ void particleCloud::computeForces
             q[7] += w*rho[c];
             q[8] += w*mu[c];
             q[9] += w;
+        }
+        const label c = centreCell_[i];
+        if (c >= 0)
+        {
+            for (direction d = 0; d < 3; ++d)
+            {
+                q[10 + d] = gradp[c][d];
+            }
+            q[13] = rho[c];
+            q[14] = mu[c];
+            q[15] = 1;
         }
     }
     timer_.stop();
@@ -274,13 +288,20 @@ void particleCloud::computeForces
         {
             continue;   // outside the mesh
         }
+        // A centre on a processor face may be found by two ranks: average
+        const scalar nc = q[15];
+        const bool local = nc > 0.5;
         const vector Uf(q[0], q[1], q[2]);
-        const vector gp(q[3], q[4], q[5]);
+        const vector gp = local
+          ? vector(q[10], q[11], q[12])/nc
+          : vector(q[3], q[4], q[5]);
+        const scalar rhoP = local ? q[13]/nc : q[7];
+        const scalar muP = local ? q[14]/nc : q[8];
         const vector Up(dem_.v(i)[0], dem_.v(i)[1], dem_.v(i)[2]);
         const scalar d = 2*dem_.radius(i);
         const scalar Vp = constant::mathematical::pi/6*pow3(d);
 
-        const scalar beta = drag_->beta(d, q[7], q[8], q[6], mag(Uf - Up));
+        const scalar beta = drag_->beta(d, rhoP, muP, q[6], mag(Uf - Up));
         const vector F = beta*(Uf - Up) - Vp*gp;
 
         // Every rank knows F; one writes it, as the library sums ranks

@@ -8,6 +8,11 @@
     buoyancy with the local mixture density, since p includes rho g h),
     and pushes the forces back to LIGGGHTS.
 
+    The slip velocity and eps come from the stencil average (a large stencil
+    keeps a lone particle from seeing its own wake); density, viscosity and
+    grad(p) from the cell holding the centre, so the particle meets the free
+    surface where its centre does.
+
     constant/couplingProperties:
         demScript          in.liggghts;   // LIGGGHTS input, case-relative
         demLog             log.liggghts;
@@ -55,6 +60,9 @@ class particleCloud
     DynamicList<label> cells_;
     DynamicList<scalar> weights_;
     labelList start_;
+
+    // Cell holding each particle centre on this rank, -1 elsewhere
+    labelList centreCell_;
 
     scalar clippedTotal_;
 
