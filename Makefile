@@ -8,12 +8,16 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 NP     ?= 2
 
-.PHONY: setup system venv demo test bench clean
+.PHONY: setup system solver venv demo test bench clean
 
-setup: system venv
+setup: system solver venv
 
 system:
 	@bash scripts/setup_system.sh $(BUILD)
+
+# The coupled CFD-DEM solver, built with wmake against Debian's OpenFOAM (skipped when up to date).
+solver: system
+	@bash scripts/build_solver.sh $(BUILD)
 
 venv: $(STAMP)
 
