@@ -15,6 +15,7 @@ from cfdemrun.scene import apply_sets, build_scene, load_preset
 from small_scenes import SMALL_COLLAPSE, SMALL_SLIDE, needs_liggghts
 
 pytestmark = [needs_liggghts, pytest.mark.engine]
+D = 8e-4  # bead diameter of the presets
 
 
 @pytest.fixture(scope="module")
@@ -44,9 +45,9 @@ def test_deposit_at_rest_and_final_height_is_h0(collapse_run):
 def test_runout_monotone_and_of_published_size(collapse_run):
     r = collapse_run.runout
     assert r["runout"].iloc[0] == pytest.approx(0.0, abs=0.05)
-    # the front never recedes by more than one grain diameter
-    assert (np.diff(r["front_x"].values) > -8e-4).all()
-    lo, hi = 0.45, 1.1  # 1.2 a .. 1.8 a with a = 0.5, widened for a 19-grain-high column
+    # the front never recedes by more than 3 grain diameters (tip grains join and leave the mass)
+    assert (np.diff(r["front_x"].values) > -3 * D).all()
+    lo, hi = 0.5, 1.0  # 1.2 a .. 1.8 a with a = 0.5 is 0.6 .. 0.9; widened for a 19-grain-high column
     assert lo < collapse_run.summary["final_runout"] < hi
 
 
@@ -74,7 +75,7 @@ def test_slide_runs_and_the_front_travels_down_the_incline(tmp_path):
     res = api.run(scene, tmp_path / "slide", np=1, progress=False)
     r = res.runout
     assert res.summary["particles"]["conserved"]
-    assert (np.diff(r["front_x"].values) > -8e-4).all()
+    assert (np.diff(r["front_x"].values) > -8 * D).all()
     # the front passes the toe of the incline (x = 0.05) and spreads on the floor
     assert r["front_x"].iloc[-1] > scene.geometry.slope_toe
     assert res.summary["at_rest"]

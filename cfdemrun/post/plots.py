@@ -55,14 +55,7 @@ def velocity_plot(path: Path, grid: pd.DataFrame, cell: float, title: str) -> No
     moving = grid[grid["yielded"]]
     ax.quiver(moving["x"], moving["z"], moving["vx"], moving["vz"], scale_units="xy",
               scale=max(np.hypot(moving["vx"], moving["vz"]).max(), 1e-9) / (2 * cell), width=0.002)
-    fig.colorbar(sc, ax=ax, label="|v| [m/s]")
-    ax.set_aspect("equal")
-    ax.set_title(title, fontsize=9)
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("z [m]")
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    _finish_xz(fig, ax, sc, "|v| [m/s]", title, path)
 
 
 def forces_plot(path: Path, contacts: pd.DataFrame, title: str) -> None:
@@ -70,7 +63,12 @@ def forces_plot(path: Path, contacts: pd.DataFrame, title: str) -> None:
     order = np.argsort(contacts["fn"].values)
     c = contacts.iloc[order]
     sc = ax.scatter(c["x"], c["z"], c=c["fn"], s=2, cmap="inferno_r")
-    fig.colorbar(sc, ax=ax, label="normal contact force [N]")
+    _finish_xz(fig, ax, sc, "normal contact force [N]", title, path)
+
+
+def _finish_xz(fig, ax, mappable, label: str, title: str, path: Path) -> None:
+    """Colour bar, equal axes in the x-z plane, save and close."""
+    fig.colorbar(mappable, ax=ax, label=label)
     ax.set_aspect("equal")
     ax.set_title(title, fontsize=9)
     ax.set_xlabel("x [m]")

@@ -13,3 +13,8 @@ outputs:
   profiles_T: [1, 2, 3]
   velocity_T: [1, 2, 3]
   forces_T: [1, 3]
+material:
+  # Rolling resistance (cdt): chosen so that the deposit's flank angle matches the repose angle
+  # of glass beads, 22-25 deg (shared/refdata/glass_bead_material_references.csv); without it
+  # spheres roll on and the collapse runs out ~3 times too far (see docs/physics.md).
+  rolling_friction: 0.3
