@@ -34,7 +34,7 @@ test: setup
 	@$(VENV)/bin/python -m pytest -q -ra
 
 bench: setup
-	@$(VENV)/bin/cfdemrun bench collapse --out bench-results
+	@$(PY) scripts/bench_dambreak.py --np $(NP) --out bench-results
 
 clean:
 	rm -rf runs .pytest_cache
