@@ -114,7 +114,7 @@ def _run_dem(scene: Scene, plan: Plan, out: Path, status: dict, progress: bool) 
         wall = run_engine(mpi_command(settle.grid[0] * settle.grid[1] * settle.grid[2],
                                       ["liggghts", "-in", script.name, "-log", "none", "-nocite"]),
                           out, out / "log.settle", "settle (DEM)", settle.steps, watch=watch,
-                          show_progress=progress)
+                          show_progress=progress, seconds_per_step=plan.timestep)
         status["wall_time_s"]["settle"] = wall
         status["settle_done"] = True
         _save_status(out, status)
@@ -142,9 +142,8 @@ def _run_dem(scene: Scene, plan: Plan, out: Path, status: dict, progress: bool) 
 
     wall = run_engine(mpi_command(plan.np, ["liggghts", "-in", script.name, "-log", "none", "-nocite"]),
                       out, log, "release (DEM)", release.steps, first_step=0, watch=watch,
-                      on_line=prune, show_progress=progress)
+                      on_line=prune, show_progress=progress, seconds_per_step=plan.timestep)
     status["wall_time_s"]["release"] = status["wall_time_s"].get("release", 0.0) + wall
-    status["particles"] = None
     _save_status(out, status)
     if latest_release_restart(out, log) < release.steps:
         raise RunError(f"release: LIGGGHTS ended before the end time; log: {log}")

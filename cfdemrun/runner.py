@@ -72,6 +72,7 @@ def run_engine(
     watch: Watch | None = None,
     on_line: Callable[[str], None] | None = None,
     show_progress: bool = True,
+    seconds_per_step: float | None = None,
 ) -> float:
     """Run one engine process to completion; returns its wall time in seconds."""
     if shutil.which(argv[0]) is None:
@@ -80,7 +81,7 @@ def run_engine(
     with open(log, "w") as out:
         proc = subprocess.Popen(argv, cwd=cwd, stdout=out, stderr=subprocess.STDOUT,
                                 env=engine_env(), start_new_session=True)
-    bar = _Progress(label, total_steps, show_progress)
+    bar = _Progress(label, total_steps, show_progress, seconds_per_step)
     reason = None
     try:
         with open(log) as f:
@@ -149,10 +150,14 @@ def _first_error(log: Path) -> str:
 
 
 class _Progress:
-    """A rich progress bar on a terminal; a line every 10 % elsewhere (CI logs stay readable)."""
+    """A rich progress bar on a terminal; a line every 10 % elsewhere (CI logs stay readable).
 
-    def __init__(self, label: str, total: int, enabled: bool):
+    With seconds_per_step it shows the simulated time against the end time.
+    """
+
+    def __init__(self, label: str, total: int, enabled: bool, seconds_per_step: float | None = None):
         self.total, self.label, self.enabled = max(total, 1), label, enabled
+        self.dt = seconds_per_step
         self.tty = enabled and sys.stderr.isatty()
         self.next_report = 0.1
         self.start = time.monotonic()
@@ -169,12 +174,14 @@ class _Progress:
         if not self.enabled:
             return
         frac = min(max(done / self.total, 0.0), 1.0)
+        sim = f"  t = {done * self.dt:.4g} / {self.total * self.dt:.4g} s" if self.dt else ""
         if self.tty:
-            self.rich.update(self.task, completed=done)
+            self.rich.update(self.task, completed=done, description=self.label + sim)
         elif frac >= self.next_report:
             elapsed = time.monotonic() - self.start
             eta = elapsed * (1 - frac) / frac if frac > 0 else float("nan")
-            print(f"  {self.label}: {frac:5.1%}  elapsed {elapsed:6.0f} s  ETA {eta:6.0f} s", file=sys.stderr, flush=True)
+            print(f"  {self.label}: {frac:5.1%}{sim}  elapsed {elapsed:6.0f} s  ETA {eta:6.0f} s",
+                  file=sys.stderr, flush=True)
             self.next_report = math.floor(frac * 10 + 1) / 10
 
     def close(self) -> None:
