@@ -15,10 +15,11 @@ def main(argv=None) -> int:
     ap.add_argument("--np", type=int, default=1, help="MPI ranks per run")
     ap.add_argument("--dims", choices=["2d", "3d"], default="2d")
     ap.add_argument("--end-T", type=float, default=7.0)
+    ap.add_argument("--max-courant", type=float, default=None, help="maxCo and maxAlphaCo [default: the scene's]")
     ap.add_argument("--out", default="bench-results")
     args = ap.parse_args(argv)
     cells = [float(c) for c in args.cells.split(",") if c]
-    table = mesh_study(args.out, cells, args.dims, args.np, args.end_T)
+    table = mesh_study(args.out, cells, args.dims, args.np, args.end_T, args.max_courant)
     print(table.to_string(index=False))
     return 0
 

@@ -76,7 +76,7 @@ def test_plan_mesh_steps_and_sampling():
     assert plan.decomposition == {"method": "simple", "n": (2, 1, 1)}
     assert plan.time_unit == pytest.approx(math.sqrt(0.3 / G))
     assert plan.end_time == pytest.approx(7 * plan.time_unit)
-    assert plan.max_courant <= 1 and plan.max_delta_t == pytest.approx(0.5 * 0.01 / (2 * math.sqrt(G * 0.3)), rel=0.01)
+    assert plan.max_courant <= 1 and plan.max_delta_t == pytest.approx(0.2 * 0.01 / (2 * math.sqrt(G * 0.3)), rel=0.01)
     assert plan.water_volume == pytest.approx(0.6 * 0.3 * plan.thickness)
     # pressure sensors half a cell inside the downstream wall, at the sensor heights
     assert [p[0] for p in plan.pressure_points] == pytest.approx([1.61 - 0.01 / 2] * 4, abs=1e-4)
@@ -95,7 +95,7 @@ def test_rendered_case_has_probes_and_no_undefined_values(tmp_path):
             "system/fvSchemes", "system/fvSolution", "constant/transportProperties", "constant/g",
             "0/U", "0/p_rgh", "0/alpha.water"} <= files
     control = (tmp_path / "system/controlDict").read_text()
-    assert "maxCo           0.5;" in control and control.count("type            writeObjects;") == 5
+    assert "maxCo           0.2;" in control and control.count("type            writeObjects;") == 5
     transport = (tmp_path / "constant/transportProperties").read_text()
     assert re.search(r"rho\s+997", transport) and re.search(r"sigma\s+0.072", transport)
     assert "empty" in (tmp_path / "0/U").read_text()
@@ -144,10 +144,14 @@ def test_rmse_and_onset_helpers():
 # ---------------------------------------------------------------- real OpenFOAM run
 @pytest.fixture(scope="module")
 def coarse_run(tmp_path_factory):
-    """A 2D dam break on 2 cm cells to T = 3.2 on 2 ranks (impact on the downstream wall at T ~ 2.5)."""
+    """A 2D dam break on 2 cm cells to T = 3.2 on 2 ranks (impact on the downstream wall at T ~ 2.5).
+
+    maxCo 0.5 instead of the default 0.2 keeps it near a minute; the checks below do not need
+    the resolved impact peak."""
     from cfdemrun.dambreak.api import run
 
     scene = build_scene({"name": "dambreak_smoke", "mesh": {"cell": 0.02}, "end_T": 3.2,
+                         "numerics": {"max_courant": 0.5, "max_alpha_courant": 0.5},
                          "outputs": {"profiles_T": [0, 0.91, 2.13], "plots": True}})
     out = tmp_path_factory.mktemp("dambreak") / "run"
     return scene, make_plan(scene, 2), run(scene, out, np=2, progress=False)

@@ -23,7 +23,7 @@ def _row(summary: dict) -> dict:
     means = [v.get("rmse_hstar_mean") for v in lv.values() if v.get("rmse_hstar_mean") is not None]
     return {
         "cell_m": summary["cell_m"], "dims": summary["dims"], "cells": summary["cells"], "np": summary["np"],
-        "wall_time_s": summary["wall_time_s"], "interFoam_s": summary["timings_s"].get("interFoam"),
+        "max_courant": summary["plan"]["max_courant"], "wall_time_s": summary["wall_time_s"], "interFoam_s": summary["timings_s"].get("interFoam"),
         "peak_pstar_S1": s1["peak_pstar"], "peak_T_S1": s1["peak_T"],
         "peak_in_band": s1.get("peak_in_band"),
         "peak_T_minus_measured_onset": s1.get("peak_T_minus_measured_onset"),
@@ -42,14 +42,16 @@ def _mean(values) -> float | None:
 
 
 def mesh_study(out: str | Path, cells=CELLS, dims: str = "2d", np: int = 1, end_T: float = 7.0,
-               progress: bool = True) -> pd.DataFrame:
+               max_courant: float | None = None, progress: bool = True) -> pd.DataFrame:
     """Runs (or reuses) one dam break per cell size; writes dambreak_mesh_study.csv and .png."""
+    numerics = {} if max_courant is None else {"max_courant": max_courant, "max_alpha_courant": max_courant}
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     rows = []
     for cell in cells:
-        scene = build_scene({"name": f"dambreak_{dims}_{cell * 1e3:g}mm", "mesh": {"cell": cell},
-                             "tank": {"dims": dims}, "end_T": end_T,
+        co = "" if max_courant is None else f"_co{max_courant:g}"
+        scene = build_scene({"name": f"dambreak_{dims}_{cell * 1e3:g}mm{co}", "mesh": {"cell": cell},
+                             "tank": {"dims": dims}, "end_T": end_T, "numerics": numerics,
                              "outputs": {"profiles_T": [T for T in (0, 0.91, 2.13, 3.27, 4.93, 5.85) if T <= end_T]}})
         case = out / scene.name
         done = case / "summary.json"

@@ -46,10 +46,13 @@ class Mesh(_Strict):
 
 
 class Numerics(_Strict):
-    """interFoam's time-step control and PIMPLE/MULES settings."""
+    """interFoam's time-step control and PIMPLE/MULES settings (Courant numbers measured, not guessed)."""
 
-    max_courant: float = Field(0.5, gt=0, le=1, description="maxCo (explicit MULES needs <= 1)")
-    max_alpha_courant: float = Field(0.5, gt=0, le=1, description="maxAlphaCo, interface Courant number")
+    max_courant: float = Field(
+        0.2, gt=0, le=1,
+        description="maxCo (explicit MULES needs <= 1). The sensor-1 impact peak depends on it: at 10 mm, "
+                    "p* 1.49 / 2.06 / 2.29 for 0.5 / 0.2 / 0.1; 0.2 at 5 mm gives 2.66, inside Lobovsky's band")
+    max_alpha_courant: float = Field(0.2, gt=0, le=1, description="maxAlphaCo, interface Courant number")
     n_correctors: int = Field(3, ge=1, le=10, description="PISO pressure correctors")
     n_alpha_subcycles: int = Field(1, ge=1, le=10)
     c_alpha: float = Field(1.0, ge=0, le=4, description="interface compression coefficient")
