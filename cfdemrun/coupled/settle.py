@@ -20,6 +20,7 @@ from ..render import TEMPLATES, environment
 from ..runner import mpi_command, run_engine
 from . import analytic
 from .analytic import Fluid
+from .plot import trajectory_plot
 
 ROOT = Path(__file__).resolve().parents[2]
 TEMPLATE_DIR = "cfdem/settle"
@@ -257,7 +258,8 @@ def compare(case: SettleCase, traj: np.ndarray) -> dict:
         "entry_time_s": float(t_entry),
         "entry_time_analytic_s": float(t[entry_ref[0]]) if len(entry_ref) else math.nan,
         "impact_speed_m_s": float(-w[below[0]]),
-        "height_rmse_m": float(np.sqrt(np.mean((z - z_ref) ** 2))),
+        # until the ODE bead (which has no floor) would touch the bottom
+        "height_rmse_m": float(np.sqrt(np.mean((z - z_ref)[z_ref > case.diameter / 2] ** 2))),
         "window_s": [float(t[window][0]), float(t[window][-1])],
     }
 
@@ -279,8 +281,11 @@ def settle(out: Path, nranks: int = 1, case: SettleCase | None = None, force: bo
     summary["timing"] = read_timing(out)
     z_ref, w_ref = analytic.fall(case.drag_model, case.diameter, case.density, case.release_height,
                                  case.water_depth, case.water, case.air, traj[:, 0])
-    np.savetxt(out / "trajectory.csv", np.column_stack([traj, z_ref, w_ref]), delimiter=",",
+    table = np.column_stack([traj, z_ref, w_ref])
+    np.savetxt(out / "trajectory.csv", table, delimiter=",",
                header="t_s,z_m,w_m_s,z_analytic_m,w_analytic_m_s", comments="")
+    trajectory_plot(out / "trajectory.png", table, case.water_depth, summary["terminal_velocity_analytic_m_s"],
+                    f"cfdemSolverVOF, {nranks} rank(s), {case.void_fraction_model}")
     (out / "summary.json").write_text(json.dumps(summary, indent=2))
     return summary
 
