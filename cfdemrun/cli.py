@@ -142,5 +142,27 @@ def dambreak(cell, two_d, nranks, out, sets, dry_run, force, resume):
                f"wall time {s['wall_time_s']:.0f} s")
 
 
+@main.command()
+@click.option("--np", "nranks", type=click.IntRange(1, 64), default=1, show_default=True, help="MPI ranks")
+@click.option("--out", type=click.Path(file_okay=False, path_type=Path), default=Path("runs/settle"),
+              show_default=True, help="run directory")
+@click.option("--set", "sets", multiple=True, metavar="FIELD=VALUE",
+              help="override a case field (repeatable), e.g. --set drag_model=SchillerNaumann")
+@click.option("--force", is_flag=True, help="replace an existing run directory")
+def settle(nranks, out, sets, force):
+    """One glass bead falling from air into water (scene 4): coupled cfdemSolverVOF."""
+    from .coupled.settle import case_from_overrides, settle as run_settle
+
+    try:
+        summary = run_settle(out, nranks, case_from_overrides(list(sets)), force=force)
+    except (SceneError, RunError) as exc:
+        _fail(exc)
+    click.echo(f"results: {out.resolve()}")
+    click.echo("  summary.json, trajectory.csv, trajectory.png, postProcessing/timing.dat")
+    click.echo(f"  terminal velocity {summary['terminal_velocity_measured_m_s'] * 1e3:.2f} mm/s, "
+               f"{summary['drag_law']} analytic {summary['terminal_velocity_analytic_m_s'] * 1e3:.2f} mm/s "
+               f"({summary['terminal_velocity_rel_error']:+.1%})")
+
+
 if __name__ == "__main__":
     main()

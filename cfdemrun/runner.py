@@ -24,6 +24,8 @@ def engine_env() -> dict:
     env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
     env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
     env.setdefault("OMPI_MCA_rmaps_base_oversubscribe", "1")
+    # Idle ranks yield the core instead of spinning: concurrent runs on 2 cores stay usable.
+    env.setdefault("OMPI_MCA_mpi_yield_when_idle", "1")
     env.setdefault("WM_PROJECT_DIR", "/usr/share/openfoam")
     return env
 
