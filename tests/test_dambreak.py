@@ -172,11 +172,11 @@ def test_water_volume_is_conserved(coarse_run):
 def test_surge_front_advances_and_arrives_in_time(coarse_run):
     scene, plan, result = coarse_run
     front = result.tables["front"]
-    before = front[front["x_front"] < 1.61 - plan.x.sizes[-1]]
+    arrival = result.summary["front"]["arrival_T"]
+    before = front[front["T"] <= arrival]
     assert len(before) > 20
     assert np.all(np.diff(before["x_front"]) >= -0.5 * plan.x.sizes[-1])  # monotonic within half a cell
     assert before["x_front"].iloc[-1] > before["x_front"].iloc[0] + 0.5
-    arrival = result.summary["front"]["arrival_T"]
     # Ritter's 2 sqrt(gH) front is an upper bound on the speed: arrival no earlier than T = 1.68
     assert result.summary["front"]["ritter_arrival_T"] < arrival < 3.0
     # and the front never runs ahead of Ritter's

@@ -57,9 +57,14 @@ def surge_front(case: Path, plan: Plan) -> pd.DataFrame:
     return pd.DataFrame({"t": t, "T": t / plan.time_unit, "x_front": x, "front_star": x / plan.height_scale})
 
 
+# The surge traps an air pocket in the floor-wall corner (1-2 cm at 5 mm cells) that keeps the
+# last floor cells below alpha = 0.5 for a while: the front counts as arrived this close to the wall.
+ARRIVAL_GAP = 0.02
+
+
 def arrival_T(front: pd.DataFrame, plan: Plan) -> float:
-    """First T at which the front reaches the last cell before the downstream wall."""
-    reached = front["x_front"] >= plan.x.edges[-1] - plan.x.sizes[-1]
+    """First T at which the front comes within ARRIVAL_GAP plus one cell of the downstream wall."""
+    reached = front["x_front"] >= plan.x.edges[-1] - ARRIVAL_GAP - plan.x.sizes[-1]
     return float(front["T"][reached].iloc[0]) if reached.any() else float("nan")
 
 
