@@ -164,5 +164,36 @@ def settle(nranks, out, sets, force):
                f"({summary['terminal_velocity_rel_error']:+.1%})")
 
 
+@main.command()
+@click.argument("sweep_file", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--np", "nranks", type=click.IntRange(1, 1024), default=1, show_default=True,
+              help="MPI ranks per point")
+@click.option("--out", type=click.Path(file_okay=False, path_type=Path), default=None,
+              help="sweep directory [default: runs/sweep-<name>]")
+@click.option("--jobs", type=click.IntRange(1, 1024), default=None,
+              help="points at once [default: cores // --np]")
+@click.option("--executor", type=click.Choice(["local", "slurm"]), default="local", show_default=True,
+              help="run here, or write a Slurm job array (sweep.sbatch) and run nothing")
+def sweep(sweep_file, nranks, out, jobs, executor):
+    """Run a parameter sweep (base scene + grid:/zip:); finished points are skipped on rerun."""
+    from . import sweep as sweep_mod
+
+    try:
+        sw = sweep_mod.load_sweep(sweep_file)
+        out = out or Path("runs") / f"sweep-{sw.name}"
+        if executor == "slurm":
+            script = sweep_mod.slurm_script(sw, out, nranks)
+            click.echo(f"job array: {script}  (submit with: sbatch {script})")
+            return
+        table = sweep_mod.run_sweep(sw, out, nranks, jobs, echo=click.echo)
+    except (SceneError, RunError) as exc:
+        _fail(exc)
+    click.echo(f"summary: {out / sweep_mod.SUMMARY}")
+    counts = table["state"].value_counts().to_dict()
+    click.echo("  " + ", ".join(f"{n} {state}" for state, n in counts.items()))
+    if set(counts) - {"done"}:
+        sys.exit(RunError.exit_code)
+
+
 if __name__ == "__main__":
     main()
