@@ -195,5 +195,28 @@ def sweep(sweep_file, nranks, out, jobs, executor):
         sys.exit(RunError.exit_code)
 
 
+@main.command()
+@click.argument("scene", type=click.Choice(["collapse"]))
+@click.option("--np", "nranks", type=click.IntRange(1, 64), default=1, show_default=True, help="MPI ranks per point")
+@click.option("--out", type=click.Path(file_okay=False, path_type=Path), default=Path("bench-results/stress-collapse"),
+              show_default=True, help="directory of the points, stress.csv and stress.png")
+@click.option("--jobs", type=click.IntRange(1, 64), default=None, help="points at once [default: cores // --np]")
+def stress(scene, nranks, out, jobs):
+    """Stress map of a tiny dry collapse: which settings the preflight refuses, which diverge."""
+    from .stress import stress_collapse
+
+    try:
+        table = stress_collapse(out, nranks, jobs, echo=click.echo)
+    except (SceneError, RunError) as exc:
+        _fail(exc)
+    click.echo(f"results: {out / 'stress.csv'}, {out / 'stress.png'}")
+    click.echo("  " + ", ".join(f"{n} {k}" for k, n in table["outcome"].value_counts().items()))
+    fa = table[table["false_accept"]]
+    for _, r in fa.iterrows():
+        click.echo(f"  false accept: {r['setting']} -> {r['criterion']}: {r['detail'][:160]}")
+    if fa.empty:
+        click.echo("  no false accepts: every run the preflight accepted stayed stable")
+
+
 if __name__ == "__main__":
     main()

@@ -227,7 +227,7 @@ def run_points(points: list[Point], out: Path, nranks: int = 1, jobs: int | None
                echo=print) -> list[dict]:
     """Run every point not yet done, ``jobs`` at a time; returns one status per point."""
     dirs = [write_point(out, p) for p in points]
-    todo = [d for d in dirs if not is_done(d)]
+    todo = [d for d in dict.fromkeys(dirs) if not is_done(d)]  # a repeated point runs once
     for d in dirs:
         if d not in todo:
             echo(f"  {d.name}: done before, skipped")

@@ -1,0 +1,169 @@
+"""cfdemrun sweep: points expanded, hashed, validated before launch, skipped when done."""
+import json
+import subprocess
+import sys
+
+import pandas as pd
+import pytest
+import yaml
+from click.testing import CliRunner
+
+from cfdemrun.cli import main
+from cfdemrun.errors import SceneError
+from cfdemrun.scene import build_scene, load_yaml
+from cfdemrun.sweep import (RUN, expand, is_done, load_sweep, point_key, resolve, run_points,
+                            sweep_from_dict)
+
+from small_scenes import needs_liggghts
+
+TINY = {
+    "preset": "collapse",
+    "geometry": {"column_length": 0.016, "column_height": 0.008, "tank_length": 0.048},
+    "numerics": {"settle_time": 0.1},
+    "end_T": 2,
+    "outputs": {"profiles_T": [0, 2], "velocity_T": [1, 2], "forces_T": [2], "vtk": False, "plots": False},
+}
+
+
+def write_sweep(tmp_path, **body):
+    path = tmp_path / "sweep.yaml"
+    path.write_text(yaml.safe_dump({"name": "t", "base": TINY, **body}))
+    return path
+
+
+def invoke(*args):
+    return CliRunner().invoke(main, [str(a) for a in args])
+
+
+def test_grid_is_cartesian():
+    pts = expand({"a.x": [1, 2], "b.y": [3, 4, 5]})
+    assert len(pts) == 6
+    assert {(p["a.x"], p["b.y"]) for p in pts} == {(i, j) for i in (1, 2) for j in (3, 4, 5)}
+
+
+def test_zip_walks_lists_together_and_crosses_the_grid():
+    assert expand(zipped={"a": [1, 2], "b": [3, 4]}) == [{"a": 1, "b": 3}, {"a": 2, "b": 4}]
+    pts = expand({"g": [0, 1]}, [{"a": [1, 2], "b": [3, 4]}, {"c": [7, 8, 9]}])
+    assert len(pts) == 2 * 2 * 3
+    assert all((p["a"], p["b"]) in {(1, 3), (2, 4)} for p in pts)
+    with pytest.raises(SceneError, match="different lengths"):
+        expand(zipped={"a": [1, 2], "b": [3]})
+    with pytest.raises(SceneError, match="swept twice"):
+        expand({"a": [1]}, {"a": [2]})
+
+
+def test_sweep_file_with_preset_base(tmp_path):
+    sw = load_sweep(write_sweep(tmp_path, grid={"material.friction_wall": [0.2, "4e-1"]}))
+    assert sw.name == "t" and sw.base["material"]["rolling_friction"] == 0.3  # from the preset
+    assert [p["material.friction_wall"] for p in sw.points] == [0.2, 0.4]  # '4e-1' read as a number
+    with pytest.raises(SceneError, match="unknown key 'gird'"):
+        sweep_from_dict({"base": TINY, "gird": {}})
+
+
+def test_point_hash_stable_across_order_spelling_and_processes():
+    base = sweep_from_dict({"base": TINY, "grid": {"end_T": [2]}}).base
+    a = resolve(base, [{"material.friction_wall": 0.5, "end_T": 2}], 1)[0]
+    b = resolve(base, [{"end_T": 2.0, "material.friction_wall": 0.50}], 1)[0]
+    c = resolve(base, [{"material.friction_wall": 0.6, "end_T": 2}], 1)[0]
+    assert a.key == b.key != c.key and len(a.key) == 10
+    code = ("from cfdemrun.scene import build_scene; from cfdemrun.sweep import point_key; import json, sys; "
+            "print(point_key(build_scene(json.loads(sys.argv[1]))))")
+    other = subprocess.run([sys.executable, "-c", code, json.dumps(a.scene.model_dump(mode="json"))],
+                           capture_output=True, text=True, check=True).stdout.strip()
+    assert other == a.key == point_key(a.scene)
+
+
+def test_done_means_status_done_and_a_summary(tmp_path):
+    d = tmp_path / "p"
+    (d / RUN).mkdir(parents=True)
+    assert not is_done(d)
+    (d / "status.json").write_text(json.dumps({"state": "failed"}))
+    (d / RUN / "summary.json").write_text("{}")
+    assert not is_done(d)
+    (d / RUN / "status.json").write_text(json.dumps({"state": "done"}))  # a batch job finished it
+    assert is_done(d)
+    (d / "status.json").write_text(json.dumps({"state": "done"}))
+    (d / RUN / "summary.json").unlink()
+    assert not is_done(d)
+
+
+def test_done_points_are_not_relaunched(tmp_path):
+    sw = sweep_from_dict({"base": TINY, "grid": {"material.friction_wall": [0.1, 0.3]}})
+    points = resolve(sw.base, sw.points, 1)
+    for p in points:
+        (tmp_path / p.key / RUN).mkdir(parents=True)
+        (tmp_path / p.key / "status.json").write_text(json.dumps({"state": "done", "wall_time_s": 1.0}))
+        (tmp_path / p.key / RUN / "summary.json").write_text("{}")
+    said = []
+    statuses = run_points(points, tmp_path, echo=said.append)
+    assert [s["state"] for s in statuses] == ["done", "done"]
+    assert sum("skipped" in s for s in said) == 2 and not any("running" in s for s in said)
+
+
+def test_bad_points_refused_with_exit_2_before_any_launch(tmp_path):
+    out = tmp_path / "out"
+    path = write_sweep(tmp_path, grid={"material.friction_wall": [0.2, -1.0],
+                                       "numerics.rayleigh_fraction": [0.2, 5.0]})
+    res = invoke("sweep", path, "--out", out)
+    assert res.exit_code == 2, res.output
+    lines = [l for l in res.output.splitlines() if l.startswith("error: point ")]
+    # 3 bad points: (-1, 0.2), (0.2, 5), (-1, 5) with two problems
+    assert len(lines) == 4
+    problems = [l.split("): ", 1)[1] for l in lines]  # each line names its point, then the problem
+    assert sum(p.startswith("material.friction_wall:") for p in problems) == 2
+    assert sum(p.startswith("numerics.rayleigh_fraction:") for p in problems) == 2
+    assert all("material.friction_wall=" in l and "numerics.rayleigh_fraction=" in l for l in lines)
+    assert not out.exists()
+
+
+def test_slurm_executor_writes_a_job_array_and_runs_nothing(tmp_path):
+    out = tmp_path / "out"
+    path = write_sweep(tmp_path, zip={"material.friction_wall": [0.2, 0.4, 0.6],
+                                      "material.restitution": [0.5, 0.7, 0.9]})
+    res = invoke("sweep", path, "--out", out, "--executor", "slurm", "--np", "2")
+    assert res.exit_code == 0, res.output
+    script = (out / "sweep.sbatch").read_text()
+    assert script.startswith("#!/bin/bash\n")
+    assert "#SBATCH --array=0-2\n" in script and "#SBATCH --ntasks=2\n" in script
+    keys = script.split("POINTS=(")[1].split(")")[0].split()
+    assert sorted(keys) == sorted(p.name for p in out.iterdir() if p.is_dir())
+    assert 'cfdemrun run "$DIR/params.yaml" --out "$DIR/run" --np 2' in script
+    assert "mpirun" not in script.split("set -euo")[1]  # cfdemrun starts mpirun itself
+    subprocess.run(["bash", "-n", str(out / "sweep.sbatch")], check=True)
+    # each point's params.yaml is the full scene that 'cfdemrun run' reads back
+    walls = sorted(build_scene(load_yaml(out / k / "params.yaml")).material.friction_wall for k in keys)
+    assert walls == [0.2, 0.4, 0.6]
+    assert not any((out / k / RUN).exists() for k in keys)
+    # a finished point drops out of the array
+    (out / keys[0] / RUN).mkdir()
+    (out / keys[0] / RUN / "status.json").write_text('{"state": "done"}')
+    (out / keys[0] / RUN / "summary.json").write_text("{}")
+    assert invoke("sweep", path, "--out", out, "--executor", "slurm", "--np", "2").exit_code == 0
+    script = (out / "sweep.sbatch").read_text()
+    assert "#SBATCH --array=0-1\n" in script and keys[0] not in script
+
+
+@needs_liggghts
+@pytest.mark.engine
+def test_real_sweep_runs_then_skips_and_tabulates(tmp_path):
+    out = tmp_path / "out"
+    path = write_sweep(tmp_path, grid={"material.friction_wall": [0.1, 0.6]})
+    res = invoke("sweep", path, "--out", out, "--np", "1")
+    assert res.exit_code == 0, res.output
+    table = pd.read_csv(out / "summary.csv")
+    assert len(table) == 2 and set(table["state"]) == {"done"} and table["particles_conserved"].all()
+    assert table["wall_time_s"].gt(0).all()
+    run = table.set_index("material.friction_wall")
+    # a slipperier floor lets the front run further
+    assert run.loc[0.1, "final_runout"] > run.loc[0.6, "final_runout"] > 0.1
+    assert run["final_height_ratio"].between(0.9, 1.05).all()
+    watched = [p for d in out.iterdir() if d.is_dir() for p in (d / "status.json", d / RUN / "log.release")]
+    before = {p: p.stat().st_mtime_ns for p in watched}
+
+    res = invoke("sweep", path, "--out", out, "--np", "1")
+    assert res.exit_code == 0, res.output
+    assert res.output.count("done before, skipped") == 2 and "running" not in res.output
+    assert {p: p.stat().st_mtime_ns for p in watched} == before
+    again = pd.read_csv(out / "summary.csv")
+    assert len(again) == 2
+    pd.testing.assert_frame_equal(again, table)
