@@ -2,8 +2,9 @@
 
 Each point is refused by the preflight (SceneError from build_scene/make_plan), or run and
 found stable, or diverged (RunError from the runner's watch or LIGGGHTS itself, or a run
-that finished having lost particles). A false accept is a point the preflight accepted that
-then diverged: the preflight should have refused it. Results: stress.csv and stress.png.
+that finished having lost particles), or failed (LIGGGHTS refused the input). A false accept
+is a point the preflight accepted that then diverged or failed: the preflight should have
+refused it. Results: stress.csv and stress.png.
 """
 from __future__ import annotations
 
@@ -36,7 +37,7 @@ def tiny_collapse() -> dict:
 def stress_points(base: dict) -> list[tuple[str, str, float, dict]]:
     """(family, label, value, params): one setting at a time, then the worst pairs."""
     pts = []
-    for rf in (0.1, 0.3, 0.5, 0.7, 0.9, 1.0, 1.5, 3.0):
+    for rf in (0.1, 0.3, 0.5, 0.7, 0.8, 0.85, 0.9, 1.0, 1.5, 3.0):
         pts.append(("rayleigh_fraction", f"rayleigh_fraction={rf}", rf, {"numerics.rayleigh_fraction": rf}))
     m = build_scene(base).material
     t_r = physics.rayleigh_time(m.diameter, m.density, m.youngs_modulus, m.poisson_ratio)
@@ -65,6 +66,8 @@ def criterion(message: str) -> str:
         return "NaN"
     if "exceeds the potential energy" in text:
         return "kinetic energy"
+    if "youngsmodulus >= 5e6" in text:
+        return "engine refused input (youngs_modulus < 5e6 Pa without soft_particles)"
     if "particle count changed" in text or "lost atoms" in text:
         return "lost particles"
     if "engine failed" in text:
@@ -83,7 +86,9 @@ def classify(point: Point, status: dict) -> dict:
         return {"outcome": "refused", "criterion": "preflight", "detail": status.get("error", "")}
     if state == "failed":
         msg = status.get("error", "")
-        return {"outcome": "diverged", "criterion": criterion(msg), "detail": msg}
+        crit = criterion(msg)
+        outcome = "failed" if crit.startswith("engine refused") else "diverged"
+        return {"outcome": outcome, "criterion": crit, "detail": msg}
     if state == "done":
         particles = status.get("particles") or {}
         if particles and not particles.get("conserved", True):
@@ -97,7 +102,7 @@ def classify(point: Point, status: dict) -> dict:
 
 
 def _plan_numbers(point: Point) -> dict:
-    if point.scene is None:
+    if point.scene is None or point.problems:
         return {}
     from .plan import make_plan
 
@@ -126,7 +131,7 @@ def stress_collapse(out: Path, nranks: int = 1, jobs: int | None = None, echo=pr
         for k in ("final_runout", "final_height_ratio"):
             row[k] = (status.get("summary") or {}).get(k)
         row["wall_time_s"] = status.get("wall_time_s") if isinstance(status.get("wall_time_s"), float) else None
-        row["false_accept"] = row["preflight"] != "refused" and row["outcome"] == "diverged"
+        row["false_accept"] = row["preflight"] != "refused" and row["outcome"] in ("diverged", "failed")
         rows.append(row)
     table = pd.DataFrame(rows)
     table.to_csv(out / "stress.csv", index=False)
@@ -143,7 +148,7 @@ def stress_plot(table: pd.DataFrame, path: Path) -> None:
 
     families = list(dict.fromkeys(table["family"]))
     fig, axes = plt.subplots(len(families), 1, figsize=(7, 1.25 * len(families) + 0.6), squeeze=False)
-    style = {"stable": ("o", "tab:green"), "diverged": ("^", "tab:red"),
+    style = {"stable": ("o", "tab:green"), "diverged": ("^", "tab:red"), "failed": ("v", "tab:purple"),
              "refused": ("x", "0.4"), "not run": ("s", "0.8")}
     for ax, fam in zip(axes[:, 0], families):
         sub = table[table["family"] == fam]

@@ -213,10 +213,21 @@ def run_point(point_dir: str, nranks: int) -> dict:
     except RunError as exc:
         status.update(state="failed", error=str(exc), error_type="RunError")
     except Exception as exc:  # noqa: BLE001 - a broken point must not stop the sweep
-        status.update(state="failed", error=f"{type(exc).__name__}: {exc}", error_type=type(exc).__name__)
+        engine = _engine_error(d / RUN)
+        status.update(state="failed", error_type=type(exc).__name__,
+                      error=f"{type(exc).__name__}: {exc}" + (f"; the engine said: {engine}" if engine else ""))
     status["wall_time_s"] = time.monotonic() - t0
     _save_status(d, status)
     return status
+
+
+def _engine_error(run_dir: Path) -> str:
+    """The first ERROR line of the run's engine logs (they may hold bytes that are not UTF-8)."""
+    for log in sorted(run_dir.glob("log.*")):
+        for line in log.read_text(errors="replace").splitlines():
+            if "ERROR" in line:
+                return line.strip()
+    return ""
 
 
 def parallel_points(nranks: int, cores: int | None = None) -> int:
