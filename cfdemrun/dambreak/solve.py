@@ -37,7 +37,7 @@ class SolverWatch:
     def __init__(self, end_time: float, label: str, show_progress: bool):
         self.end_time = end_time
         self.time = 0.0
-        self.bar = _Progress(label, 1000, show_progress)
+        self.bar = _Progress(label, 1000, show_progress, end_time / 1000)
 
     def check(self, line: str) -> str | None:
         m = TIME.match(line)
