@@ -48,7 +48,7 @@ def stress_points(base: dict) -> list[tuple[str, str, float, dict]]:
     for mu in (0.0, 2.0):
         pts.append(("friction", f"friction_particle={mu}", mu, {"material.friction_particle": mu}))
         pts.append(("friction", f"friction_wall={mu}", mu, {"material.friction_wall": mu}))
-    for y in (1e3, 1e4, 1e5, 1e6):
+    for y in (1e3, 1e4, 1e5, 1e6, 2e7):
         pts.append(("youngs_modulus", f"youngs_modulus={y:g}", y, {"material.youngs_modulus": y}))
     for label, extra in (("restitution=1.0", {"material.restitution": 1.0}),
                          ("youngs_modulus=1e4", {"material.youngs_modulus": 1e4}),
@@ -151,7 +151,12 @@ def stress_plot(table: pd.DataFrame, path: Path) -> None:
     style = {"stable": ("o", "tab:green"), "diverged": ("^", "tab:red"), "failed": ("v", "tab:purple"),
              "refused": ("x", "0.4"), "not run": ("s", "0.8")}
     for ax, fam in zip(axes[:, 0], families):
-        sub = table[table["family"] == fam]
+        sub = table[table["family"] == fam].copy()
+        combo = fam.startswith("rayleigh_fraction=1")
+        if combo:  # categories: one slot per pair
+            sub["value"] = range(len(sub))
+            ax.set_xticks(sub["value"], [r.split(", ", 1)[-1] for r in sub["setting"]], fontsize=7)
+            ax.set_xlim(-0.5, len(sub) - 0.5)
         for outcome, (marker, color) in style.items():
             s = sub[sub["outcome"] == outcome]
             if len(s):
@@ -159,21 +164,19 @@ def stress_plot(table: pd.DataFrame, path: Path) -> None:
         warned = sub[sub["preflight"] == "warned"]
         ax.scatter(warned["value"], [0] * len(warned), facecolors="none", edgecolors="orange", s=200,
                    label="preflight warning")
+        if fam in ("rayleigh_fraction", "timestep/t_R"):
+            ax.axvline(1.0, color="0.5", ls="--", lw=0.8, label="Rayleigh limit (preflight)")
         if fam == "youngs_modulus":
             ax.set_xscale("log")
-        if fam.startswith("rayleigh_fraction=1"):
-            ax.set_xticks(sub["value"])
-            for x, (_, r) in enumerate(sub.iterrows()):
-                ax.annotate(r["setting"].split(", ", 1)[-1], (r["value"], 0), xytext=(0, 8 + 10 * (x % 3)),
-                            textcoords="offset points", ha="center", fontsize=7)
+            ax.axvline(5e6, color="tab:purple", ls=":", lw=0.8, label="LIGGGHTS minimum (SI)")
         ax.set_yticks([])
         ax.set_ylabel(fam, rotation=0, ha="right", va="center", fontsize=8)
     handles = {}
     for ax in axes[:, 0]:
         for h, l in zip(*ax.get_legend_handles_labels()):
             handles.setdefault(l, h)
-    fig.legend(handles.values(), handles.keys(), loc="upper center", ncol=5, fontsize=8)
-    fig.suptitle("DEM stress map, small collapse (a = 0.5, ~600 beads, T = 2)", y=0.995, fontsize=9)
-    fig.tight_layout(rect=(0, 0, 1, 0.93))
+    fig.suptitle("DEM stress map, small collapse (a = 0.5, ~600 beads, T = 2)", fontsize=9)
+    fig.tight_layout(rect=(0, 0.07, 1, 0.97))
+    fig.legend(handles.values(), handles.keys(), loc="lower center", ncol=4, fontsize=7)
     fig.savefig(path, dpi=120)
     plt.close(fig)
