@@ -218,5 +218,35 @@ def stress(scene, nranks, out, jobs):
         click.echo("  no false accepts: every run the preflight accepted stayed stable")
 
 
+@main.command()
+@click.argument("scene", type=click.Choice(["collapse"]))
+@click.option("--out", type=click.Path(file_okay=False, path_type=Path), default=Path("bench-results/bench-collapse"),
+              show_default=True, help="directory of the points, bench.csv, pareto.csv/.png, bench.json")
+@click.option("--tolerance", type=click.FloatRange(0, 1, min_open=True), default=0.05, show_default=True,
+              help="relative final-runout error allowed for the recommended setting")
+@click.option("--jobs", type=click.IntRange(1, 64), default=1, show_default=True,
+              help="points at once (1 keeps the timings honest)")
+def bench(scene, out, tolerance, jobs):
+    """Accuracy against wall time over the DEM step and Young's modulus; recommends the cheapest."""
+    from .bench import bench_collapse
+
+    try:
+        table, info = bench_collapse(out, tolerance, jobs, echo=click.echo)
+    except (SceneError, RunError) as exc:
+        _fail(exc)
+    click.echo(f"results: {out / 'bench.csv'}, {out / 'pareto.png'}, {out / 'bench.json'}")
+    cols = ["numerics.rayleigh_fraction", "material.youngs_modulus", "numerics.seed", "final_runout",
+            "runout_error", "wall_time_s", "state"]
+    click.echo(table[cols].to_string(index=False))
+    rec = info["recommended"]
+    click.echo(f"  seed-to-seed scatter of the final runout: {info['seed_scatter_rel']:.1%}")
+    if rec["point"] is None:
+        click.echo(f"  no point within {rec['tolerance']:.1%} of the finest run")
+    else:
+        click.echo(f"  recommended: rayleigh_fraction {rec['rayleigh_fraction']:g}, youngs_modulus "
+                   f"{rec['youngs_modulus']:.0e} Pa: error {rec['runout_error']:.1%} "
+                   f"(allowed {rec['tolerance']:.1%}), {rec['wall_time_s']:.0f} s")
+
+
 if __name__ == "__main__":
     main()

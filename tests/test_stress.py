@@ -62,7 +62,7 @@ def test_real_tiny_runs_classified(tmp_path):
     3 is refused before launch; 0.5 stays stable."""
     spec = [("rayleigh_fraction", f"rayleigh_fraction={rf}", rf, {"numerics.rayleigh_fraction": rf})
             for rf in (0.5, 1.0, 3.0)]
-    table = stress_collapse(tmp_path / "s", points=spec, echo=lambda *_: None).set_index("value")
+    table = stress_collapse(tmp_path / "s", jobs=1, points=spec, echo=lambda *_: None).set_index("value")
     assert table.loc[3.0, "outcome"] == "refused" and table.loc[3.0, "preflight"] == "refused"
     assert table.loc[0.5, "outcome"] == "stable" and not table.loc[0.5, "false_accept"]
     at_limit = table.loc[1.0]

@@ -11,8 +11,9 @@ from click.testing import CliRunner
 from cfdemrun.cli import main
 from cfdemrun.errors import SceneError
 from cfdemrun.scene import build_scene, load_yaml
-from cfdemrun.sweep import (RUN, expand, is_done, load_sweep, point_key, resolve, run_points,
-                            sweep_from_dict)
+from cfdemrun.bench import pareto, recommend
+from cfdemrun.sweep import (RUN, expand, is_done, load_sweep, parallel_points, point_key, resolve,
+                            run_points, sweep_from_dict)
 
 from small_scenes import needs_liggghts
 
@@ -100,6 +101,25 @@ def test_done_points_are_not_relaunched(tmp_path):
     assert sum("skipped" in s for s in said) == 2 and not any("running" in s for s in said)
 
 
+def test_concurrency_counts_each_points_ranks():
+    assert parallel_points(1, cores=2) == 2
+    assert parallel_points(2, cores=16) == 8
+    assert parallel_points(3, cores=16) == 5
+    assert parallel_points(4, cores=2) == 1  # a point bigger than the machine still runs, alone
+
+
+def test_bench_pareto_front_and_cheapest_within_tolerance():
+    t = pd.DataFrame({"point": list("abcde"), "state": ["done"] * 5,
+                      "numerics.rayleigh_fraction": [0.1, 0.2, 0.4, 0.7, 0.3],
+                      "material.youngs_modulus": [5e6] * 5,
+                      "wall_time_s": [100.0, 50.0, 25.0, 15.0, 60.0],
+                      "runout_error": [0.0, 0.02, 0.04, 0.12, 0.03]})
+    assert list(pareto(t)["point"]) == ["d", "c", "b", "a"]  # e costs more than b for a larger error
+    assert recommend(t, 0.05)["point"] == "c"
+    assert recommend(t, 0.01)["point"] == "a"
+    assert recommend(t.assign(runout_error=0.5), 0.05)["point"] is None
+
+
 def test_bad_points_refused_with_exit_2_before_any_launch(tmp_path):
     out = tmp_path / "out"
     path = write_sweep(tmp_path, grid={"material.friction_wall": [0.2, -1.0],
@@ -148,7 +168,7 @@ def test_slurm_executor_writes_a_job_array_and_runs_nothing(tmp_path):
 def test_real_sweep_runs_then_skips_and_tabulates(tmp_path):
     out = tmp_path / "out"
     path = write_sweep(tmp_path, grid={"material.friction_wall": [0.1, 0.6]})
-    res = invoke("sweep", path, "--out", out, "--np", "1")
+    res = invoke("sweep", path, "--out", out, "--np", "1", "--jobs", "1")  # a shared 2-core machine
     assert res.exit_code == 0, res.output
     table = pd.read_csv(out / "summary.csv")
     assert len(table) == 2 and set(table["state"]) == {"done"} and table["particles_conserved"].all()
@@ -160,7 +180,7 @@ def test_real_sweep_runs_then_skips_and_tabulates(tmp_path):
     watched = [p for d in out.iterdir() if d.is_dir() for p in (d / "status.json", d / RUN / "log.release")]
     before = {p: p.stat().st_mtime_ns for p in watched}
 
-    res = invoke("sweep", path, "--out", out, "--np", "1")
+    res = invoke("sweep", path, "--out", out, "--np", "1", "--jobs", "1")
     assert res.exit_code == 0, res.output
     assert res.output.count("done before, skipped") == 2 and "running" not in res.output
     assert {p: p.stat().st_mtime_ns for p in watched} == before
