@@ -15,6 +15,7 @@ from .scene import build_scene
 
 CELLS = (0.015, 0.01, 0.005)
 THESIS_RMSE = {0.01: 0.52, 0.005: 0.37}
+PEAK_BAND_S1 = (2.55, 4.45)  # Lobovsky 2014 Table 2, H = 300 mm
 
 
 def _row(summary: dict) -> dict:
@@ -72,22 +73,28 @@ def _plot(path: Path, table: pd.DataFrame) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(6, 4))
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4))
     ax.plot(table["wall_time_s"], table["rmse_pstar_S1"], "o-", label="p* RMSE, sensor 1")
     ax.plot(table["wall_time_s"], table["rmse_pstar_mean"], "s-", label="p* RMSE, mean of sensors")
     if table["rmse_hstar_mean"].notna().any():
         ax.plot(table["wall_time_s"], table["rmse_hstar_mean"], "^-", label="h/H RMSE, mean of probes")
     for _, r in table.iterrows():
-        ax.annotate(f"{r['cell_m'] * 1e3:g} mm", (r["wall_time_s"], r["rmse_pstar_S1"]), fontsize=8,
-                    textcoords="offset points", xytext=(4, 4))
+        for axis, y in ((ax, r["rmse_pstar_S1"]), (bx, r["peak_pstar_S1"])):
+            axis.annotate(f"{r['cell_m'] * 1e3:g} mm", (r["wall_time_s"], y), fontsize=8,
+                          textcoords="offset points", xytext=(4, 4))
     for cell, value in THESIS_RMSE.items():
         ax.axhline(value, color="grey", ls=":", lw=1)
-        ax.text(ax.get_xlim()[0], value, f" thesis {cell * 1e3:g} mm", fontsize=7, va="bottom", color="grey")
-    ax.set_xscale("log")
-    ax.set_xlabel("wall time [s]")
+        ax.text(table["wall_time_s"].min(), value, f"thesis {cell * 1e3:g} mm", fontsize=7, va="bottom",
+                color="grey")
     ax.set_ylabel("RMSE vs Lobovsky 2014 (one measured run)")
-    ax.grid(alpha=0.3, which="both")
-    ax.legend(fontsize=8)
+    bx.plot(table["wall_time_s"], table["peak_pstar_S1"], "o-", color="C3", label="sensor 1 peak p*")
+    bx.axhspan(*PEAK_BAND_S1, color="C1", alpha=0.15, label="Lobovsky 2.5-97.5 % (100 runs)")
+    bx.set_ylabel("peak p/(rho g H), sensor 1 (3 mm)")
+    for axis in (ax, bx):
+        axis.set_xscale("log")
+        axis.set_xlabel("wall time [s]")
+        axis.grid(alpha=0.3, which="both")
+        axis.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
