@@ -224,3 +224,25 @@ def test_cli_runs_and_refuses_to_overwrite(tmp_path):
     assert "sensor 1 peak" in result.output
     again = CliRunner().invoke(main, args)
     assert again.exit_code == 2 and "--force" in again.output
+
+
+def test_mesh_study_reuses_finished_runs_and_tabulates(tmp_path):
+    from cfdemrun.dambreak import bench
+
+    cell = 0.015
+    name = f"dambreak_2d_{cell * 1e3:g}mm"
+    scene = build_scene({"name": name, "mesh": {"cell": cell}, "end_T": 7.0,
+                         "outputs": {"profiles_T": [0, 0.91, 2.13, 3.27, 4.93, 5.85]}})
+    case = tmp_path / name
+    case.mkdir()
+    (case / "scene.yaml").write_text(scene.to_yaml())
+    sensor = {"peak_pstar": 2.7, "peak_T": 2.41, "peak_in_band": True, "peak_T_minus_measured_onset": -0.03,
+              "rmse_pstar": 0.2}
+    (case / "summary.json").write_text(json.dumps({
+        "cell_m": cell, "dims": "2d", "cells": 4280, "np": 1, "wall_time_s": 60.0, "timings_s": {"interFoam": 58.0},
+        "plan": {"max_courant": 0.2}, "pressure": {"S1": sensor, "S2": sensor | {"rmse_pstar": 0.1}},
+        "water_levels": {"H1": {"rmse_hstar_mean": 0.03}}, "front": {"arrival_T": 2.4},
+        "volume": {"max_rel_error": 1e-7}}))
+    table = bench.mesh_study(tmp_path, cells=[cell], progress=False)
+    assert table.loc[0, "peak_pstar_S1"] == 2.7 and table.loc[0, "rmse_pstar_mean"] == pytest.approx(0.15)
+    assert (tmp_path / "dambreak_mesh_study.csv").exists() and (tmp_path / "dambreak_mesh_study.png").exists()
