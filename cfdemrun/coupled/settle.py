@@ -162,14 +162,22 @@ def context(case: SettleCase, nranks: int) -> dict:
 def render(case: SettleCase, out: Path, nranks: int = 1) -> Path:
     """Writes the OpenFOAM case and the LIGGGHTS script into out."""
     case.check()
+    return render_templates([TEMPLATE_DIR], context(case, nranks), out)
+
+
+def render_templates(template_dirs: list[str], ctx: dict, out: Path) -> Path:
+    """Renders every *.j2 of the template directories into out; a later directory's file
+    replaces an earlier one's of the same relative path (scenes built on scene 4)."""
     env = environment()
-    ctx = context(case, nranks)
-    base = TEMPLATES / TEMPLATE_DIR
-    for src in sorted(base.rglob("*.j2")):
-        rel = src.relative_to(base).with_suffix("")
-        target = out / rel
+    chosen = {}
+    for tdir in template_dirs:
+        base = TEMPLATES / tdir
+        for src in sorted(base.rglob("*.j2")):
+            chosen[src.relative_to(base).as_posix()] = f"{tdir}/{src.relative_to(base).as_posix()}"
+    for rel, name in sorted(chosen.items()):
+        target = out / Path(rel).with_suffix("")
         target.parent.mkdir(parents=True, exist_ok=True)
-        target.write_text(env.get_template(f"{TEMPLATE_DIR}/{src.relative_to(base).as_posix()}").render(**ctx))
+        target.write_text(env.get_template(name).render(**ctx))
     return out
 
 
@@ -296,4 +304,5 @@ def _jsonable(case: SettleCase) -> dict:
     return d
 
 
-__all__ = ["SettleCase", "case_from_overrides", "settle", "render", "run", "read_trajectory", "compare"]
+__all__ = ["SettleCase", "case_from_overrides", "settle", "render", "render_templates", "run", "read_trajectory",
+           "read_timing", "compare"]

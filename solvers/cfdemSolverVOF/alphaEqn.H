@@ -37,6 +37,8 @@
     alpha2 = 1.0 - alpha1;
     rhoPhi = alphaPhi1*(rho1 - rho2) + phi*rho2;
 
+    #include "waterVolume.H"
+
     Info<< "Phase-1 volume fraction = "
         << alpha1.weightedAverage(mesh.Vsc()).value()
         << "  Min(alpha1) = " << min(alpha1).value()

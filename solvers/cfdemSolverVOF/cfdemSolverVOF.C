@@ -39,6 +39,9 @@ int main(int argc, char *argv[])
     phaseTimer timer(runTime.globalPath());
     particleCloud cloud(mesh, voidfraction, Ksl, KslUs, timer);
     cloud.checkTimeStep();
+    cloud.initialise();
+    rhoEps == rho*voidfraction;
+    #include "waterVolume.H"
 
     Info<< "\nStarting time loop\n" << endl;
 

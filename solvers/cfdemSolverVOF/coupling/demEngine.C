@@ -34,7 +34,10 @@ demEngine::demEngine(const std::string& script, const std::string& logFile)
         ownsMPI_ = true;
     }
 
-    std::string a0("liggghts"), a1("-log"), a2(logFile), a3("-screen"), a4("none");
+    // Screen to /dev/null, not "none": LIGGGHTS 3.8 writes to the screen
+    // unguarded in places (Region::reset_random, called when fix insert/pack
+    // sets up) and a NULL screen crashes there. The log keeps the same text.
+    std::string a0("liggghts"), a1("-log"), a2(logFile), a3("-screen"), a4("/dev/null");
     char* argv[] = {&a0[0], &a1[0], &a2[0], &a3[0], &a4[0]};
     lammps_open(5, argv, MPI_COMM_WORLD, &lmp_);
     if (!lmp_)

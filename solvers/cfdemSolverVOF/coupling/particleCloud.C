@@ -95,6 +95,29 @@ void particleCloud::checkTimeStep()
 }
 
 
+void particleCloud::initialise()
+{
+    timer_.start(phaseTimer::DEM);
+    dem_.run(0);
+    timer_.stop();
+
+    timer_.start(phaseTimer::EXCHANGE);
+    dem_.pull();
+    timer_.stop();
+
+    timer_.start(phaseTimer::LOCATE);
+    locate();
+    timer_.stop();
+
+    timer_.start(phaseTimer::VOIDFRACTION);
+    buildVoidFraction();
+    eps_.oldTime() == eps_;
+    timer_.stop();
+
+    Info<< "Coupling: " << dem_.size() << " particle(s) at the start" << endl;
+}
+
+
 void particleCloud::evolve
 (
     const volVectorField& U,

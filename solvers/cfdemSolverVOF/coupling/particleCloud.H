@@ -92,6 +92,11 @@ public:
         return (mesh_.time().timeIndex() - 1) % cfdStepsPerCoupling_ == 0;
     }
 
+    //- Void fraction of the particles the DEM script created, before the
+    //  first step: eps(t = 0) must hold them, or d(eps)/dt of step 1 makes
+    //  all their volume appear at once (no outlet in a closed domain)
+    void initialise();
+
     //- One coupling step; fluid fields are those of the last CFD step
     void evolve(const volVectorField& U, const volScalarField& p,
         const volScalarField& rho, const volScalarField& mu);
