@@ -105,14 +105,18 @@ def bench_plot(table: pd.DataFrame, front: pd.DataFrame, info: dict, path: Path)
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(6, 4))
+    repeat = table["numerics.seed"] != SEEDS[0]
+    ax.scatter(table.loc[repeat, "wall_time_s"], table.loc[repeat, "runout_error"] * 100, facecolors="none",
+               edgecolors="k", s=60, zorder=3, label="other insertion seed")
     for e, sub in table.groupby("material.youngs_modulus"):
-        ax.scatter(sub["wall_time_s"], sub["runout_error"] * 100, label=f"E = {e:.0e} Pa")
+        ax.scatter(sub["wall_time_s"], sub["runout_error"] * 100, label=f"E = {e:.0e} Pa", zorder=2)
         for _, r in sub.iterrows():
             ax.annotate(f"{r['numerics.rayleigh_fraction']:g}", (r["wall_time_s"], r["runout_error"] * 100),
                         xytext=(3, 3), textcoords="offset points", fontsize=7)
     ax.plot(front["wall_time_s"], front["runout_error"] * 100, "k--", lw=0.8, label="Pareto front")
     if info["seed_scatter_rel"] == info["seed_scatter_rel"]:
-        ax.axhspan(0, info["seed_scatter_rel"] * 100, color="0.85", label="seed-to-seed scatter (1 sd)")
+        ax.axhspan(0, info["seed_scatter_rel"] * 100, color="0.85", zorder=0,
+                   label="seed-to-seed scatter (1 sd)")
     ax.set_xlabel("wall time of the point [s] (1 core)")
     ax.set_ylabel("final runout error vs finest [%]")
     ax.set_title("small collapse: labels are DEM step / Rayleigh time", fontsize=9)
