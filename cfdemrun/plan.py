@@ -17,6 +17,9 @@ from .scene import Scene
 # Memory of one LIGGGHTS particle with its neighbour list and contact history, measured on
 # the collapse preset (about 35 k particles): the log's "Memory usage per processor".
 BYTES_PER_PARTICLE = 2500
+# Fewest DEM steps per Hertz collision at the fastest impact (grains landing after the
+# settling fall): the stress map lost grains at 2.31 and was stable at 2.44.
+MIN_STEPS_PER_CONTACT = 2.4
 RELAX_TIME = 0.02  # s of settling after the top is trimmed flat
 # Diameters between the raised gate's lower edge and the column top: the gate stops there
 # and stays (LIGGGHTS loses a mesh wall that is re-created mid-run, so it is never removed).
@@ -129,6 +132,23 @@ def processor_grid(nranks: int, box: Box, mass_lo, mass_hi, cutoff: float):
     return best[1], best[2] * nranks
 
 
+def insertion(scene: Scene) -> tuple[int, int, float]:
+    """Particles kept after trimming, particles inserted, and the top of the loose fill."""
+    d, g, num = scene.material.diameter, scene.geometry, scene.numerics
+    v_p = physics.sphere_volume(d)
+    kept = int(round(num.expected_packing * _mass_area(scene) * g.width / v_p))
+    inserted = int(math.ceil(kept * num.fill_excess))
+    (mx0, mx1), (mz0, mz1) = _mass_box(scene)
+    fill_height = inserted * v_p / (num.fill_fraction * ((mx1 - mx0) - d) * g.width)
+    fill_bottom = mz1 if g.kind == "slide" else mz0
+    return kept, inserted, fill_bottom + d / 2 + fill_height
+
+
+def settle_fall_height(scene: Scene) -> float:
+    """Largest free fall of a grain: from the top of the loose fill to the lowest floor."""
+    return insertion(scene)[2] - _mass_box(scene)[1][0]
+
+
 def make_plan(scene: Scene, nranks: int = 1) -> Plan:
     check_scene(scene, nranks)
     m, g, num = scene.material, scene.geometry, scene.numerics
@@ -140,14 +160,8 @@ def make_plan(scene: Scene, nranks: int = 1) -> Plan:
     t_c = physics.hertz_contact_time(d, m.density, m.youngs_modulus, m.poisson_ratio, v_impact)
     overlap = physics.hertz_impact_overlap(d, m.density, m.youngs_modulus, m.poisson_ratio, v_impact)
 
-    v_p = physics.sphere_volume(d)
-    kept = int(round(num.expected_packing * _mass_area(scene) * g.width / v_p))
-    inserted = int(math.ceil(kept * num.fill_excess))
+    kept, inserted, fill_top = insertion(scene)
     (mx0, mx1), (mz0, mz1) = _mass_box(scene)
-    fill_width = (mx1 - mx0) - d
-    fill_height = inserted * v_p / (num.fill_fraction * fill_width * g.width)
-    fill_bottom = mz1 if g.kind == "slide" else mz0
-    fill_top = fill_bottom + d / 2 + fill_height
     cutoff = d * (1 + num.skin_fraction)
 
     gate_top = mz1 + 2 * d
@@ -269,5 +283,22 @@ def check_scene(scene: Scene, nranks: int) -> None:
                 f"(geometry.tank_length = {g.tank_length:.3g} m)")
         if scene.slide_mass_height < 4 * d:
             problems.append(f"geometry.column_length: the mass must be at least 4 diameters high")
+    if not problems:
+        problems += _collision_resolution(scene, t_r)
     if problems:
         raise SceneError(problems)
+
+
+def _collision_resolution(scene: Scene, t_r: float) -> list[str]:
+    """A step must resolve the fastest collision, not only the Rayleigh wave."""
+    m, num = scene.material, scene.numerics
+    dt = num.timestep if num.timestep is not None else num.rayleigh_fraction * t_r
+    fall = settle_fall_height(scene)
+    t_c = physics.hertz_contact_time(m.diameter, m.density, m.youngs_modulus, m.poisson_ratio,
+                                     math.sqrt(2 * physics.G * fall))
+    if t_c / dt < MIN_STEPS_PER_CONTACT:
+        key = "numerics.timestep" if num.timestep is not None else "numerics.rayleigh_fraction"
+        return [f"{key}: the DEM step {dt:.3g} s resolves a collision at the settling impact speed in only "
+                f"{t_c / dt:.2f} steps; at least {MIN_STEPS_PER_CONTACT} are needed "
+                f"(step <= {t_c / MIN_STEPS_PER_CONTACT:.3g} s)"]
+    return []

@@ -86,7 +86,7 @@ def run_engine(
     bar = _Progress(label, total_steps, show_progress, seconds_per_step)
     reason = None
     try:
-        with open(log) as f:
+        with open(log, errors="replace") as f:  # MPI aborts can leave stray bytes
             while True:
                 line = f.readline()
                 if not line:
@@ -143,6 +143,9 @@ def _kill(proc: subprocess.Popen) -> None:
 def _first_error(log: Path) -> str:
     lines = log.read_text(errors="replace").splitlines()
     for line in lines:
+        if "Lost atoms" in line:
+            return (f"{line.strip()} - particles left the domain: the DEM step is too large for the "
+                    "contact stiffness, or a wall leaks")
         if "ERROR" in line or "FOAM FATAL" in line:
             return line.strip()
     for line in lines:

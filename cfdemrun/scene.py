@@ -27,9 +27,9 @@ class Material(_Strict):
     diameter: float = Field(8e-4, gt=0, le=0.05, description="particle diameter [m]")
     density: float = Field(2500.0, gt=0, description="particle density [kg/m3]")
     youngs_modulus: float = Field(
-        5e6, gt=0, le=1e12,
+        5e6, ge=5e6, le=1e12,
         description="Young's modulus [Pa]; the thesis ran a value far below the 60 GPa of glass "
-                    "to afford a larger DEM step",
+                    "to afford a larger DEM step; LIGGGHTS refuses values below 5 MPa in SI units",
     )
     poisson_ratio: float = Field(0.45, gt=0, lt=0.5)
     restitution: float = Field(0.9, gt=0, le=1)

@@ -78,3 +78,14 @@ def test_set_parses_lists_and_numbers():
     assert data == {"outputs": {"profiles_T": [0, 1.5]}, "material": {"youngs_modulus": 1e7}, "name": "x"}
     with pytest.raises(SceneError):
         apply_sets({}, ["novalue"])
+
+
+def test_soft_particles_below_liggghts_floor_are_refused():
+    (line,) = problems("material.youngs_modulus=1e6")
+    assert line.startswith("material.youngs_modulus:") and "5000000" in line
+
+
+def test_step_that_cannot_resolve_the_fastest_collision_is_refused():
+    # below the Rayleigh limit, but a grain landing after the settling fall would be missed
+    (line,) = problems("numerics.rayleigh_fraction=0.95")
+    assert line.startswith("numerics.rayleigh_fraction:") and "steps" in line
