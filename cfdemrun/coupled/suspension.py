@@ -99,8 +99,10 @@ def context(case: SuspensionCase, nranks: int) -> dict:
         "n_correctors": case.n_correctors,
         "n_outer": case.n_outer,
         "nranks": nranks,
-        "cfd_grid": [1, 1, nranks],
-        "dem_grid": [1, 1, nranks],
+        # Slabs along x, not z as in scene 4: a z slab boundary through the suspension layer
+        # left insert/pack (all_in, per-rank share) 175 of 200 beads on 2 ranks
+        "cfd_grid": [nranks, 1, 1],
+        "dem_grid": [nranks, 1, 1],
         "water": {"rho": case.water.rho, "nu": case.water.nu},
         "air": {"rho": case.air.rho, "nu": case.air.nu},
         "sigma": case.sigma,
@@ -123,7 +125,7 @@ def context(case: SuspensionCase, nranks: int) -> dict:
         "n_particles": case.n_particles,
         "fill": [m, case.box[0] - m, m, case.box[1] - m, case.fill_z[0], case.fill_z[1]],
         "seeds": list(case.seeds),
-        "p_ref_point": [case.box[0] / 2, case.box[1] / 2, case.box[2] - case.cell / 2],
+        "p_ref_point": [case.cell / 2, case.cell / 2, case.box[2] - case.cell / 2],   # a cell centre in the air
         "print_every": case.coupling_interval,
         "stats_file": STATS,
         "thermo_every": 100 * case.coupling_interval,
