@@ -12,9 +12,12 @@ import pandas as pd  # noqa: E402
 
 
 def runout_plot(path: Path, runout: pd.DataFrame, label: str, reference: float | None,
-                reference_label: str, regimes: tuple[float, float] | None, ylabel: str) -> None:
+                reference_label: str, regimes: tuple[float, float] | None, ylabel: str,
+                band: tuple[float, float] | None = None, band_label: str = "") -> None:
     fig, ax = plt.subplots(figsize=(6, 4))
     ax.plot(runout["T"], runout["runout"], "o-", ms=3, label=label)
+    if band is not None:
+        ax.axhspan(*band, color="grey", alpha=0.15, label=band_label)
     if reference is not None:
         ax.axhline(reference, color="k", ls="--", lw=1, label=reference_label)
     if regimes:

@@ -157,7 +157,9 @@ def _plots(scene, out, runout, profiles, velocity, force_tables, summary, cell):
     if g.kind == "collapse":
         ref = summary["reference"]["runout_lube2005"]
         plots.runout_plot(out / "runout.png", runout, f"DEM, a = {summary['aspect_ratio']:.2f}", ref,
-                          "Lube et al. 2005: 1.2 a", (1.0, 3.0), r"$(L - l_0) / l_0$")
+                          "Lube et al. 2005: 1.2 a", (1.0, 3.0), r"$(L - l_0) / l_0$",
+                          band=tuple(summary["reference"]["runout_range_published"]),
+                          band_label="published 1.2 a - 1.8 a")
     else:
         plots.runout_plot(out / "runout.png", runout, "DEM slide", None, "", (1.5, 3.5), r"$(l - l_g) / l_g$")
     xs = np.linspace(0, g.tank_length, 200)

@@ -7,7 +7,7 @@ geometry:
   column_height: 0.049
   tank_length: 0.2925      # 3 l0
   width: 0.0024            # periodic slab, 3 diameters
-end_T: 7.0
+end_T: 6.0
 outputs:
   profiles_T: [0, 2, 4]
   velocity_T: [1, 2, 3]
@@ -16,4 +16,4 @@ material:
   # Rolling resistance (cdt): chosen so that the deposit's flank angle matches the repose angle
   # of glass beads, 22-25 deg (shared/refdata/glass_bead_material_references.csv); without it
   # spheres roll on and the collapse runs out ~3 times too far (see docs/physics.md).
-  rolling_friction: 0.3
+  rolling_friction: 0.45

@@ -17,4 +17,4 @@ material:
   # Rolling resistance (cdt): chosen so that the deposit's flank angle matches the repose angle
   # of glass beads, 22-25 deg (shared/refdata/glass_bead_material_references.csv); without it
   # spheres roll on and the collapse runs out ~3 times too far (see docs/physics.md).
-  rolling_friction: 0.3
+  rolling_friction: 0.45
