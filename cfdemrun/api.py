@@ -42,7 +42,7 @@ def prepare_directory(scene: Scene, out: Path, force: bool, resume: bool) -> dic
             if scene_file.read_text() != scene.to_yaml():
                 raise SceneError([f"--resume: the scene differs from the one run in {out}; "
                                   "use --force to start it again"])
-            return _status(out)
+            return load_status(out)
         if not force:
             raise SceneError([f"out: {out} already holds files; use --force to replace them "
                               "or --resume to continue the run"])
@@ -55,12 +55,12 @@ def prepare_directory(scene: Scene, out: Path, force: bool, resume: bool) -> dic
     return {}
 
 
-def _status(out: Path) -> dict:
+def load_status(out: Path) -> dict:
     path = out / STATUS
     return json.loads(path.read_text()) if path.exists() else {}
 
 
-def _save_status(out: Path, status: dict) -> None:
+def save_status(out: Path, status: dict) -> None:
     tmp = out / (STATUS + ".tmp")
     tmp.write_text(json.dumps(status, indent=2))
     tmp.replace(out / STATUS)
@@ -91,7 +91,7 @@ def run(scene: Scene, out: str | Path, np: int = 1, force: bool = False, resume:
     result = report(scene, plan, out, status)
     status["wall_time_s"]["post"] = time.monotonic() - t_post
     status["state"] = "done"
-    _save_status(out, status)
+    save_status(out, status)
     result.summary["timings_s"] = status["wall_time_s"]
     (out / "summary.json").write_text(json.dumps(result.summary, indent=2))
     return result
@@ -109,7 +109,7 @@ def _run_dem(scene: Scene, plan: Plan, out: Path, status: dict, progress: bool) 
     (out / "restart").mkdir(exist_ok=True)
     if not status.get("settle_done"):
         status["state"] = "settling"
-        _save_status(out, status)
+        save_status(out, status)
         script = render.render_settle(scene, plan, out)
         wall = run_engine(mpi_command(settle.grid[0] * settle.grid[1] * settle.grid[2],
                                       ["liggghts", "-in", script.name, "-log", "none", "-nocite"]),
@@ -117,7 +117,7 @@ def _run_dem(scene: Scene, plan: Plan, out: Path, status: dict, progress: bool) 
                           show_progress=progress, seconds_per_step=plan.timestep)
         status["wall_time_s"]["settle"] = wall
         status["settle_done"] = True
-        _save_status(out, status)
+        save_status(out, status)
 
     log = out / "log.release"
     done_step = latest_release_restart(out, log) if status.get("release_started") else 0
@@ -125,7 +125,7 @@ def _run_dem(scene: Scene, plan: Plan, out: Path, status: dict, progress: bool) 
         return
     status["state"] = "releasing"
     status["release_started"] = True
-    _save_status(out, status)
+    save_status(out, status)
     if done_step > 0:
         log.rename(out / f"log.release.until_{done_step}")
         script = render.render_release(scene, plan, out, done_step, f"restart/release_{done_step}.restart")
@@ -144,6 +144,6 @@ def _run_dem(scene: Scene, plan: Plan, out: Path, status: dict, progress: bool) 
                       out, log, "release (DEM)", release.steps, first_step=0, watch=watch,
                       on_line=prune, show_progress=progress, seconds_per_step=plan.timestep)
     status["wall_time_s"]["release"] = status["wall_time_s"].get("release", 0.0) + wall
-    _save_status(out, status)
+    save_status(out, status)
     if latest_release_restart(out, log) < release.steps:
         raise RunError(f"release: LIGGGHTS ended before the end time; log: {log}")

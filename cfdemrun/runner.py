@@ -72,18 +72,21 @@ def run_engine(
     total_steps: int,
     first_step: int = 0,
     watch: Watch | None = None,
-    on_line: Callable[[str], None] | None = None,
+    on_line: Callable[[str], str | None] | None = None,
     show_progress: bool = True,
     seconds_per_step: float | None = None,
 ) -> float:
-    """Run one engine process to completion; returns its wall time in seconds."""
+    """Run one engine process to completion; returns its wall time in seconds.
+
+    on_line sees every log line; a string it returns stops the run with that reason.
+    """
     if shutil.which(argv[0]) is None:
         raise RunError(f"{label}: '{argv[0]}' is not installed; run 'make setup' (or 'cfdemrun doctor')")
     start = time.monotonic()
     with open(log, "w") as out:
         proc = subprocess.Popen(argv, cwd=cwd, stdout=out, stderr=subprocess.STDOUT,
                                 env=engine_env(), start_new_session=True)
-    bar = _Progress(label, total_steps, show_progress, seconds_per_step)
+    bar = Progress(label, total_steps, show_progress, seconds_per_step)
     reason = None
     try:
         with open(log, errors="replace") as f:  # MPI aborts can leave stray bytes
@@ -115,8 +118,11 @@ def run_engine(
 
 
 def _handle(line, watch, bar, first_step, on_line):
+    """A log line: the hook's stop reason, or the thermo checks' (None: go on)."""
     if on_line:
-        on_line(line)
+        reason = on_line(line)
+        if reason:
+            return reason
     m = THERMO.match(line)
     if not m:
         return None
@@ -154,7 +160,7 @@ def _first_error(log: Path) -> str:
     return (lines[-1].strip() if lines else "no output")
 
 
-class _Progress:
+class Progress:
     """A rich progress bar on a terminal; a line every 10 % elsewhere (CI logs stay readable).
 
     With seconds_per_step it shows the simulated time against the end time.

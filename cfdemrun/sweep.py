@@ -23,6 +23,7 @@ from pathlib import Path
 import pandas as pd
 import yaml
 
+from .api import save_status
 from .errors import RunError, SceneError
 from .plan import make_plan
 from .scene import Scene, build_scene, coerce_numbers, deep_merge, load_preset
@@ -178,12 +179,6 @@ def is_done(point_dir: Path) -> bool:
     return read_status(point_dir).get("state") == "done" and (point_dir / RUN / "summary.json").exists()
 
 
-def _save_status(point_dir: Path, status: dict) -> None:
-    tmp = point_dir / (STATUS + ".tmp")
-    tmp.write_text(json.dumps(status, indent=2))
-    tmp.replace(point_dir / STATUS)
-
-
 def write_point(out: Path, point: Point) -> Path:
     """The point's directory with params.yaml: the full scene, runnable by 'cfdemrun run'."""
     d = out / point.key
@@ -201,7 +196,7 @@ def run_point(point_dir: str, nranks: int) -> dict:
 
     d = Path(point_dir)
     status = {"state": "running", "np": nranks, "started_unix": time.time()}
-    _save_status(d, status)
+    save_status(d, status)
     t0 = time.monotonic()
     try:
         scene = build_scene(load_yaml(d / PARAMS))
@@ -217,7 +212,7 @@ def run_point(point_dir: str, nranks: int) -> dict:
         status.update(state="failed", error_type=type(exc).__name__,
                       error=f"{type(exc).__name__}: {exc}" + (f"; the engine said: {engine}" if engine else ""))
     status["wall_time_s"] = time.monotonic() - t0
-    _save_status(d, status)
+    save_status(d, status)
     return status
 
 

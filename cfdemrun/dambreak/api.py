@@ -9,52 +9,38 @@ import json
 import time
 from pathlib import Path
 
-from ..api import Result, prepare_directory
+from ..api import Result, load_status, prepare_directory, save_status
 from . import render, solve
 from .plan import make_plan
 from .report import report
 from .scene import DamBreakScene
-
-STATUS = "status.json"
-
-
-def _load(out: Path) -> dict:
-    path = out / STATUS
-    return json.loads(path.read_text()) if path.exists() else {}
-
-
-def _save(out: Path, status: dict) -> None:
-    tmp = out / (STATUS + ".tmp")
-    tmp.write_text(json.dumps(status, indent=2))
-    tmp.replace(out / STATUS)
-
 
 def run(scene: DamBreakScene, out: str | Path, np: int = 1, force: bool = False, resume: bool = False,
         progress: bool = True) -> Result:
     out = Path(out).resolve()
     plan = make_plan(scene, np)
     prepare_directory(scene, out, force, resume)
-    status = _load(out) if resume else {}
+    status = load_status(out) if resume else {}
     status.setdefault("wall_time_s", {})
     (out / "plan.json").write_text(json.dumps(plan.to_dict(), indent=2))
     if not status.get("meshed"):
         render.render_case(scene, plan, out)
         status["wall_time_s"].update(solve.mesh_and_fill(plan, out))
         status["meshed"] = True
-        _save(out, status)
+        save_status(out, status)
     if not status.get("solved"):
         status["state"] = "solving"
-        _save(out, status)
+        save_status(out, status)
         wall = solve.solve(plan, out, progress)
         status["wall_time_s"]["interFoam"] = status["wall_time_s"].get("interFoam", 0.0) + wall
         status["wall_time_s"]["reconstructPar"] = solve.reconstruct(plan, out)
         status["solved"] = True
-        _save(out, status)
+        save_status(out, status)
     t0 = time.monotonic()
     summary, tables = report(scene, plan, out)
     status["wall_time_s"]["post"] = time.monotonic() - t0
     status["state"] = "done"
-    _save(out, status)
+    save_status(out, status)
     summary["timings_s"] = status["wall_time_s"]
     summary["wall_time_s"] = sum(status["wall_time_s"].values())
     summary["plan"] = {k: plan.to_dict()[k] for k in ("n_cells", "decomposition", "max_courant", "max_delta_t",

@@ -11,7 +11,7 @@ import re
 from pathlib import Path
 
 from ..errors import RunError
-from ..runner import _Progress, mpi_command, run_engine
+from ..runner import Progress, mpi_command, run_engine
 from .plan import Plan
 
 TIME = re.compile(r"^Time = (\S+)\s*$")
@@ -21,15 +21,6 @@ NAN = re.compile(r"(?i)(?<![a-z])-?nan(?![a-z])")
 COURANT_BLOWUP = 20.0  # a max Courant this far above maxCo <= 1 means the step control lost the flow
 
 
-class SolverStopped(KeyboardInterrupt):
-    """Raised from a log line: run_engine kills the process group on KeyboardInterrupt,
-    which is the only way its on_line hook can stop a diverging solver."""
-
-    def __init__(self, reason: str):
-        super().__init__(reason)
-        self.reason = reason
-
-
 class SolverWatch:
     """Reads interFoam's log: simulated time for the progress bar; NaN, 'FOAM FATAL' or a
     runaway Courant number stop the run."""
@@ -37,7 +28,7 @@ class SolverWatch:
     def __init__(self, end_time: float, label: str, show_progress: bool):
         self.end_time = end_time
         self.time = 0.0
-        self.bar = _Progress(label, 1000, show_progress, end_time / 1000)
+        self.bar = Progress(label, 1000, show_progress, end_time / 1000)
 
     def check(self, line: str) -> str | None:
         m = TIME.match(line)
@@ -63,11 +54,6 @@ class SolverWatch:
         if NAN.search(line):
             return f"NaN in the solver output at t = {self.time:.6g} s: '{line.strip()}'"
         return None
-
-    def __call__(self, line: str) -> None:
-        reason = self.check(line)
-        if reason:
-            raise SolverStopped(reason)
 
     def close(self) -> None:
         self.bar.close()
@@ -95,9 +81,7 @@ def solve(plan: Plan, case: Path, show_progress: bool = True) -> float:
         log.rename(case / f"log.interFoam.{n}")
     watch = SolverWatch(plan.end_time, f"interFoam ({plan.n_cells} cells, np {plan.np})", show_progress)
     try:
-        wall = run_engine(argv, case, log, "interFoam", 1, on_line=watch, show_progress=False)
-    except SolverStopped as stop:
-        raise RunError(f"interFoam: stopped, {stop.reason}; log: {log}") from None
+        wall = run_engine(argv, case, log, "interFoam", 1, on_line=watch.check, show_progress=False)
     finally:
         watch.close()
     if watch.time < plan.end_time * (1 - 1e-6):
