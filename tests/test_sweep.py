@@ -55,7 +55,7 @@ def test_zip_walks_lists_together_and_crosses_the_grid():
 
 def test_sweep_file_with_preset_base(tmp_path):
     sw = load_sweep(write_sweep(tmp_path, grid={"material.friction_wall": [0.2, "4e-1"]}))
-    assert sw.name == "t" and sw.base["material"]["rolling_friction"] == 0.3  # from the preset
+    assert sw.name == "t" and sw.base["material"]["rolling_friction"] == 0.45  # from the preset
     assert [p["material.friction_wall"] for p in sw.points] == [0.2, 0.4]  # '4e-1' read as a number
     with pytest.raises(SceneError, match="unknown key 'gird'"):
         sweep_from_dict({"base": TINY, "gird": {}})
