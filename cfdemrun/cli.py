@@ -33,20 +33,29 @@ def common_options(f):
     return f
 
 
-def _execute(data: dict, nranks, out, sets, dry_run, force, resume):
+def _plan_and_run(make_data, build, plan_for, run, nranks, out, dry_run, force, resume):
+    """What every scene command does: validate, plan (printed for --dry-run), run; errors
+    become exit codes (2 bad input, 3 solver failure, 130 interrupted)."""
     try:
-        scene = build_scene(apply_sets(data, list(sets)))
+        scene = build(make_data())
+        plan = plan_for(scene, nranks)
         if dry_run:
-            plan = make_plan(scene, nranks)
             click.echo(json.dumps({"scene": scene.model_dump(mode="json"), "plan": plan.to_dict()}, indent=2))
-            return
+            return None
         out = out or Path("runs") / scene.name
-        result = api.run(scene, out, np=nranks, force=force, resume=resume)
+        return run(scene, out, np=nranks, force=force, resume=resume)
     except (SceneError, RunError) as exc:
         _fail(exc)
     except KeyboardInterrupt:
         click.echo(f"interrupted: what was written is kept in {out}; continue with --resume", err=True)
         sys.exit(130)
+
+
+def _execute(data: dict, nranks, out, sets, dry_run, force, resume):
+    result = _plan_and_run(lambda: apply_sets(data, list(sets)), build_scene, make_plan, api.run,
+                           nranks, out, dry_run, force, resume)
+    if result is None:
+        return
     s = result.summary
     click.echo(f"results: {result.path}")
     click.echo(f"  summary.json, runout.csv/.png, profiles.csv/.png, velocity_T*.png, forces_T*.png, vtk/")
@@ -114,24 +123,18 @@ def dambreak(cell, two_d, nranks, out, sets, dry_run, force, resume):
     from .dambreak.plan import make_plan as make_dambreak_plan
     from .dambreak.scene import build_scene as build_dambreak_scene
 
-    try:
+    def make_data():
         data = apply_sets({}, list(sets))
         if cell is not None:
             data.setdefault("mesh", {})["cell"] = cell
         if two_d is not None:
             data.setdefault("tank", {})["dims"] = "2d" if two_d else "3d"
-        scene = build_dambreak_scene(data)
-        plan = make_dambreak_plan(scene, nranks)
-        if dry_run:
-            click.echo(json.dumps({"scene": scene.model_dump(mode="json"), "plan": plan.to_dict()}, indent=2))
-            return
-        out = out or Path("runs") / scene.name
-        result = dambreak_api.run(scene, out, np=nranks, force=force, resume=resume)
-    except (SceneError, RunError) as exc:
-        _fail(exc)
-    except KeyboardInterrupt:
-        click.echo(f"interrupted: what was written is kept in {out}; continue with --resume", err=True)
-        sys.exit(130)
+        return data
+
+    result = _plan_and_run(make_data, build_dambreak_scene, make_dambreak_plan, dambreak_api.run,
+                           nranks, out, dry_run, force, resume)
+    if result is None:
+        return
     s, s1 = result.summary, result.summary["pressure"]["S1"]
     click.echo(f"results: {result.path}")
     click.echo("  summary.json, pressure/water_levels/front/profiles/volume .csv and .png")

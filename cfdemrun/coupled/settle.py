@@ -119,8 +119,8 @@ def _grids(nranks: int) -> tuple[list[int], list[int]]:
     return [1, 1, nranks], [1, 1, nranks]
 
 
-def context(case: SettleCase, nranks: int) -> dict:
-    cfd_grid, dem_grid = _grids(nranks)
+def shared_context(case, nranks: int) -> dict:
+    """Template values every coupled case shares: mesh, fluids, coupling, contact law."""
     return {
         "box": list(case.box),
         "cells": [int(round(b / case.cell)) for b in case.box],
@@ -131,8 +131,6 @@ def context(case: SettleCase, nranks: int) -> dict:
         "write_interval": case.write_interval,
         "n_correctors": case.n_correctors,
         "nranks": nranks,
-        "cfd_grid": cfd_grid,
-        "dem_grid": dem_grid,
         "water": {"rho": case.water.rho, "nu": case.water.nu},
         "air": {"rho": case.air.rho, "nu": case.air.nu},
         "sigma": case.sigma,
@@ -150,12 +148,20 @@ def context(case: SettleCase, nranks: int) -> dict:
         "poisson": case.poisson,
         "restitution": case.restitution,
         "friction": case.friction,
-        "start": [case.box[0] / 2, case.box[1] / 2, case.release_height],
         "diameter": case.diameter,
         "density": case.density,
         "print_every": case.coupling_interval,
-        "trajectory_file": TRAJECTORY,
         "thermo_every": 100 * case.coupling_interval,
+    }
+
+
+def context(case: SettleCase, nranks: int) -> dict:
+    cfd_grid, dem_grid = _grids(nranks)
+    return shared_context(case, nranks) | {
+        "cfd_grid": cfd_grid,
+        "dem_grid": dem_grid,
+        "start": [case.box[0] / 2, case.box[1] / 2, case.release_height],
+        "trajectory_file": TRAJECTORY,
     }
 
 

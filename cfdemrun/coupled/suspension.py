@@ -24,7 +24,7 @@ from ..runner import run_engine
 from . import analytic
 from .analytic import Fluid
 from .settle import TEMPLATE_DIR as SETTLE_TEMPLATES
-from .settle import read_timing, render_templates
+from .settle import read_timing, render_templates, shared_context
 from .settle import run as run_settle_case
 
 TEMPLATE_DIR = "cfdem/suspension"
@@ -88,47 +88,17 @@ class SuspensionCase:
 
 def context(case: SuspensionCase, nranks: int) -> dict:
     m = 0.05 * case.diameter      # all_in insertion: keep beads off the side walls
-    return {
-        "box": list(case.box),
-        "cells": [int(round(b / case.cell)) for b in case.box],
-        "water_depth": case.water_depth,
-        "end_time": case.end_time,
-        "dt_cfd": case.dt_cfd,
-        "dt_dem": case.dt_dem,
-        "write_interval": case.write_interval,
-        "n_correctors": case.n_correctors,
+    return shared_context(case, nranks) | {
         "n_outer": case.n_outer,
-        "nranks": nranks,
         # Slabs along x, not z as in scene 4: a z slab boundary through the suspension layer
         # left insert/pack (all_in, per-rank share) 175 of 200 beads on 2 ranks
         "cfd_grid": [nranks, 1, 1],
         "dem_grid": [nranks, 1, 1],
-        "water": {"rho": case.water.rho, "nu": case.water.nu},
-        "air": {"rho": case.air.rho, "nu": case.air.nu},
-        "sigma": case.sigma,
-        "gravity": analytic.G,
-        "coupling_interval": case.coupling_interval,
-        "void_fraction_model": case.void_fraction_model,
-        "centre_max_ratio": 0.35,
-        "divided_max_ratio": 1.0,
-        "smoothing_radius": case.smoothing_radius,
-        "drag_model": case.drag_model,
-        "void_fraction_min": case.void_fraction_min,
-        "two_way": case.two_way,
-        "skin": case.diameter,
-        "youngs": case.youngs,
-        "poisson": case.poisson,
-        "restitution": case.restitution,
-        "friction": case.friction,
-        "diameter": case.diameter,
-        "density": case.density,
         "n_particles": case.n_particles,
         "fill": [m, case.box[0] - m, m, case.box[1] - m, case.fill_z[0], case.fill_z[1]],
         "seeds": list(case.seeds),
         "p_ref_point": [case.cell / 2, case.cell / 2, case.box[2] - case.cell / 2],   # a cell centre in the air
-        "print_every": case.coupling_interval,
         "stats_file": STATS,
-        "thermo_every": 100 * case.coupling_interval,
     }
 
 
