@@ -246,3 +246,14 @@ def test_mesh_study_reuses_finished_runs_and_tabulates(tmp_path):
     table = bench.mesh_study(tmp_path, cells=[cell], progress=False)
     assert table.loc[0, "peak_pstar_S1"] == 2.7 and table.loc[0, "rmse_pstar_mean"] == pytest.approx(0.15)
     assert (tmp_path / "dambreak_mesh_study.csv").exists() and (tmp_path / "dambreak_mesh_study.png").exists()
+
+
+@pytest.mark.engine
+@needs_openfoam
+def test_fluid_only_scene_starts_no_dem(coarse_run):
+    """Only OpenFOAM's tools ran: no LIGGGHTS input, log or dump in the case."""
+    _, _, result = coarse_run
+    names = {p.name for p in result.path.rglob("*")}
+    assert "log.interFoam" in names or any(n.startswith("log.interFoam") for n in names)
+    assert not any(n.startswith(("in.settle", "in.release", "log.settle", "log.release")) for n in names)
+    assert not (result.path / "snapshots").exists() and not (result.path / "restart").exists()
