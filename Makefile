@@ -34,7 +34,8 @@ test: setup
 	@$(VENV)/bin/python -m pytest -q -ra
 
 bench: setup
-	@$(PY) scripts/bench_dambreak.py --np $(NP) --out bench-results
+	@$(VENV)/bin/cfdemrun bench collapse
+	@$(VENV)/bin/cfdemrun bench dambreak
 
 clean:
 	rm -rf runs .pytest_cache

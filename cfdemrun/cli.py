@@ -222,15 +222,27 @@ def stress(scene, nranks, out, jobs):
 
 
 @main.command()
-@click.argument("scene", type=click.Choice(["collapse"]))
-@click.option("--out", type=click.Path(file_okay=False, path_type=Path), default=Path("bench-results/bench-collapse"),
-              show_default=True, help="directory of the points, bench.csv, pareto.csv/.png, bench.json")
+@click.argument("scene", type=click.Choice(["collapse", "dambreak"]))
+@click.option("--out", type=click.Path(file_okay=False, path_type=Path), default=None,
+              help="directory of the points and tables [default: bench-results/bench-<scene>]")
 @click.option("--tolerance", type=click.FloatRange(0, 1, min_open=True), default=0.05, show_default=True,
               help="relative final-runout error allowed for the recommended setting")
 @click.option("--jobs", type=click.IntRange(1, 64), default=1, show_default=True,
               help="points at once (1 keeps the timings honest)")
 def bench(scene, out, tolerance, jobs):
-    """Accuracy against wall time over the DEM step and Young's modulus; recommends the cheapest."""
+    """Accuracy against wall time: collapse over the DEM step and Young's modulus (recommends the
+    cheapest setting); dambreak over the cell size 15/10/5 mm against Lobovsky's measurements."""
+    out = out or Path("bench-results") / f"bench-{scene}"
+    if scene == "dambreak":
+        from .dambreak.bench import CELLS, mesh_study
+
+        try:
+            table = mesh_study(out, CELLS, "2d", np=1)
+        except (SceneError, RunError) as exc:
+            _fail(exc)
+        click.echo(f"results: {out / 'dambreak_mesh_study.csv'} and .png")
+        click.echo(table.to_string(index=False))
+        return
     from .bench import bench_collapse
 
     try:
