@@ -82,7 +82,6 @@ def run(scene: Scene, out: str | Path, np: int = 1, force: bool = False, resume:
     status = prepare_directory(scene, out, force, resume)
     (out / "plan.json").write_text(json.dumps(plan.to_dict(), indent=2))
     status.setdefault("wall_time_s", {})
-    t0 = time.monotonic()
     if "dem" in plan.engines:
         _run_dem(scene, plan, out, status, progress)
     from .post.report import report

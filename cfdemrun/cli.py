@@ -58,7 +58,7 @@ def _execute(data: dict, nranks, out, sets, dry_run, force, resume):
         return
     s = result.summary
     click.echo(f"results: {result.path}")
-    click.echo(f"  summary.json, runout.csv/.png, profiles.csv/.png, velocity_T*.png, forces_T*.png, vtk/")
+    click.echo("  summary.json, runout.csv/.png, profiles.csv/.png, velocity_T*.png, forces_T*.png, vtk/")
     click.echo(f"  final runout {s['final_runout']:.3f}, final height / h0 {s['final_height_ratio']:.3f}, "
                f"{s['particles']['final']} particles, wall time {sum(s['timings_s'].values()):.0f} s")
 

@@ -282,7 +282,7 @@ def check_scene(scene: Scene, nranks: int) -> None:
                 f"geometry.slope_toe: {g.slope_toe:.3g} m must lie inside the tank "
                 f"(geometry.tank_length = {g.tank_length:.3g} m)")
         if scene.slide_mass_height < 4 * d:
-            problems.append(f"geometry.column_length: the mass must be at least 4 diameters high")
+            problems.append("geometry.column_length: the mass must be at least 4 diameters high")
     if not problems:
         problems += _collision_resolution(scene, t_r)
     if problems:

@@ -1,6 +1,5 @@
 """The command line: bad input exits 2 with one line per problem and touches nothing."""
 import json
-import os
 
 from click.testing import CliRunner
 
