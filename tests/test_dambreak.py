@@ -14,7 +14,7 @@ from cfdemrun.dambreak.plan import make_plan
 from cfdemrun.dambreak.post import front_position
 from cfdemrun.dambreak.render import render_case
 from cfdemrun.dambreak.scene import build_scene
-from cfdemrun.dambreak.solve import SolverWatch
+from cfdemrun.foam_watch import FoamLogWatch
 from cfdemrun.errors import SceneError
 from cfdemrun.physics import G
 
@@ -123,7 +123,7 @@ def test_probe_reader_joins_restarts(tmp_path):
 
 
 def test_solver_watch_stops_on_nan_and_fatal_errors():
-    w = SolverWatch(1.0, "test", show_progress=False)
+    w = FoamLogWatch(1.0, "test", show_progress=False)
     assert w.check("Time = 0.25") is None and w.time == 0.25
     assert w.check("Courant Number mean: 0.1 max: 0.5") is None
     assert "NaN" in w.check("Courant Number mean: nan max: nan")

@@ -7,9 +7,9 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import os
 import shutil
-from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
@@ -17,6 +17,7 @@ import numpy as np
 
 from ..errors import RunError, SceneError
 from ..render import TEMPLATES, environment
+from ..foam_watch import FoamLogWatch
 from ..runner import mpi_command, run_engine
 from . import analytic
 from .analytic import Fluid
@@ -196,8 +197,9 @@ def run(case_dir: Path, nranks: int = 1, show_progress: bool = False) -> dict:
     logs.mkdir(exist_ok=True)
     walls = {}
 
-    def step(name: str, argv: list[str]) -> None:
-        walls[name] = run_engine(argv, case_dir, logs / f"{name}.log", name, 1, show_progress=False)
+    def step(name: str, argv: list[str], on_line=None) -> None:
+        walls[name] = run_engine(argv, case_dir, logs / f"{name}.log", name, 1, on_line=on_line,
+                                 show_progress=False)
 
     step("blockMesh", ["blockMesh"])
     step("setFields", ["setFields"])
@@ -206,23 +208,19 @@ def run(case_dir: Path, nranks: int = 1, show_progress: bool = False) -> dict:
         argv = mpi_command(nranks, [str(solver), "-parallel"])
     else:
         argv = ["stdbuf", "-oL", str(solver)]
-    with _yielding_mpi():
-        step("cfdemSolverVOF", argv)
+    # NaN, FOAM FATAL or a runaway Courant number stop it within one CFD step (exit code 3).
+    watch = FoamLogWatch(read_end_time(case_dir), "cfdemSolverVOF", show_progress)
+    try:
+        step("cfdemSolverVOF", argv, watch.check)
+    finally:
+        watch.close()
     return walls
 
 
-@contextmanager
-def _yielding_mpi():
-    """Idle MPI ranks yield the core: on a loaded 2-core machine busy-polling ranks made a
-    2-rank run 7x slower. Scoped to the solver launch; the caller's setting wins."""
-    key = "OMPI_MCA_mpi_yield_when_idle"
-    had = key in os.environ
-    os.environ.setdefault(key, "1")
-    try:
-        yield
-    finally:
-        if not had:
-            os.environ.pop(key, None)
+def read_end_time(case_dir: Path) -> float:
+    """endTime from the rendered controlDict (for the progress bar)."""
+    m = re.search(r"^\s*endTime\s+([^;\s]+)\s*;", (case_dir / "system" / "controlDict").read_text(), re.M)
+    return float(m.group(1)) if m else 1.0
 
 
 def read_trajectory(case_dir: Path) -> np.ndarray:
