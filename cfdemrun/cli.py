@@ -234,7 +234,7 @@ def bench(scene, out, tolerance, jobs):
     cheapest setting); dambreak over the cell size 15/10/5 mm against Lobovsky's measurements."""
     out = out or Path("bench-results") / f"bench-{scene}"
     if scene == "dambreak":
-        from .dambreak.bench import CELLS, mesh_study
+        from .dambreak.bench import CELLS, mesh_study, recommend
 
         try:
             table = mesh_study(out, CELLS, "2d", np=1)
@@ -242,6 +242,10 @@ def bench(scene, out, tolerance, jobs):
             _fail(exc)
         click.echo(f"results: {out / 'dambreak_mesh_study.csv'} and .png")
         click.echo(table.to_string(index=False))
+        rec = recommend(table)
+        click.echo("  no mesh puts the sensor-1 peak inside Lobovsky's band" if rec is None else
+                   f"  recommended: cell {rec['cell_m'] * 1e3:g} mm ({rec['criterion']}: "
+                   f"{rec['peak_pstar_S1']:.2f}), {rec['wall_time_s']:.0f} s")
         return
     from .bench import bench_collapse
 

@@ -257,3 +257,14 @@ def test_fluid_only_scene_starts_no_dem(coarse_run):
     assert "log.interFoam" in names or any(n.startswith("log.interFoam") for n in names)
     assert not any(n.startswith(("in.settle", "in.release", "log.settle", "log.release")) for n in names)
     assert not (result.path / "snapshots").exists() and not (result.path / "restart").exists()
+
+
+def test_mesh_recommendation_is_the_cheapest_inside_the_band():
+    import pandas as pd
+
+    from cfdemrun.dambreak.bench import recommend
+
+    t = pd.DataFrame({"cell_m": [0.015, 0.01, 0.005], "wall_time_s": [60, 300, 3000],
+                      "peak_in_band": [False, True, True], "peak_pstar_S1": [1.5, 2.6, 2.7]})
+    assert recommend(t)["cell_m"] == 0.01
+    assert recommend(t.assign(peak_in_band=False)) is None

@@ -98,3 +98,13 @@ def _plot(path: Path, table: pd.DataFrame) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
+
+
+def recommend(table: pd.DataFrame) -> dict | None:
+    """The cheapest mesh whose sensor-1 peak lies inside Lobovsky's 2.5-97.5 % band."""
+    ok = table[table["peak_in_band"].astype(bool)]
+    if ok.empty:
+        return None
+    row = ok.loc[ok["wall_time_s"].idxmin()]
+    return {"cell_m": float(row["cell_m"]), "wall_time_s": float(row["wall_time_s"]),
+            "peak_pstar_S1": float(row["peak_pstar_S1"]), "criterion": "sensor-1 peak inside 2.55-4.45"}
