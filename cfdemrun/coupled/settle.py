@@ -276,15 +276,23 @@ def compare(case: SettleCase, traj: np.ndarray) -> dict:
     }
 
 
-def settle(out: Path, nranks: int = 1, case: SettleCase | None = None, force: bool = False) -> dict:
-    """Render, run and compare scene 4; writes trajectory.csv and summary.json into out."""
-    case = case or SettleCase()
+def claim_case_dir(out: Path, force: bool) -> Path:
+    """An empty run directory; an old coupled case is replaced only with force, anything else never."""
     out = Path(out)
     if out.exists() and any(out.iterdir()):
         if not force:
-            raise SceneError([f"{out} is not empty: choose another directory or pass force"])
+            raise SceneError([f"out: {out} is not empty; choose another directory or pass --force"])
+        if not (out / "system" / "controlDict").exists():
+            raise SceneError([f"out: {out} is not a cfdemrun case directory; refusing to delete it"])
         shutil.rmtree(out)
     out.mkdir(parents=True, exist_ok=True)
+    return out
+
+
+def settle(out: Path, nranks: int = 1, case: SettleCase | None = None, force: bool = False) -> dict:
+    """Render, run and compare scene 4; writes trajectory.csv and summary.json into out."""
+    case = case or SettleCase()
+    out = claim_case_dir(out, force)
     render(case, out, nranks)
     walls = run(out, nranks)
     traj = read_trajectory(out)
@@ -308,5 +316,5 @@ def _jsonable(case: SettleCase) -> dict:
     return d
 
 
-__all__ = ["SettleCase", "case_from_overrides", "settle", "render", "render_templates", "run", "read_trajectory",
+__all__ = ["SettleCase", "claim_case_dir", "case_from_overrides", "settle", "render", "render_templates", "run", "read_trajectory",
            "read_timing", "compare"]

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import json
 import re
-import shutil
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
@@ -24,7 +23,7 @@ from ..runner import run_engine
 from . import analytic
 from .analytic import Fluid
 from .settle import TEMPLATE_DIR as SETTLE_TEMPLATES
-from .settle import read_timing, render_templates, shared_context
+from .settle import claim_case_dir, read_timing, render_templates, shared_context
 from .settle import run as run_settle_case
 
 TEMPLATE_DIR = "cfdem/suspension"
@@ -188,12 +187,7 @@ def fluid_at_rest(case: SuspensionCase, case_dir: Path, bed_top: float) -> dict:
 def suspension(out: Path, nranks: int = 1, case: SuspensionCase | None = None, force: bool = False) -> dict:
     """Render, run and measure; writes summary.json into out."""
     case = case or SuspensionCase()
-    out = Path(out)
-    if out.exists() and any(out.iterdir()):
-        if not force:
-            raise SceneError([f"{out} is not empty: choose another directory or pass force"])
-        shutil.rmtree(out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = claim_case_dir(out, force)
     render(case, out, nranks)
     walls = run(out, nranks)
 
