@@ -17,11 +17,16 @@ from .errors import SceneError
 Pos = dict(gt=0)
 
 
-class _Strict(BaseModel):
+class Strict(BaseModel):
+    """Every scene model: unknown keys refused, values frozen once validated."""
+
     model_config = ConfigDict(extra="forbid", frozen=True)
 
+    def to_yaml(self) -> str:
+        return yaml.safe_dump(self.model_dump(mode="json"), sort_keys=False)
 
-class Material(_Strict):
+
+class Material(Strict):
     """Glass beads (thesis Tables 2-1 and 4-1). Friction is per pair of materials."""
 
     diameter: float = Field(8e-4, gt=0, le=0.05, description="particle diameter [m]")
@@ -43,7 +48,7 @@ class Material(_Strict):
     )
 
 
-class Geometry(_Strict):
+class Geometry(Strict):
     """A quasi-2D slab of the lab tank: periodic across its width, walls elsewhere.
 
     collapse: a rectangular column (column_length x column_height) against the back wall
@@ -63,11 +68,11 @@ class Geometry(_Strict):
     slope_toe: float = Field(0.2, gt=0, description="x of the incline's toe [m] (slide)")
 
 
-class Gate(_Strict):
+class Gate(Strict):
     speed: float = Field(1.0, gt=0, le=100, description="upward gate speed [m/s]")
 
 
-class Numerics(_Strict):
+class Numerics(Strict):
     """How the DEM is integrated; the step follows from the Rayleigh criterion unless set."""
 
     rayleigh_fraction: float = Field(0.2, gt=0, le=1, description="DEM step / Rayleigh time")
@@ -80,7 +85,7 @@ class Numerics(_Strict):
     seed: int = Field(5731, gt=0, lt=2**31)
 
 
-class Outputs(_Strict):
+class Outputs(Strict):
     """What post-processing computes; times are dimensionless T = t / sqrt(h0 / g)."""
 
     runout_every_T: float = Field(0.1, gt=0, description="sampling of the runout time series")
@@ -91,7 +96,7 @@ class Outputs(_Strict):
     plots: bool = True
 
 
-class Scene(_Strict):
+class Scene(Strict):
     name: str = Field("collapse", min_length=1, max_length=80, pattern=r"^[A-Za-z0-9_.-]+$")
     material: Material = Material()
     geometry: Geometry = Geometry()
@@ -127,9 +132,6 @@ class Scene(_Strict):
         import math
         g = self.geometry
         return g.column_length * math.tan(math.radians(g.slope_angle_deg))
-
-    def to_yaml(self) -> str:
-        return yaml.safe_dump(self.model_dump(mode="json"), sort_keys=False)
 
 
 def format_validation_error(exc: ValidationError) -> list[str]:

@@ -8,18 +8,13 @@ from __future__ import annotations
 
 from typing import Literal
 
-import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import Field, ValidationError
 
 from ..errors import SceneError
-from ..scene import format_validation_error
+from ..scene import Strict, format_validation_error
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
-
-
-class Tank(_Strict):
+class Tank(Strict):
     """Lobovsky's tank; x along the tank from the upstream wall, z up, y across."""
 
     length: float = Field(1.61, gt=0, le=20, description="[m] downstream wall at x = length")
@@ -33,7 +28,7 @@ class Tank(_Strict):
                               "an open top lets ~1 % of the water out); open: an atmosphere patch")
 
 
-class Fluids(_Strict):
+class Fluids(Strict):
     water_density: float = Field(997.0, gt=0, le=1e5, description="[kg/m3]")
     water_nu: float = Field(8.9e-7, gt=0, le=1, description="kinematic viscosity [m2/s]")
     air_density: float = Field(1.0, gt=0, le=1e5, description="[kg/m3]")
@@ -41,11 +36,11 @@ class Fluids(_Strict):
     surface_tension: float = Field(0.072, ge=0, le=10, description="[N/m]")
 
 
-class Mesh(_Strict):
+class Mesh(Strict):
     cell: float = Field(0.01, ge=0.001, le=0.05, description="uniform cell size [m] (mesh study 0.015/0.01/0.005)")
 
 
-class Numerics(_Strict):
+class Numerics(Strict):
     """interFoam's time-step control and PIMPLE/MULES settings (Courant numbers measured, not guessed)."""
 
     max_courant: float = Field(
@@ -59,7 +54,7 @@ class Numerics(_Strict):
     momentum_predictor: bool = False
 
 
-class Sensors(_Strict):
+class Sensors(Strict):
     """Lobovsky's instruments (lobovsky2014_setup.csv)."""
 
     pressure_heights: list[float] = Field(
@@ -70,7 +65,7 @@ class Sensors(_Strict):
         description="x of the water-level probes [m]")
 
 
-class Outputs(_Strict):
+class Outputs(Strict):
     """Times are dimensionless, T = t sqrt(g / H)."""
 
     profiles_T: list[float] = Field(default_factory=lambda: [0.0, 0.91, 2.13, 3.27, 4.93, 5.85], max_length=20)
@@ -80,7 +75,7 @@ class Outputs(_Strict):
     plots: bool = True
 
 
-class DamBreakScene(_Strict):
+class DamBreakScene(Strict):
     name: str = Field("dambreak", min_length=1, max_length=80, pattern=r"^[A-Za-z0-9_.-]+$")
     tank: Tank = Tank()
     fluids: Fluids = Fluids()
@@ -89,9 +84,6 @@ class DamBreakScene(_Strict):
     sensors: Sensors = Sensors()
     outputs: Outputs = Outputs()
     end_T: float = Field(7.0, gt=0, le=100, description="end time in units of sqrt(H / g)")
-
-    def to_yaml(self) -> str:
-        return yaml.safe_dump(self.model_dump(mode="json"), sort_keys=False)
 
 
 def build_scene(data: dict) -> DamBreakScene:
