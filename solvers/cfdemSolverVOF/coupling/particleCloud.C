@@ -95,10 +95,10 @@ void particleCloud::checkTimeStep()
 }
 
 
-void particleCloud::initialise()
+void particleCloud::advanceParticles(const label demSteps)
 {
     timer_.start(phaseTimer::DEM);
-    dem_.run(0);
+    dem_.run(demSteps);
     timer_.stop();
 
     timer_.start(phaseTimer::EXCHANGE);
@@ -111,8 +111,14 @@ void particleCloud::initialise()
 
     timer_.start(phaseTimer::VOIDFRACTION);
     buildVoidFraction();
-    eps_.oldTime() == eps_;
     timer_.stop();
+}
+
+
+void particleCloud::initialise()
+{
+    advanceParticles(0);
+    eps_.oldTime() == eps_;
 
     Info<< "Coupling: " << dem_.size() << " particle(s) at the start" << endl;
 }
@@ -126,22 +132,7 @@ void particleCloud::evolve
     const volScalarField& mu
 )
 {
-    timer_.start(phaseTimer::DEM);
-    dem_.run(couplingInterval_);
-    timer_.stop();
-
-    timer_.start(phaseTimer::EXCHANGE);
-    dem_.pull();
-    timer_.stop();
-
-    timer_.start(phaseTimer::LOCATE);
-    locate();
-    timer_.stop();
-
-    timer_.start(phaseTimer::VOIDFRACTION);
-    buildVoidFraction();
-    timer_.stop();
-
+    advanceParticles(couplingInterval_);
     computeForces(U, p, rho, mu);
 
     timer_.start(phaseTimer::EXCHANGE);

@@ -68,6 +68,8 @@ class particleCloud
 
     void locate();
     void buildVoidFraction();
+    //- DEM steps, then fetch, locate and rebuild the void fraction (timed by phase)
+    void advanceParticles(label demSteps);
     void computeForces(const volVectorField& U, const volScalarField& p,
         const volScalarField& rho, const volScalarField& mu);
 
