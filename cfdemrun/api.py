@@ -82,7 +82,11 @@ def run(scene: Scene, out: str | Path, np: int = 1, force: bool = False, resume:
     status = prepare_directory(scene, out, force, resume)
     (out / "plan.json").write_text(json.dumps(plan.to_dict(), indent=2))
     status.setdefault("wall_time_s", {})
-    if "dem" in plan.engines:
+    if "cfd" in plan.engines:
+        _settle(scene, plan, out, status, progress)
+        _run_coupled(scene, plan, out, status, progress)
+    elif "dem" in plan.engines:
+        _settle(scene, plan, out, status, progress)
         _run_dem(scene, plan, out, status, progress)
     from .post.report import report
 
@@ -102,8 +106,9 @@ def _max_kinetic_energy(scene: Scene, plan: Plan) -> float:
     return 2.0 * mass * physics.G * max(plan.fill_top, plan.stages[1].box.hi[2])
 
 
-def _run_dem(scene: Scene, plan: Plan, out: Path, status: dict, progress: bool) -> None:
-    settle, release = plan.stages
+def _settle(scene: Scene, plan: Plan, out: Path, status: dict, progress: bool) -> None:
+    """The DEM settling stage behind the closed gate (dry and submerged scenes alike)."""
+    settle = plan.stages[0]
     watch = Watch(_max_kinetic_energy(scene, plan))
     (out / "restart").mkdir(exist_ok=True)
     if not status.get("settle_done"):
@@ -118,6 +123,29 @@ def _run_dem(scene: Scene, plan: Plan, out: Path, status: dict, progress: bool) 
         status["settle_done"] = True
         save_status(out, status)
 
+
+def _run_coupled(scene: Scene, plan: Plan, out: Path, status: dict, progress: bool) -> None:
+    """The submerged release, run by cfdemSolverVOF; an interrupted one starts again from the
+    settled column (the settle stage is kept)."""
+    from .coupled import granular
+
+    if status.get("release_done"):
+        return
+    status["state"] = "releasing"
+    save_status(out, status)
+    for sub in ("front", "snapshots", "forces"):
+        shutil.rmtree(out / sub, ignore_errors=True)
+    shutil.rmtree(out / granular.CFD_DIR, ignore_errors=True)
+    walls = granular.run_release(scene, plan, out, progress)
+    status["wall_time_s"]["release"] = walls.pop("release")
+    status["wall_time_s"]["cfd_tools"] = sum(walls.values())
+    status["release_done"] = True
+    save_status(out, status)
+
+
+def _run_dem(scene: Scene, plan: Plan, out: Path, status: dict, progress: bool) -> None:
+    release = plan.stages[1]
+    watch = Watch(_max_kinetic_energy(scene, plan))
     log = out / "log.release"
     done_step = latest_release_restart(out, log) if status.get("release_started") else 0
     if done_step >= release.steps:

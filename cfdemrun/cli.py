@@ -61,6 +61,10 @@ def _execute(data: dict, nranks, out, sets, dry_run, force, resume):
     click.echo("  summary.json, runout.csv/.png, profiles.csv/.png, velocity_T*.png, forces_T*.png, vtk/")
     click.echo(f"  final runout {s['final_runout']:.3f}, final height / h0 {s['final_height_ratio']:.3f}, "
                f"{s['particles']['final']} particles, wall time {sum(s['timings_s'].values()):.0f} s")
+    if "fluid" in s:
+        click.echo("  fluid: water_surface.csv/surfaces.png, fluid_velocity.csv/fluid_velocity_T*.png, cfd/ "
+                   f"(OpenFOAM case); water volume change {s['fluid']['water_volume'].get('relative_change', 0):.1e}, "
+                   f"St {s['regime']['St']:.2f}, r {s['regime']['r']:.2f} ({s['regime']['regime']})")
 
 
 @click.group()
@@ -69,18 +73,43 @@ def main():
     """Set up, run and post-process CFD-DEM simulations of gravity-driven granular flows."""
 
 
-@main.command()
-@common_options
-def collapse(nranks, out, sets, dry_run, force, resume):
-    """Dry granular column collapse (thesis 2.4.1), DEM only."""
-    _execute(_preset("collapse"), nranks, out, sets, dry_run, force, resume)
+submerged_option = click.option(
+    "--submerged", is_flag=True,
+    help="under water with air above: coupled CFD-DEM with cfdemSolverVOF (thesis 4.4.2 / 4.4.3)")
 
 
 @main.command()
+@submerged_option
 @common_options
-def slide(nranks, out, sets, dry_run, force, resume):
-    """Dry granular slide down a 45 degree incline (thesis 2.4.2), DEM only."""
-    _execute(_preset("slide"), nranks, out, sets, dry_run, force, resume)
+def collapse(submerged, nranks, out, sets, dry_run, force, resume):
+    """Granular column collapse: dry (thesis 2.4.1, DEM only) or --submerged (4.4.2, CFD-DEM)."""
+    _execute(_preset("collapse_submerged" if submerged else "collapse"), nranks, out, sets, dry_run, force, resume)
+
+
+@main.command()
+@submerged_option
+@common_options
+def slide(submerged, nranks, out, sets, dry_run, force, resume):
+    """Granular slide down a 45 degree incline: dry (2.4.2, DEM only) or --submerged (4.4.3, CFD-DEM)."""
+    _execute(_preset("slide_submerged" if submerged else "slide"), nranks, out, sets, dry_run, force, resume)
+
+
+@main.command()
+@click.argument("runs", nargs=-1, required=True, type=click.Path(file_okay=False, exists=True, path_type=Path))
+@click.option("--out", "png", type=click.Path(dir_okay=False, path_type=Path), default=Path("runout_compare.png"),
+              show_default=True, help="PNG to write (a CSV of the curves goes next to it)")
+@click.option("--label", "labels", multiple=True, help="legend label per run, in order [default: scene name]")
+def compare(runs, png, labels):
+    """Runout against T of finished runs on the same axes (e.g. dry vs submerged)."""
+    from .compare import compare_runs
+
+    try:
+        table = compare_runs(list(runs), png, list(labels))
+    except SceneError as exc:
+        _fail(exc)
+    click.echo(f"wrote {png} and {png.with_suffix('.csv')}")
+    for _, row in table.iterrows():
+        click.echo(f"  {row['label']}: final runout {row['final_runout']:.3f} at T = {row['end_T']:.2f}")
 
 
 @main.command("run")

@@ -50,17 +50,22 @@ def incline_height(scene: Scene, x: float) -> float:
     return scene.slide_top - x * math.tan(math.radians(g.slope_angle_deg))
 
 
+def gate_span(scene: Scene) -> tuple[float, float]:
+    """Lower and upper edge of the closed gate: from the floor (or incline) to 2 d above the mass."""
+    g, d = scene.geometry, scene.material.diameter
+    if g.kind == "collapse":
+        return 1e-6, g.column_height + 2 * d
+    return incline_height(scene, g.column_length) + 1e-6, scene.slide_top + 2 * d
+
+
 def write_meshes(scene: Scene, plan: Plan, case: Path) -> dict[str, str]:
     """STL files of the gate (and the incline of a slide); returns their paths by role."""
-    g, d = scene.geometry, scene.material.diameter
+    g = scene.geometry
     w = g.width
     mesh = case / "mesh"
     mesh.mkdir(exist_ok=True)
     x_gate = g.column_length
-    if g.kind == "collapse":
-        z_bottom, z_top = 1e-6, g.column_height + 2 * d
-    else:
-        z_bottom, z_top = incline_height(scene, x_gate) + 1e-6, scene.slide_top + 2 * d
+    z_bottom, z_top = gate_span(scene)
     write_stl(mesh / "gate.stl", "gate", [_xz_quad(x_gate, z_bottom, x_gate, z_top, w)], w)
     lift = plan.gate_lift
     write_stl(mesh / "gate_raised.stl", "gate", [_xz_quad(x_gate, z_bottom + lift, x_gate, z_top + lift, w)], w)

@@ -12,6 +12,7 @@ from dataclasses import asdict, dataclass, field
 
 from . import physics
 from .errors import SceneError
+from .fluid_plan import FluidPlan, make_fluid_plan
 from .scene import Scene
 
 # Memory of one LIGGGHTS particle with its neighbour list and contact history, measured on
@@ -79,6 +80,7 @@ class Plan:
     events: list[Event]
     runout_every_steps: int
     outputs: dict
+    fluid: FluidPlan | None = None
     warnings: list[str] = field(default_factory=list)
 
     def to_dict(self) -> dict:
@@ -175,12 +177,15 @@ def make_plan(scene: Scene, nranks: int = 1) -> Plan:
     settle_grid, settle_bal = processor_grid(nranks, settle_box, (mx0, 0, mz0), (mx1, g.width, fill_top), cutoff)
     release_grid, release_bal = processor_grid(nranks, release_box, (mx0, 0, mz0), (mx1, g.width, mz1), cutoff)
     settle_steps = int(math.ceil((num.settle_time + RELAX_TIME) / dt))
-    release_steps = int(math.ceil(release_time / dt))
+    # A submerged release is driven by the CFD: DEM events fall on coupling steps.
+    quantum = scene.fluid.coupling_interval if scene.fluid else 1
+    release_steps = int(math.ceil(release_time / dt / quantum)) * quantum
+    fluid = make_fluid_plan(scene, dt, release_steps, mz1, t_unit, nranks) if scene.fluid else None
     stages = [
         Stage("settle", settle_box, settle_grid, settle_bal, settle_steps),
         Stage("release", release_box, release_grid, release_bal, release_steps),
     ]
-    events = release_events(scene, dt, t_unit, gate_clear, release_steps)
+    events = release_events(scene, dt, t_unit, gate_clear, release_steps, quantum, restarts=not scene.fluid)
     every = max(1, int(round(scene.outputs.runout_every_T * t_unit / dt)))
 
     warnings = []
@@ -191,9 +196,13 @@ def make_plan(scene: Scene, nranks: int = 1) -> Plan:
     if overlap / d > 0.05:
         warnings.append(f"material.youngs_modulus: impact overlap {overlap / d:.1%} of a diameter exceeds 5 %")
 
+    if scene.fluid and scene.height_scale > scene.fluid.water_depth:
+        warnings.append(f"fluid.water_depth: {scene.fluid.water_depth:.3g} m leaves the top of the mass dry")
+
     return Plan(
-        engines=["dem"],
-        models={"contact": "hertz, tangential history (Coulomb limit)", "gravity": True, "fluid": None},
+        engines=["dem", "cfd"] if fluid else ["dem"],
+        models={"contact": "hertz, tangential history (Coulomb limit)", "gravity": True,
+                "fluid": fluid.models if fluid else None},
         np=nranks,
         timestep=dt,
         rayleigh_time=t_r,
@@ -221,28 +230,34 @@ def make_plan(scene: Scene, nranks: int = 1) -> Plan:
             "vtk": scene.outputs.vtk,
             "plots": scene.outputs.plots,
         },
+        fluid=fluid,
         warnings=warnings,
     )
 
 
-def release_events(scene: Scene, dt: float, t_unit: float, gate_clear: float, release_steps: int) -> list[Event]:
-    """Snapshots, force dumps, the gate's stop and restart points, in time order."""
+def release_events(scene: Scene, dt: float, t_unit: float, gate_clear: float, release_steps: int,
+                   quantum: int = 1, restarts: bool = True) -> list[Event]:
+    """Snapshots, force dumps, the gate's stop and restart points, in time order, on steps
+    that are multiples of quantum (the coupling interval of a submerged run, which writes no
+    DEM restarts: it resumes from the settled column)."""
     acts: dict[int, set[str]] = {}
 
     def add(step: int, action: str):
+        step = int(round(step / quantum)) * quantum
         acts.setdefault(min(max(step, 0), release_steps), set()).add(action)
 
     for T in {0.0, *scene.outputs.profiles_T, *scene.outputs.velocity_T, scene.end_T}:
         add(int(round(T * t_unit / dt)), "snapshot")
     for T in scene.outputs.forces_T:
         add(int(round(T * t_unit / dt)), "forces")
-    add(int(math.ceil(gate_clear / dt)), "gate_stop")
+    add(int(math.ceil(gate_clear / dt / quantum)) * quantum, "gate_stop")
     T = 1.0
-    while T < scene.end_T:
+    while restarts and T < scene.end_T:
         if T * t_unit > gate_clear:
             add(int(round(T * t_unit / dt)), "restart")
         T += 1.0
-    add(release_steps, "restart")
+    if restarts:
+        add(release_steps, "restart")
     order = ["gate_stop", "snapshot", "forces", "restart"]
     return [
         Event(step * dt, step, sorted(a, key=order.index), f"T{step * dt / t_unit:.2f}")

@@ -78,8 +78,14 @@ def render_settle(scene: Scene, plan: Plan, case: Path) -> Path:
     return _write(case / "in.settle", environment().get_template("liggghts/in.settle.j2").render(ctx))
 
 
-def render_release(scene: Scene, plan: Plan, case: Path, start_step: int = 0, restart_in: str | None = None) -> Path:
-    """The release script from step 0 (after settling) or resumed from a later restart."""
+def render_release(scene: Scene, plan: Plan, case: Path, start_step: int = 0, restart_in: str | None = None,
+                   coupled_dir: Path | None = None) -> Path:
+    """The release script from step 0 (after settling) or resumed from a later restart.
+
+    With coupled_dir (a submerged scene) the script goes there for cfdemSolverVOF, which runs
+    the DEM as a library from that directory: no "run" commands, the events go to dem_events,
+    and every path points back into the run directory.
+    """
     meshes = geometry.write_meshes(scene, plan, case)
     release = plan.stages[1]
     events, previous = [], start_step
@@ -91,21 +97,29 @@ def render_release(scene: Scene, plan: Plan, case: Path, start_step: int = 0, re
     gate_stop = next(ev.step for ev in plan.events if "gate_stop" in ev.actions)
     for sub in ("front", "snapshots", "forces", "restart"):
         (case / sub).mkdir(exist_ok=True)
+    io = "" if coupled_dir is None else os.path.relpath(case, coupled_dir) + "/"
     ctx = common_context(scene, plan) | {
         "walls": geometry.walls(scene, "release"),
-        "static_meshes": geometry.static_meshes(scene, "release", meshes),
+        "static_meshes": [m | {"stl": io + m["stl"]} for m in geometry.static_meshes(scene, "release", meshes)],
         "grid": release.grid,
         "resume": start_step > 0,
         "start_step": start_step,
         "restart_in": restart_in or "restart/settle.restart",
         "gate_moving": start_step < gate_stop,
-        "gate_stl": meshes["gate"] if start_step < gate_stop else meshes["gate_raised"],
+        "gate_stl": io + (meshes["gate"] if start_step < gate_stop else meshes["gate_raised"]),
         "gate_speed": scene.gate.speed,
         "front_every": plan.runout_every_steps,
         "events": events,
+        "coupled": coupled_dir is not None,
+        "coupling_interval": plan.fluid.coupling_interval if plan.fluid else 1,
+        "io": io,
     }
+    env = environment()
+    if coupled_dir is not None:
+        _write(coupled_dir / "dem_events", env.get_template("liggghts/dem_events.j2").render(ctx))
+        return _write(coupled_dir / "in.liggghts", env.get_template("liggghts/in.release.j2").render(ctx))
     name = "in.release" if start_step == 0 else f"in.release.resume_{start_step}"
-    return _write(case / name, environment().get_template("liggghts/in.release.j2").render(ctx))
+    return _write(case / name, env.get_template("liggghts/in.release.j2").render(ctx))
 
 
 def _prime_seed(seed: int, k: int) -> int:

@@ -96,6 +96,33 @@ class Outputs(Strict):
     plots: bool = True
 
 
+class Fluid(Strict):
+    """Water with air above it, solved by cfdemSolverVOF on a 2D mesh one cell thick in y.
+
+    The mesh is uniform, cells of `cell` in x and z and the slab width in y; the tank must be a
+    whole number of cells long and high and the gate must stand on a mesh face.
+    """
+
+    water_depth: float = Field(0.07, gt=0, description="still-water level above the floor [m]")
+    tank_height: float = Field(0.1, gt=0, description="height of the CFD box, open to the atmosphere on top [m]")
+    water_density: float = Field(1000.0, gt=0, description="[kg/m3]")
+    water_viscosity: float = Field(1e-3, gt=0, description="dynamic viscosity [Pa s]")
+    air_density: float = Field(1.0, gt=0, description="[kg/m3]")
+    air_viscosity: float = Field(1e-5, gt=0, description="dynamic viscosity [Pa s]")
+    surface_tension: float = Field(0.07, ge=0, description="[N/m]")
+    cell: float = Field(2.5e-3, gt=0, description="CFD cell size in x and z [m]")
+    coupling_interval: int = Field(20, ge=1, le=100000, description="DEM steps per CFD step and exchange")
+    max_courant: float = Field(0.5, gt=0, le=1, description="largest Courant number allowed at the gate speed "
+                                                            "or the fastest expected flow")
+    void_fraction_model: Literal["divided", "centre", "bigParticle"] = "divided"
+    void_fraction_min: float = Field(0.3, gt=0, lt=1, description="floor of the void fraction")
+    drag: Literal["DiFelice", "SchillerNaumann"] = "DiFelice"
+    gate_in_fluid: bool = Field(True, description="the gate is an impermeable plate lifted through the fluid too "
+                                                  "(false: the thesis's set-up, gate in the DEM only)")
+    turbulence: Literal["laminar", "kEpsilon"] = "laminar"
+    write_every_T: float = Field(1.0, gt=0, description="interval of the fluid fields written [T]")
+
+
 class Scene(Strict):
     name: str = Field("collapse", min_length=1, max_length=80, pattern=r"^[A-Za-z0-9_.-]+$")
     material: Material = Material()
@@ -104,7 +131,7 @@ class Scene(Strict):
     numerics: Numerics = Numerics()
     outputs: Outputs = Outputs()
     end_T: float = Field(7.0, gt=0, le=1000, description="end time in units of sqrt(h0/g) after the gate opens")
-    fluid: None = Field(None, description="dry scenes only for now; submerged scenes come with cfdemSolverVOF")
+    fluid: Fluid | None = Field(None, description="absent: dry (DEM only); present: submerged (CFD-DEM)")
 
     @model_validator(mode="after")
     def _times_inside_run(self):

@@ -79,3 +79,50 @@ def _finish_xz(fig, ax, mappable, label: str, title: str, path: Path) -> None:
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
+
+
+def surfaces_plot(path: Path, grains: pd.DataFrame, water: pd.DataFrame,
+                  floor: tuple[np.ndarray, np.ndarray] | None) -> None:
+    """Granular surface (solid lines) and water surface (dashed) at the same times."""
+    fig, ax = plt.subplots(figsize=(7, 3.5))
+    for k, (label, g) in enumerate(water.groupby("label", sort=False)):
+        colour = f"C{k}"
+        ax.plot(g["x"], g["z_surface"], "--", color=colour, lw=1)
+        mass = grains[grains["label"] == label]
+        ax.plot(mass["x"], mass["height"], "-", color=colour, label=label)
+    if floor is not None:
+        ax.plot(*floor, "k-", lw=1)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("height [m]")
+    ax.set_title("granular surface (solid) and water surface (dashed)", fontsize=9)
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def fluid_velocity_plot(path: Path, grid: pd.DataFrame, cell: float, grains: pd.DataFrame, title: str) -> None:
+    """Water speed and direction, with the granular surface drawn over it."""
+    fig, ax = plt.subplots(figsize=(7, 3))
+    sc = ax.scatter(grid["x"], grid["z"], c=grid["speed"], s=6, marker="s", cmap="viridis")
+    step = max(1, len(grid) // 1500)
+    q = grid.iloc[::step]
+    ax.quiver(q["x"], q["z"], q["ux"], q["uz"], scale_units="xy",
+              scale=max(q["speed"].max(), 1e-9) / (3 * cell), width=0.0015)
+    ax.plot(grains["x"], grains["height"], "w-", lw=1.2)
+    _finish_xz(fig, ax, sc, "|u| water [m/s]", title, path)
+
+
+def runout_compare_plot(path: Path, curves: list[tuple[str, pd.DataFrame]], ylabel: str) -> None:
+    """Runout against T of several runs on the same axes (dry vs submerged, frictions...)."""
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for label, runout in curves:
+        ax.plot(runout["T"], runout["runout"], "-", lw=1.5, label=label)
+    ax.set_xlabel(r"$T = t / \sqrt{h_0 / g}$")
+    ax.set_ylabel(ylabel)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="lower right")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)

@@ -122,8 +122,7 @@ def report(scene: Scene, plan: Plan, out: Path, status: dict):
         "final_max_speed_m_s": float(speed_final.max()),
         "at_rest": bool(speed_final.mean() < static),
         "static_speed_m_s": static,
-        "regime": physics.regime_numbers(d, scene.material.density, 1.204, 1.813e-5,
-                                         1.0 if g.kind == "collapse" else math.sin(math.radians(g.slope_angle_deg))),
+        "regime": _regime(scene),
         "time_unit_s": t_unit,
         "end_T": T_final,
         "plan": {"timestep_s": plan.timestep, "rayleigh_fraction": plan.rayleigh_fraction,
@@ -149,19 +148,32 @@ def report(scene: Scene, plan: Plan, out: Path, status: dict):
     if scene.outputs.plots:
         _plots(scene, out, runout, profiles, velocity, force_tables, summary, cell)
     tables = {"runout": runout, "profiles": profiles, "velocity": velocity}
+    if scene.fluid:
+        from .fluid import report_fluid
+
+        tables |= report_fluid(scene, plan, out, summary, profiles)
     return Result(out, summary, tables)
+
+
+def _regime(scene: Scene) -> dict:
+    """Courrech du Pont's St and r for the ambient fluid: water when submerged, else air."""
+    g, m, f = scene.geometry, scene.material, scene.fluid
+    sin_theta = 1.0 if g.kind == "collapse" else math.sin(math.radians(g.slope_angle_deg))
+    rho_f, mu_f = (f.water_density, f.water_viscosity) if f else (1.204, 1.813e-5)
+    return {"fluid": "water" if f else "air"} | physics.regime_numbers(m.diameter, m.density, rho_f, mu_f, sin_theta)
 
 
 def _plots(scene, out, runout, profiles, velocity, force_tables, summary, cell):
     g = scene.geometry
     if g.kind == "collapse":
         ref = summary["reference"]["runout_lube2005"]
-        plots.runout_plot(out / "runout.png", runout, f"DEM, a = {summary['aspect_ratio']:.2f}", ref,
-                          "Lube et al. 2005: 1.2 a", (1.0, 3.0), r"$(L - l_0) / l_0$",
-                          band=tuple(summary["reference"]["runout_range_published"]),
-                          band_label="published 1.2 a - 1.8 a")
+        plots.runout_plot(out / "runout.png", runout,
+                          f"{'CFD-DEM, submerged' if scene.fluid else 'DEM'}, a = {summary['aspect_ratio']:.2f}", ref,
+                          "Lube et al. 2005 (dry): 1.2 a", (1.0, 8.0) if scene.fluid else (1.0, 3.0),
+                          r"$(L - l_0) / l_0$", band=tuple(summary["reference"]["runout_range_published"]),
+                          band_label="dry, published 1.2 a - 1.8 a")
     else:
-        plots.runout_plot(out / "runout.png", runout, "DEM slide", None, "", (1.5, 3.5), r"$(l - l_g) / l_g$")
+        plots.runout_plot(out / "runout.png", runout, "CFD-DEM submerged slide" if scene.fluid else "DEM slide", None, "", (1.5, 3.5), r"$(l - l_g) / l_g$")
     xs = np.linspace(0, g.tank_length, 200)
     plots.profiles_plot(out / "profiles.png", profiles, (xs, _floor(scene, xs)))
     for T, grid in velocity.groupby("T"):

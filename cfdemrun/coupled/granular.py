@@ -1,0 +1,165 @@
+"""Submerged granular scenes (thesis 4.4.2, 4.4.3): the release stage run by cfdemSolverVOF.
+
+The DEM settles the mass dry first (the dry scenes' settle stage, LIGGGHTS alone); then the
+OpenFOAM case in <run>/cfd is meshed (blockMesh; for a slide, the cells under the incline are
+removed with topoSet + subsetMesh), the water is filled in with setFields, and the coupled
+solver runs LIGGGHTS as a library from the settled restart. The DEM writes its dumps into the
+run directory exactly as a dry release does, so the dry post-processing applies unchanged.
+"""
+from __future__ import annotations
+
+import math
+import os
+import re
+import shutil
+from pathlib import Path
+
+from .. import render
+from ..errors import RunError
+from ..foam_watch import FoamLogWatch
+from ..physics import G
+from ..plan import Plan
+from ..runner import mpi_command, run_engine
+from ..scene import Scene
+from .settle import render_templates, solver_path
+
+CFD_DIR = "cfd"
+RECONSTRUCTED = "(alpha.water U voidfraction)"
+
+
+def template_dirs(scene: Scene) -> list[str]:
+    dirs = ["cfdem/granular"]
+    if scene.fluid.turbulence == "kEpsilon":
+        dirs.append("cfdem/granular_kepsilon")
+    return dirs
+
+
+def _solid_boxes(scene: Scene, plan: Plan) -> list[tuple[float, float, float]]:
+    """One box per mesh column left of the toe, up to the incline at the column's centre:
+    a cell whose centre lies under the incline is removed (a staircase of the 45 degree wall)."""
+    from ..geometry import incline_height
+
+    f = plan.fluid
+    boxes = []
+    for i in range(f.cells[0]):
+        x0, x1 = i * f.cell, (i + 1) * f.cell
+        top = incline_height(scene, 0.5 * (x0 + x1))
+        if top > 0:
+            boxes.append((x0, x1, top))
+    return boxes
+
+
+def context(scene: Scene, plan: Plan) -> dict:
+    fl, f, g = scene.fluid, plan.fluid, scene.geometry
+    # Turbulence starts from 1 % intensity of the velocity scale, mixing length of a cell.
+    k0 = 1.5 * (0.01 * f.velocity_scale) ** 2
+    return {
+        "box": [g.tank_length, g.width, fl.tank_height],
+        "cells": list(f.cells),
+        "water_depth": fl.water_depth,
+        "end_time": f.end_time,
+        "dt_cfd": f.dt,
+        "write_every_steps": f.write_every_steps,
+        "nranks": plan.np,
+        "cfd_grid": list(f.grid),
+        "water": {"rho": fl.water_density, "nu": fl.water_viscosity / fl.water_density},
+        "air": {"rho": fl.air_density, "nu": fl.air_viscosity / fl.air_density},
+        "sigma": fl.surface_tension,
+        "gravity": G,
+        "coupling_interval": f.coupling_interval,
+        "void_fraction_model": fl.void_fraction_model,
+        "smoothing_radius": 2 * f.cell,
+        "drag_model": fl.drag,
+        "void_fraction_min": fl.void_fraction_min,
+        "gate": f.gate,
+        "turbulence": fl.turbulence,
+        "k_init": k0,
+        "epsilon_init": 0.09 ** 0.75 * k0 ** 1.5 / f.cell,
+        "solid_boxes": _solid_boxes(scene, plan) if g.kind == "slide" else [],
+    }
+
+
+def render_case(scene: Scene, plan: Plan, out: Path) -> Path:
+    """The OpenFOAM case, the DEM script and its events in <out>/cfd."""
+    case = out / CFD_DIR
+    render_templates(template_dirs(scene), context(scene, plan), case)
+    render.render_release(scene, plan, out, coupled_dir=case)
+    (case / "case.foam").touch()  # ParaView opens the fluid fields from this file
+    return case
+
+
+def _tool(case: Path, name: str, argv: list[str], walls: dict) -> None:
+    walls[name] = run_engine(argv, case, case / "logs" / f"{name}.log", name, 1, show_progress=False)
+
+
+def mesh_case(scene: Scene, plan: Plan, case: Path) -> dict:
+    """blockMesh, (topoSet + subsetMesh), 0.orig -> 0, setFields, (decomposePar)."""
+    (case / "logs").mkdir(exist_ok=True)
+    walls: dict = {}
+    _tool(case, "blockMesh", ["blockMesh"], walls)
+    if scene.geometry.kind == "slide":
+        _tool(case, "topoSet", ["topoSet"], walls)
+        _tool(case, "subsetMesh", ["subsetMesh", "fluid", "-patch", "walls", "-overwrite"], walls)
+    shutil.rmtree(case / "0", ignore_errors=True)
+    shutil.copytree(case / "0.orig", case / "0")
+    _tool(case, "setFields", ["setFields"], walls)
+    if plan.np > 1:
+        _tool(case, "decomposePar", ["decomposePar", "-force"], walls)
+    return walls
+
+
+def run_release(scene: Scene, plan: Plan, out: Path, progress: bool) -> dict:
+    """Render, mesh and run the coupled release; returns wall times [s] by step."""
+    solver = solver_path()
+    if not os.access(solver, os.X_OK):
+        raise RunError(f"cfdemSolverVOF not built at {solver}: run 'make setup'")
+    case = render_case(scene, plan, out)
+    walls = mesh_case(scene, plan, case)
+    if plan.np > 1:
+        argv = mpi_command(plan.np, [str(solver), "-parallel"])
+    else:
+        argv = ["stdbuf", "-oL", "-eL", str(solver)]
+    log = out / "log.release"
+    watch = FoamLogWatch(plan.fluid.end_time, "release (CFD-DEM)", progress)
+    try:
+        walls["release"] = run_engine(argv, case, log, "release (CFD-DEM)", 1, on_line=watch.check,
+                                      show_progress=False)
+    except RunError as exc:
+        dem_error = _dem_error(case / "log.liggghts")
+        if dem_error:
+            raise RunError(f"release (CFD-DEM): LIGGGHTS stopped: {dem_error}; logs: {log}, "
+                           f"{case / 'log.liggghts'}") from None
+        raise exc
+    finally:
+        watch.close()
+    if plan.np > 1:
+        _tool(case, "reconstructPar", ["reconstructPar", "-newTimes", "-fields", RECONSTRUCTED], walls)
+    return walls
+
+
+def _dem_error(log: Path) -> str:
+    if not log.exists():
+        return ""
+    for line in log.read_text(errors="replace").splitlines():
+        if line.startswith("ERROR"):
+            return line.strip()
+    return ""
+
+
+def water_volumes(log: Path) -> list[float]:
+    """sum(eps alpha1 V) of every CFD step the solver reported, in order."""
+    pat = re.compile(r"^Water volume sum\(eps alpha1 V\) = (\S+)")
+    return [float(m.group(1)) for line in log.read_text(errors="replace").splitlines() if (m := pat.match(line))]
+
+
+def written_times(case: Path) -> dict[float, Path]:
+    """Reconstructed time directories holding the fluid fields, by time [s]."""
+    out = {}
+    for d in case.iterdir():
+        try:
+            t = float(d.name)
+        except ValueError:
+            continue
+        if d.is_dir() and (d / "alpha.water").exists() and math.isfinite(t):
+            out[t] = d
+    return dict(sorted(out.items()))

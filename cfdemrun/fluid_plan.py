@@ -1,0 +1,132 @@
+"""The fluid half of a submerged scene's plan: mesh, CFD step, coupling, gate, checks.
+
+cfdemSolverVOF runs the release stage: one CFD step per DEM coupling interval, on a uniform
+mesh one cell thick in y (the DEM slab's width), so the periodic DEM slab and the 2D flow
+see the same cross-section. Everything here is decided before anything is launched; unstable
+or impossible settings become one-line SceneErrors naming the field.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from . import physics
+from .errors import SceneError
+from .scene import Scene
+
+# Largest particle diameter / cell size each void fraction model tolerates (the solver's own
+# limits, coupling/voidFractionModel.C): the unresolved model needs cells larger than grains.
+MAX_DIAMETER_TO_CELL = {"centre": 0.35, "divided": 1.0, "bigParticle": 2.0}
+# The explicit exchange must be much faster than a grain's response to the fluid.
+MAX_COUPLING_OVER_RELAXATION = 0.1
+# Above the water, the fluid gate keeps rising this far before it is gone [cells].
+GATE_EXIT_CELLS = 2
+
+
+@dataclass
+class FluidPlan:
+    cell: float
+    cells: tuple[int, int, int]
+    dt: float
+    coupling_interval: int
+    end_time: float
+    write_every_steps: int
+    velocity_scale: float
+    courant: float
+    capillary_dt: float
+    relaxation_time: float
+    grid: tuple[int, int, int]
+    gate: dict | None
+    incline: dict | None
+    models: dict
+    regime: dict
+
+
+def _whole_cells(length: float, cell: float) -> int | None:
+    n = round(length / cell)
+    return n if n >= 1 and abs(n * cell - length) <= 1e-9 + 1e-6 * cell else None
+
+
+def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: float,
+                    t_unit: float, nranks: int) -> FluidPlan:
+    f, m, g = scene.fluid, scene.material, scene.geometry
+    problems = []
+    cells = {}
+    for key, length in (("geometry.tank_length", g.tank_length), ("fluid.tank_height", f.tank_height),
+                        ("geometry.column_length", g.column_length)):
+        n = _whole_cells(length, f.cell)
+        if n is None:
+            lo = math.floor(length / f.cell) * f.cell
+            problems.append(f"{key}: {length:.6g} m must be a whole number of fluid.cell = {f.cell:.4g} m "
+                            f"(e.g. {lo:.6g} or {lo + f.cell:.6g})")
+        cells[key] = n
+    ratio = m.diameter / f.cell
+    limit = MAX_DIAMETER_TO_CELL[f.void_fraction_model]
+    if ratio > limit:
+        problems.append(f"fluid.cell: {f.cell:.4g} m is too small for particles of {m.diameter:.4g} m with the "
+                        f"'{f.void_fraction_model}' void fraction model (diameter / cell {ratio:.2f} must be "
+                        f"<= {limit}; cell >= {m.diameter / limit:.4g} m)")
+    if not 0 < f.water_depth < f.tank_height:
+        problems.append(f"fluid.water_depth: {f.water_depth:.4g} m must lie in (0, fluid.tank_height = "
+                        f"{f.tank_height:.4g} m)")
+    if mass_top + 4 * m.diameter > f.tank_height:
+        problems.append(f"fluid.tank_height: {f.tank_height:.4g} m must exceed the top of the granular mass by "
+                        f"4 diameters (>= {mass_top + 4 * m.diameter:.4g} m): grains above the mesh feel no fluid")
+
+    dt = f.coupling_interval * dt_dem
+    drop = scene.height_scale if g.kind == "collapse" else scene.slide_top
+    u_scale = max(scene.gate.speed if f.gate_in_fluid else 0.0, math.sqrt(2 * physics.G * drop))
+    courant = u_scale * dt / f.cell
+    if courant > f.max_courant:
+        problems.append(
+            f"fluid.coupling_interval: {f.coupling_interval} DEM steps give a CFD step of {dt:.3g} s and a Courant "
+            f"number {courant:.2f} at {u_scale:.2f} m/s; allowed <= fluid.max_courant = {f.max_courant} "
+            f"(coupling_interval <= {int(f.max_courant * f.cell / (u_scale * dt_dem))})")
+    rho_mean = 0.5 * (f.water_density + f.air_density)
+    capillary = math.sqrt(rho_mean * f.cell**3 / (2 * math.pi * f.surface_tension)) if f.surface_tension > 0 else math.inf
+    if dt > capillary:
+        problems.append(f"fluid.coupling_interval: the CFD step {dt:.3g} s exceeds the capillary limit "
+                        f"{capillary:.3g} s of {f.cell:.4g} m cells (Brackbill)")
+    tau = m.density * m.diameter**2 / (18 * f.water_viscosity)
+    if dt > MAX_COUPLING_OVER_RELAXATION * tau:
+        problems.append(f"fluid.coupling_interval: the exchange interval {dt:.3g} s must stay below "
+                        f"{MAX_COUPLING_OVER_RELAXATION} x the grains' relaxation time {tau:.3g} s")
+    if problems:
+        raise SceneError(problems)
+
+    nx, nz = cells["geometry.tank_length"], cells["fluid.tank_height"]
+    gate = None
+    if f.gate_in_fluid:
+        from .geometry import gate_span
+
+        z_bottom, _ = gate_span(scene)
+        gate = {"x": g.column_length, "z_bottom": z_bottom, "z_top": f.tank_height,
+                "velocity": scene.gate.speed,
+                "gone_after_s": (f.water_depth + GATE_EXIT_CELLS * f.cell - z_bottom) / scene.gate.speed}
+    incline = None
+    if g.kind == "slide":
+        incline = {"top": scene.slide_top, "toe": g.slope_toe}
+    sin_theta = 1.0 if g.kind == "collapse" else math.sin(math.radians(g.slope_angle_deg))
+    return FluidPlan(
+        cell=f.cell,
+        cells=(nx, 1, nz),
+        dt=dt,
+        coupling_interval=f.coupling_interval,
+        end_time=release_steps * dt_dem,
+        write_every_steps=max(1, round(f.write_every_T * t_unit / dt)),
+        velocity_scale=u_scale,
+        courant=courant,
+        capillary_dt=capillary,
+        relaxation_time=tau,
+        grid=cfd_grid(nranks, nx, nz),
+        gate=gate,
+        incline=incline,
+        models={"void_fraction": f.void_fraction_model, "drag": f.drag, "turbulence": f.turbulence,
+                "free_surface": "VOF (MULES)", "gate_in_fluid": f.gate_in_fluid},
+        regime=physics.regime_numbers(m.diameter, m.density, f.water_density, f.water_viscosity, sin_theta),
+    )
+
+
+def cfd_grid(nranks: int, nx: int, nz: int) -> tuple[int, int, int]:
+    """Slabs along the longer direction of the 2D mesh (simple decomposition)."""
+    return (nranks, 1, 1) if nx >= nz else (1, 1, nranks)

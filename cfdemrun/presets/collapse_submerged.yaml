@@ -1,0 +1,25 @@
+# Submerged granular column collapse (thesis 4.4.2): the dry collapse's beads under 0.07 m of
+# water with air above, coupled CFD-DEM (cfdemSolverVOF). Thesis friction set: particle-particle
+# 0.4, particle-wall 0.1 (its best fit: water lowers the wall friction), particle-gate 0.4.
+name: collapse_submerged
+geometry:
+  kind: collapse
+  column_length: 0.0975
+  column_height: 0.048
+  tank_length: 0.2925      # 3 l0 = 117 cells of 2.5 mm
+  width: 0.0024            # periodic DEM slab, 3 diameters = the mesh's one cell in y
+material:
+  friction_wall: 0.1
+  friction_gate: 0.4
+  # the dry preset's calibration (deposit angle = repose angle of glass beads), same beads
+  rolling_friction: 0.45
+fluid:
+  water_depth: 0.07
+  tank_height: 0.1
+  cell: 0.0025             # cell / particle = 3.125, 'divided' void fraction
+  coupling_interval: 20    # CFD step 2e-4 s
+end_T: 16.0                # the thesis sees deceleration from T ~ 8
+outputs:
+  profiles_T: [0, 2, 5, 8]
+  velocity_T: [2, 4, 6]
+  forces_T: [2]

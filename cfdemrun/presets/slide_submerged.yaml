@@ -1,0 +1,25 @@
+# Submerged granular slide (thesis 4.4.3): the dry slide's triangular mass on the 45 degree
+# incline under 0.25 m of water in the 0.7 m x 0.3 m tank, coupled CFD-DEM (cfdemSolverVOF).
+# Material as the submerged collapse (thesis): particle-wall 0.1, particle-gate 0.4.
+name: slide_submerged
+geometry:
+  kind: slide
+  column_length: 0.06      # gate position = base of the triangle (24 cells)
+  slope_angle_deg: 45
+  slope_toe: 0.2
+  tank_length: 0.7         # 280 cells of 2.5 mm
+  width: 0.0024
+material:
+  friction_wall: 0.1
+  friction_gate: 0.4
+  rolling_friction: 0.45
+fluid:
+  water_depth: 0.25
+  tank_height: 0.3
+  cell: 0.0025
+  coupling_interval: 20
+end_T: 12.0
+outputs:
+  profiles_T: [2, 3, 4, 5]
+  velocity_T: [2, 4]
+  forces_T: [2]

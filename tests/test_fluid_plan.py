@@ -1,0 +1,89 @@
+"""Submerged scenes' plans: mesh, coupling, gate, regime numbers and the up-front refusals."""
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from cfdemrun.errors import SceneError
+from cfdemrun.plan import make_plan
+from cfdemrun.scene import apply_sets, build_scene, load_preset
+
+REFDATA = Path(__file__).resolve().parents[1].parent / "shared" / "refdata"
+
+
+def submerged(kind="collapse", *sets):
+    return build_scene(apply_sets(load_preset(f"{kind}_submerged"), list(sets)))
+
+
+def refused(*sets, kind="collapse") -> list[str]:
+    with pytest.raises(SceneError) as err:
+        make_plan(submerged(kind, *sets), 2)
+    return err.value.problems
+
+
+def test_submerged_collapse_runs_both_engines_on_the_thesis_mesh():
+    plan = make_plan(submerged(), 2)
+    assert plan.engines == ["dem", "cfd"]
+    f = plan.fluid
+    assert f.cells == (117, 1, 40)  # 2.5 mm cells: cell / particle = 3.125
+    assert f.models["void_fraction"] == "divided" and f.models["turbulence"] == "laminar"
+    assert f.dt == pytest.approx(f.coupling_interval * plan.timestep)
+    assert f.courant <= 0.5
+    assert f.gate == pytest.approx({"x": 0.0975, "z_bottom": 1e-6, "z_top": 0.1, "velocity": 1.0,
+                                    "gone_after_s": 0.075 - 1e-6})
+
+
+def test_dry_scenes_plan_no_cfd():
+    plan = make_plan(build_scene(load_preset("collapse")), 2)
+    assert plan.engines == ["dem"] and plan.fluid is None
+
+
+def test_coupled_events_fall_on_coupling_steps_and_write_no_dem_restarts():
+    plan = make_plan(submerged(), 2)
+    k = plan.fluid.coupling_interval
+    assert plan.stages[1].steps % k == 0
+    assert all(ev.step % k == 0 for ev in plan.events)
+    assert not any("restart" in ev.actions for ev in plan.events)
+    assert any("gate_stop" in ev.actions for ev in plan.events)
+
+
+@pytest.mark.skipif(not (REFDATA / "granular_fluid_regime_numbers.csv").exists(), reason="shared/refdata not present")
+@pytest.mark.parametrize("kind,case", [("collapse", "submerged column collapse"), ("slide", "submerged slide 45deg")])
+def test_regime_numbers_match_the_reference_table(kind, case):
+    ref = pd.read_csv(REFDATA / "granular_fluid_regime_numbers.csv", comment="#").set_index("case").loc[case]
+    regime = make_plan(submerged(kind), 1).fluid.regime
+    # the table uses water at 20 C (998.2 kg/m3, 1.002 mPa s); the presets use 1000 and 1.0
+    assert regime["St"] == pytest.approx(ref["St"], rel=0.01)
+    assert regime["r"] == pytest.approx(ref["r"], rel=0.01)
+    assert regime["regime"] == ref["regime"] == "inertial"
+
+
+def test_slide_mesh_and_gate_on_the_incline():
+    plan = make_plan(submerged("slide"), 2)
+    assert plan.fluid.cells == (280, 1, 120)
+    assert plan.fluid.gate["z_bottom"] == pytest.approx(0.14, abs=1e-5)
+    assert plan.fluid.incline == {"top": pytest.approx(0.2), "toe": 0.2}
+
+
+def test_cells_smaller_than_grains_are_refused():
+    (line,) = refused("fluid.cell=0.0005", "fluid.coupling_interval=2")
+    assert line.startswith("fluid.cell:") and "cell >= 0.0008 m" in line
+    make_plan(submerged("collapse", "fluid.void_fraction_model=centre"), 1)  # d / cell = 0.32 <= 0.35
+    lines = refused("fluid.cell=0.0015", "fluid.void_fraction_model=centre", "fluid.coupling_interval=5",
+                    "geometry.tank_length=0.291", "geometry.column_length=0.096", "fluid.tank_height=0.099")
+    assert lines == ["fluid.cell: 0.0015 m is too small for particles of 0.0008 m with the 'centre' void fraction "
+                     "model (diameter / cell 0.53 must be <= 0.35; cell >= 0.002286 m)"]
+
+
+def test_courant_and_tank_multiples_are_refused():
+    lines = refused("fluid.coupling_interval=200")
+    assert any(p.startswith("fluid.coupling_interval:") and "Courant number" in p for p in lines)
+    assert refused("geometry.tank_length=0.291") == [
+        "geometry.tank_length: 0.291 m must be a whole number of fluid.cell = 0.0025 m (e.g. 0.29 or 0.2925)"]
+
+
+def test_water_and_tank_height_are_checked():
+    assert refused("fluid.water_depth=0.2")[0].startswith("fluid.water_depth:")
+    assert refused("fluid.tank_height=0.05", "fluid.water_depth=0.04")[0].startswith("fluid.tank_height:")
+    warn = make_plan(submerged("collapse", "fluid.water_depth=0.04"), 1).warnings
+    assert any(w.startswith("fluid.water_depth:") for w in warn)
