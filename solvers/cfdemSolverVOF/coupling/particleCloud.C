@@ -39,7 +39,8 @@ particleCloud::particleCloud
         caseFile(mesh, dict_.get<fileName>("demScript")),
         caseFile(mesh, dict_.getOrDefault<fileName>("demLog", "log.liggghts"))
     ),
-    voidFraction_(voidFractionModel::New(dict_, mesh)),
+    locator_(mesh),
+    voidFraction_(voidFractionModel::New(dict_, mesh, locator_)),
     drag_(dragModel::New(dict_)),
     timer_(timer),
     eps_(eps),
@@ -154,7 +155,7 @@ void particleCloud::locate()
     {
         const point x(dem_.x(i)[0], dem_.x(i)[1], dem_.x(i)[2]);
         const scalar r = dem_.radius(i);
-        const label c = (r > 0 ? mesh_.findCell(x) : -1);
+        const label c = (r > 0 ? locator_.findCell(x) : -1);
         centreCell_[i] = c;
         if (r > 0)
         {

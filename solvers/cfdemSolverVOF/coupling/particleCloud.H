@@ -31,6 +31,7 @@
 #include "IOdictionary.H"
 
 #include "demEngine.H"
+#include "cellLocator.H"
 #include "voidFractionModel.H"
 #include "dragModel.H"
 #include "phaseTimer.H"
@@ -47,6 +48,7 @@ class particleCloud
     scalar epsMin_;
     bool twoWay_;
     demEngine dem_;
+    cellLocator locator_;
     autoPtr<voidFractionModel> voidFraction_;
     autoPtr<dragModel> drag_;
     phaseTimer& timer_;

@@ -9,11 +9,13 @@ namespace Foam
 voidFractionModel::voidFractionModel
 (
     const fvMesh& mesh,
+    const cellLocator& locator,
     const word& name,
     scalar maxRatio
 )
 :
     mesh_(mesh),
+    locator_(locator),
     name_(name),
     maxRatio_(maxRatio)
 {}
@@ -22,7 +24,8 @@ voidFractionModel::voidFractionModel
 autoPtr<voidFractionModel> voidFractionModel::New
 (
     const dictionary& dict,
-    const fvMesh& mesh
+    const fvMesh& mesh,
+    const cellLocator& locator
 )
 {
     const word model(dict.get<word>("voidFractionModel"));
@@ -30,17 +33,23 @@ autoPtr<voidFractionModel> voidFractionModel::New
 
     if (model == "centre")
     {
-        return autoPtr<voidFractionModel>(new centreVoidFraction(mesh, coeffs));
+        return autoPtr<voidFractionModel>
+        (
+            new centreVoidFraction(mesh, locator, coeffs)
+        );
     }
     if (model == "divided")
     {
-        return autoPtr<voidFractionModel>(new dividedVoidFraction(mesh, coeffs));
+        return autoPtr<voidFractionModel>
+        (
+            new dividedVoidFraction(mesh, locator, coeffs)
+        );
     }
     if (model == "bigParticle")
     {
         return autoPtr<voidFractionModel>
         (
-            new bigParticleVoidFraction(mesh, coeffs)
+            new bigParticleVoidFraction(mesh, locator, coeffs)
         );
     }
     FatalIOErrorInFunction(dict)
@@ -76,12 +85,13 @@ void voidFractionModel::checkSize(scalar diameter, label centreCell) const
 centreVoidFraction::centreVoidFraction
 (
     const fvMesh& mesh,
+    const cellLocator& locator,
     const dictionary& coeffs
 )
 :
     voidFractionModel
     (
-        mesh, "centre",
+        mesh, locator, "centre",
         coeffs.getOrDefault<scalar>("maxDiameterToCellRatio", 0.35)
     )
 {}
@@ -109,12 +119,13 @@ void centreVoidFraction::stencil
 dividedVoidFraction::dividedVoidFraction
 (
     const fvMesh& mesh,
+    const cellLocator& locator,
     const dictionary& coeffs
 )
 :
     voidFractionModel
     (
-        mesh, "divided",
+        mesh, locator, "divided",
         coeffs.getOrDefault<scalar>("maxDiameterToCellRatio", 1.0)
     )
 {
@@ -151,14 +162,23 @@ void dividedVoidFraction::stencil
     DynamicList<scalar>& weights
 ) const
 {
+    // Cells of earlier particles precede ours in the lists: search ours only
+    const label first = cells.size();
     for (const vector& o : offsets_)
     {
-        const label c = mesh_.findCell(centre + radius*o);
+        const label c = locator_.findCell(centre + radius*o);
         if (c < 0)
         {
             continue;
         }
-        const label at = cells.find(c);
+        label at = -1;
+        for (label k = first; k < cells.size() && at < 0; ++k)
+        {
+            if (cells[k] == c)
+            {
+                at = k;
+            }
+        }
         if (at < 0)
         {
             cells.append(c);
@@ -177,10 +197,11 @@ void dividedVoidFraction::stencil
 bigParticleVoidFraction::bigParticleVoidFraction
 (
     const fvMesh& mesh,
+    const cellLocator& locator,
     const dictionary& coeffs
 )
 :
-    voidFractionModel(mesh, "bigParticle", GREAT),
+    voidFractionModel(mesh, locator, "bigParticle", GREAT),
     smoothingRadius_(coeffs.get<scalar>("smoothingRadius"))
 {
     const boundBox& bb = mesh.bounds();

@@ -23,6 +23,8 @@
 #include "DynamicList.H"
 #include "autoPtr.H"
 
+#include "cellLocator.H"
+
 #include <unordered_map>
 #include <vector>
 
@@ -34,6 +36,7 @@ class voidFractionModel
 protected:
 
     const fvMesh& mesh_;
+    const cellLocator& locator_;
     const word name_;
 
     //- Largest particle diameter / cell size this model tolerates
@@ -41,7 +44,13 @@ protected:
 
 public:
 
-    voidFractionModel(const fvMesh& mesh, const word& name, scalar maxRatio);
+    voidFractionModel
+    (
+        const fvMesh& mesh,
+        const cellLocator& locator,
+        const word& name,
+        scalar maxRatio
+    );
 
     virtual ~voidFractionModel() = default;
 
@@ -49,7 +58,8 @@ public:
     static autoPtr<voidFractionModel> New
     (
         const dictionary& dict,
-        const fvMesh& mesh
+        const fvMesh& mesh,
+        const cellLocator& locator
     );
 
     const word& name() const { return name_; }
@@ -75,7 +85,12 @@ class centreVoidFraction : public voidFractionModel
 {
 public:
 
-    centreVoidFraction(const fvMesh& mesh, const dictionary& coeffs);
+    centreVoidFraction
+    (
+        const fvMesh& mesh,
+        const cellLocator& locator,
+        const dictionary& coeffs
+    );
 
     void stencil(const point&, scalar, label, DynamicList<label>&,
         DynamicList<scalar>&) const override;
@@ -89,7 +104,12 @@ class dividedVoidFraction : public voidFractionModel
 
 public:
 
-    dividedVoidFraction(const fvMesh& mesh, const dictionary& coeffs);
+    dividedVoidFraction
+    (
+        const fvMesh& mesh,
+        const cellLocator& locator,
+        const dictionary& coeffs
+    );
 
     void stencil(const point&, scalar, label, DynamicList<label>&,
         DynamicList<scalar>&) const override;
@@ -112,7 +132,12 @@ class bigParticleVoidFraction : public voidFractionModel
 
 public:
 
-    bigParticleVoidFraction(const fvMesh& mesh, const dictionary& coeffs);
+    bigParticleVoidFraction
+    (
+        const fvMesh& mesh,
+        const cellLocator& locator,
+        const dictionary& coeffs
+    );
 
     void stencil(const point&, scalar, label, DynamicList<label>&,
         DynamicList<scalar>&) const override;
