@@ -90,6 +90,7 @@ int main(int argc, char *argv[])
         runTime.printExecutionTime(Info);
     }
 
+    cloud.finish();
     timer.write(runTime.value());
     Info<< "Timing: " << timer.summary().c_str() << nl << "End\n" << endl;
 

@@ -4,6 +4,10 @@
 #include "library.h"
 #include "library_cfd_coupling.h"
 
+#include <cctype>
+#include <cstdlib>
+#include <fstream>
+
 namespace Foam
 {
 
@@ -23,7 +27,8 @@ demEngine::demEngine(const std::string& script, const std::string& logFile)
     lmp_(nullptr),
     ownsMPI_(false),
     setupDone_(false),
-    nParticles_(0)
+    nParticles_(0),
+    step_(0)
 {
     // A serial OpenFOAM run does not start MPI, but LIGGGHTS needs it
     int started = 0;
@@ -69,9 +74,64 @@ double demEngine::timeStep() const
 }
 
 
+void demEngine::readEvents(const std::string& file, long couplingInterval)
+{
+    std::ifstream in(file);
+    if (!in)
+    {
+        FatalErrorInFunction
+            << "Cannot read the DEM events file " << file.c_str()
+            << " (demEvents in constant/couplingProperties)"
+            << exit(FatalError);
+    }
+    eventsFile_ = file;
+
+    std::string text;
+    int lineNo = 0;
+    while (std::getline(in, text))
+    {
+        ++lineNo;
+        const std::size_t b = text.find_first_not_of(" \t\r");
+        const std::size_t e = text.find_last_not_of(" \t\r");
+        if (b == std::string::npos || text[b] == '#')
+        {
+            continue;
+        }
+        text = text.substr(b, e - b + 1);
+
+        const char* s = text.c_str();
+        char* end = nullptr;
+        const long step = std::strtol(s, &end, 10);
+        const std::size_t c = text.find_first_not_of(" \t", end - s);
+        const bool gap = std::isspace(static_cast<unsigned char>(*end));
+        if (end == s || !gap || c == std::string::npos)
+        {
+            FatalErrorInFunction
+                << file.c_str() << " line " << lineNo << ": expected"
+                << " 'STEP command', got '" << text.c_str() << "'"
+                << exit(FatalError);
+        }
+        // The DEM only stops at multiples of couplingInterval
+        if (step < 0 || step % couplingInterval != 0)
+        {
+            FatalErrorInFunction
+                << file.c_str() << " line " << lineNo << ": event step "
+                << step << " is not a non-negative multiple of"
+                << " couplingInterval (" << couplingInterval << "); the DEM"
+                << " stops only there"
+                << exit(FatalError);
+        }
+        events_.push_back({step, text.substr(c), lineNo, false});
+    }
+    Info<< "DEM events: " << events_.size() << " read from " << file.c_str()
+        << endl;
+}
+
+
 void demEngine::run(int nSteps)
 {
-    // Full set-up only once; later runs keep neighbour lists and fixes
+    // Full set-up only when needed (first run, or an event may have changed
+    // fixes); otherwise keep neighbour lists and fixes
     std::string cmd = "run " + std::to_string(nSteps);
     if (setupDone_)
     {
@@ -79,6 +139,44 @@ void demEngine::run(int nSteps)
     }
     lammps_command(lmp_, &cmd[0]);
     setupDone_ = true;
+    step_ += nSteps;
+    runEvents();
+}
+
+
+int demEngine::runEvents()
+{
+    int n = 0;
+    for (event& ev : events_)
+    {
+        if (ev.done || ev.step > step_)
+        {
+            continue;
+        }
+        Info<< "DEM event at step " << step_ << " ("
+            << eventsFile_.c_str() << ":" << ev.line << ", step " << ev.step
+            << "): " << ev.command.c_str() << endl;
+        lammps_command(lmp_, &ev.command[0]);
+        ev.done = true;
+        ++n;
+    }
+    if (n)
+    {
+        // An event may have removed or added a fix: set up again
+        setupDone_ = false;
+    }
+    return n;
+}
+
+
+int demEngine::nEventsRun() const
+{
+    int n = 0;
+    for (const event& ev : events_)
+    {
+        n += ev.done;
+    }
+    return n;
 }
 
 

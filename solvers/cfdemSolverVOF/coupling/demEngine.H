@@ -5,6 +5,10 @@
     with it through the CFD-coupling interface (fix couple/cfd ... mpi and
     fix couple/cfd/force in the DEM script). Buffers are indexed by atom tag
     and hold every particle on every rank (the library Allreduces them).
+
+    Counts the DEM steps it has run (0 once the script is read) and runs
+    the commands of an events file at their steps ("STEP command" per line),
+    e.g. to stop the gate's motion: unfix gate_move.
 \*---------------------------------------------------------------------------*/
 
 #ifndef demEngine_H
@@ -23,6 +27,19 @@ class demEngine
     bool ownsMPI_;
     bool setupDone_;
     int nParticles_;
+
+    //- DEM steps run since the script was read
+    long step_;
+
+    struct event
+    {
+        long step;
+        std::string command;
+        int line;
+        bool done;
+    };
+    std::vector<event> events_;
+    std::string eventsFile_;
 
     // Contiguous [n][k] storage with row pointers, as the library expects
     struct table
@@ -45,8 +62,20 @@ public:
     //- DEM time step from the script [s]
     double timeStep() const;
 
-    //- Advance the DEM by nSteps steps
+    //- Read "STEP command" lines (# comments, blank lines skipped); every
+    //  STEP must be a multiple of couplingInterval (the steps we stop at)
+    void readEvents(const std::string& file, long couplingInterval);
+
+    //- Advance the DEM by nSteps steps, then run the events now due
     void run(int nSteps);
+
+    //- Run, in file order, the events with STEP <= step() not yet run;
+    //  returns how many ran
+    int runEvents();
+
+    long step() const { return step_; }
+    int nEvents() const { return int(events_.size()); }
+    int nEventsRun() const;
 
     //- Pull positions, velocities, radii of all particles (after run)
     void pull();

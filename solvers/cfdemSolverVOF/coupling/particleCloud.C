@@ -54,6 +54,14 @@ particleCloud::particleCloud
             << "couplingInterval must be a positive number of DEM steps, got "
             << couplingInterval_ << exit(FatalIOError);
     }
+    if (dict_.found("demEvents"))
+    {
+        dem_.readEvents
+        (
+            caseFile(mesh, dict_.get<fileName>("demEvents")),
+            couplingInterval_
+        );
+    }
     Info<< "Coupling: " << voidFraction_->name() << " void fraction, "
         << drag_->name() << " drag, " << couplingInterval_
         << " DEM steps per exchange, "
@@ -122,6 +130,18 @@ void particleCloud::initialise()
     eps_.oldTime() == eps_;
 
     Info<< "Coupling: " << dem_.size() << " particle(s) at the start" << endl;
+}
+
+
+void particleCloud::finish()
+{
+    const int late = dem_.runEvents();
+    if (dem_.nEvents())
+    {
+        Info<< "DEM events: " << dem_.nEventsRun() << " of " << dem_.nEvents()
+            << " ran (" << late << " at the end), DEM step " << dem_.step()
+            << endl;
+    }
 }
 
 

@@ -22,6 +22,7 @@
         dragModel          DiFelice | SchillerNaumann;
         voidFractionMin    0.3;           // floor; clipped volume reported
         twoWayCoupling     true;          // false: fluid ignores particles
+        demEvents          "dem_events";  // optional: "STEP command" lines
 \*---------------------------------------------------------------------------*/
 
 #ifndef particleCloud_H
@@ -100,6 +101,12 @@ public:
     //  first step: eps(t = 0) must hold them, or d(eps)/dt of step 1 makes
     //  all their volume appear at once (no outlet in a closed domain)
     void initialise();
+
+    //- After the time loop: run the DEM events still due, report the count
+    void finish();
+
+    //- constant/couplingProperties (also read by the fluid gate)
+    const dictionary& dict() const { return dict_; }
 
     //- One coupling step; fluid fields are those of the last CFD step
     void evolve(const volVectorField& U, const volScalarField& p,
