@@ -1,15 +1,20 @@
 // Volume-averaged momentum of the fluid mixture (interstitial U):
-//   d(eps rho U)/dt + div(rhoPhi U) - div(eps mu grad U)
+//   d(eps rho U)/dt + div(rhoPhi U) - div(eps muEff (grad U + dev2 grad U^T))
 //     = -eps grad p_rgh - eps (g.x) grad rho + eps sigma kappa grad alpha1
 //       + Ksl (Us - U)
-const volScalarField epsMu("epsMu", voidfraction*mixture.mu());
+// with muEff = mu + rho nut (nut = 0 when laminar)
+const volScalarField epsMuEff
+(
+    "epsMuEff",
+    voidfraction*(mixture.mu() + rho*turbulence->nut())
+);
 
 fvVectorMatrix UEqn
 (
     fvm::ddt(rhoEps, U)
   + fvm::div(rhoPhi, U)
-  - fvm::laplacian(fvc::interpolate(epsMu), U)
-  - fvc::div(epsMu*dev2(T(fvc::grad(U))))
+  - fvm::laplacian(fvc::interpolate(epsMuEff), U)
+  - fvc::div(epsMuEff*dev2(T(fvc::grad(U))))
   + fvm::Sp(Ksl, U)
   - KslUs
 );

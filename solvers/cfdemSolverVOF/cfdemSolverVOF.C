@@ -15,6 +15,7 @@ Description
 #include "fvCFD.H"
 #include "CMULES.H"
 #include "immiscibleIncompressibleTwoPhaseMixture.H"
+#include "turbulentTransportModel.H"
 #include "pimpleControl.H"
 
 #include "particleCloud.H"
@@ -35,6 +36,8 @@ int main(int argc, char *argv[])
     pimpleControl pimple(mesh);
 
     #include "createFields.H"
+
+    turbulence->validate();
 
     phaseTimer timer(runTime.globalPath());
     particleCloud cloud(mesh, voidfraction, Ksl, KslUs, timer);
@@ -79,6 +82,14 @@ int main(int argc, char *argv[])
                 #include "pEqn.H"
             }
             timer.stop();
+
+            // Timed with the momentum: no phase of its own
+            if (pimple.turbCorr())
+            {
+                timer.start(phaseTimer::U);
+                turbulence->correct();
+                timer.stop();
+            }
         }
 
         runTime.write();

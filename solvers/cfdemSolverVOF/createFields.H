@@ -41,6 +41,13 @@ volScalarField& alpha2(mixture.alpha2());
 const dimensionedScalar& rho1 = mixture.rho1();
 const dimensionedScalar& rho2 = mixture.rho2();
 
+// laminar or RAS (constant/turbulenceProperties), as in interFoam; it is
+// driven by the superficial flux phi
+autoPtr<incompressible::turbulenceModel> turbulence
+(
+    incompressible::turbulenceModel::New(U, phi, mixture)
+);
+
 volScalarField rho
 (
     IOobject("rho", runTime.timeName(), mesh,
