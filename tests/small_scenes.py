@@ -15,8 +15,8 @@ SMALL_SLIDE = [
     "geometry.column_length=0.02", "geometry.slope_toe=0.05", "geometry.tank_length=0.3",
     "numerics.settle_time=0.12", "end_T=8",
 ]
-# The small collapse under water: 36 x 12 cells of 2.5 mm, water 2.5 cm deep.
+# The small collapse under water: 36 x 16 cells of 2.5 mm, water 2.5 cm deep.
 SMALL_SUBMERGED_COLLAPSE = SMALL_COLLAPSE + [
     "end_T=8", "outputs.velocity_T=[2]", "outputs.profiles_T=[0,2,4]",
-    "fluid.tank_height=0.03", "fluid.water_depth=0.025",
+    "fluid.tank_height=0.04", "fluid.water_depth=0.025",
 ]

@@ -64,3 +64,31 @@ def test_doctor_names_the_fix_when_engines_are_missing(tmp_path):
     assert "[MISSING] interFoam (OpenFOAM)" in res.output
     assert "make setup" in res.output and "apt-get install openfoam" in res.output
     assert "[MISSING] liggghts (DEM)" in res.output
+
+
+def test_submerged_flag_plans_the_coupled_scene(tmp_path):
+    res = invoke("collapse", "--submerged", "--dry-run", "--np", "2", "--out", str(tmp_path / "r"))
+    assert res.exit_code == 0, res.output
+    out = json.loads(res.output)
+    assert out["plan"]["engines"] == ["dem", "cfd"]
+    assert out["scene"]["material"]["friction_wall"] == 0.1 and out["scene"]["material"]["friction_gate"] == 0.4
+    res = invoke("slide", "--submerged", "--dry-run", "--set", "fluid.turbulence=kEpsilon")
+    assert res.exit_code == 0 and json.loads(res.output)["plan"]["fluid"]["models"]["turbulence"] == "kEpsilon"
+    res = invoke("slide", "--submerged", "--dry-run", "--set", "fluid.turbulence=LES")
+    assert res.exit_code == 2 and "fluid.turbulence" in res.output
+
+
+def test_compare_overlays_finished_runs(tmp_path):
+    for name, final in (("dry", 0.9), ("wet", 0.5)):
+        run = tmp_path / name
+        run.mkdir()
+        (run / "summary.json").write_text(json.dumps({"scene": name, "final_runout": final, "end_T": 8.0,
+                                                      "kind": "collapse"}))
+        (run / "runout.csv").write_text("t,T,front_x,runout\n0,0,0.1,0\n0.5,8,0.2," + str(final) + "\n")
+    png = tmp_path / "cmp" / "runout.png"
+    res = invoke("compare", str(tmp_path / "dry"), str(tmp_path / "wet"), "--out", str(png))
+    assert res.exit_code == 0, res.output
+    assert png.exists() and "wet: final runout 0.500" in res.output
+    assert len(png.with_suffix(".csv").read_text().splitlines()) == 5
+    res = invoke("compare", str(tmp_path / "dry"), str(tmp_path / "cmp"), "--out", str(png))
+    assert res.exit_code == 2 and "holds no finished run" in res.output
