@@ -9,14 +9,22 @@ const volScalarField epsMuEff
     voidfraction*(mixture.mu() + rho*turbulence->nut())
 );
 
+// No viscous stress through the gate's faces: its shear takes their place
 fvVectorMatrix UEqn
 (
     fvm::ddt(rhoEps, U)
   + fvm::div(rhoPhi, U)
-  - fvm::laplacian(fvc::interpolate(epsMuEff), U)
-  - fvc::div(epsMuEff*dev2(T(fvc::grad(U))))
+  - fvm::laplacian(gate.blocked(fvc::interpolate(epsMuEff)), U)
+  - fvc::div
+    (
+        gate.blocked
+        (
+            mesh.Sf() & fvc::interpolate(epsMuEff*dev2(T(fvc::grad(U))))
+        )
+    )
   + fvm::Sp(Ksl, U)
   - KslUs
+  + gate.shear(epsMuEff, U)
 );
 
 UEqn.relax();
@@ -29,11 +37,14 @@ if (pimple.momentumPredictor())
      ==
         voidfraction*fvc::reconstruct
         (
+            gate.blocked
             (
-                mixture.surfaceTensionForce()
-              - ghf*fvc::snGrad(rho)
-              - fvc::snGrad(p_rgh)
-            )*mesh.magSf()
+                (
+                    gate.surfaceTensionForce()
+                  - ghf*fvc::snGrad(rho)
+                  - fvc::snGrad(p_rgh)
+                )*mesh.magSf()
+            )
         )
     );
 }

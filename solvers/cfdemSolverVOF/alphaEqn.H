@@ -22,7 +22,7 @@
 
     surfaceScalarField phic(mag(phi/mesh.magSf()));
     phic = min(cAlpha*phic, max(phic));
-    const surfaceScalarField phir(phic*mixture.nHatf());
+    const surfaceScalarField phir(phic*gate.nHatf());
 
     alphaPhi1 =
         fvc::flux(phi, alpha1, alphaScheme)

@@ -20,6 +20,7 @@ Description
 
 #include "particleCloud.H"
 #include "phaseTimer.H"
+#include "fluidGate.H"
 
 int main(int argc, char *argv[])
 {
@@ -43,6 +44,7 @@ int main(int argc, char *argv[])
     particleCloud cloud(mesh, voidfraction, Ksl, KslUs, timer);
     cloud.checkTimeStep();
     cloud.initialise();
+    fluidGate gate(mesh, cloud.dict(), mixture);
     rhoEps == rho*voidfraction;
     #include "waterVolume.H"
 
@@ -56,6 +58,11 @@ int main(int argc, char *argv[])
 
         Info<< "Time = " << runTime.timeName() << nl << endl;
 
+        // The plate where it is at the end of this step; no flux through it
+        // for the alpha solve either (phi is the last step's)
+        gate.update();
+        gate.block(phi);
+
         // Particles first: they see the fluid of the last step, the fluid
         // then sees the new void fraction and Ksl
         if (cloud.couplingDue())
@@ -68,6 +75,7 @@ int main(int argc, char *argv[])
             timer.start(phaseTimer::ALPHA);
             #include "alphaEqn.H"
             mixture.correct();
+            gate.correctInterface();
             rho == alpha1*rho1 + alpha2*rho2;
             rhoEps == rho*voidfraction;
             timer.stop();
@@ -96,6 +104,7 @@ int main(int argc, char *argv[])
         if (runTime.writeTime())
         {
             timer.write(runTime.value());
+            gate.report();
         }
 
         runTime.printExecutionTime(Info);

@@ -4,17 +4,26 @@
 {
     const volScalarField rAU("rAU", 1.0/UEqn.A());
     const surfaceScalarField epsf("epsf", fvc::interpolate(voidfraction));
-    const surfaceScalarField Dp("Dp", sqr(epsf)*fvc::interpolate(rAU));
+    const surfaceScalarField DpFree
+    (
+        "DpFree", sqr(epsf)*fvc::interpolate(rAU)
+    );
+
+    // Zero on the gate's faces: no flux through the plate. DpFree, never
+    // zero, is the one to divide by.
+    surfaceScalarField Dp("Dp", DpFree);
+    gate.block(Dp);
 
     volVectorField HbyA(constrainHbyA(rAU*UEqn.H(), U, p_rgh));
 
     const surfaceScalarField phig
     (
-        (mixture.surfaceTensionForce() - ghf*fvc::snGrad(rho))
+        (gate.surfaceTensionForce() - ghf*fvc::snGrad(rho))
        *Dp*mesh.magSf()
     );
 
     surfaceScalarField phiHbyA("phiHbyA", epsf*fvc::flux(HbyA) + phig);
+    gate.block(phiHbyA);
 
     if (p_rgh.needReference())
     {
@@ -40,7 +49,8 @@
             phi = phiHbyA - p_rghEqn.flux();
             p_rgh.relax();
             U = HbyA
-              + rAU*voidfraction*fvc::reconstruct((phig - p_rghEqn.flux())/Dp);
+              + rAU*voidfraction
+               *fvc::reconstruct((phig - p_rghEqn.flux())/DpFree);
             U.correctBoundaryConditions();
         }
     }
