@@ -68,7 +68,7 @@ def save_status(out: Path, status: dict) -> None:
 
 def latest_release_restart(out: Path, log: Path) -> int:
     """Step of the newest release restart that LIGGGHTS reported complete (0: none)."""
-    done = [int(s) for old in out.glob(log.name + "*")
+    done = [int(s) for old in log.parent.glob(log.name + "*")
             for s in re.findall(r"cfdemrun: restart written at step (\d+)", old.read_text(errors="replace"))]
     done = [s for s in done if (out / "restart" / f"release_{s}.restart").exists()]
     return max(done, default=0)
@@ -125,22 +125,31 @@ def _settle(scene: Scene, plan: Plan, out: Path, status: dict, progress: bool) -
 
 
 def _run_coupled(scene: Scene, plan: Plan, out: Path, status: dict, progress: bool) -> None:
-    """The submerged release, run by cfdemSolverVOF; an interrupted one starts again from the
-    settled column (the settle stage is kept)."""
+    """The submerged release, run by cfdemSolverVOF; an interrupted one resumes from its newest
+    DEM restart written with the CFD fields (or from the settled column)."""
     from .coupled import granular
 
     if status.get("release_done"):
         return
-    status["state"] = "releasing"
+    start = 0
+    if status.get("release_started"):
+        if status.get("np") != plan.np:
+            raise SceneError([f"--resume: this run's release used --np {status.get('np')}; resume it with the same"])
+        start = granular.resume_step(plan, out)
+    if not start:
+        for sub in ("front", "snapshots", "forces"):
+            shutil.rmtree(out / sub, ignore_errors=True)
+    status |= {"state": "releasing", "release_started": True, "np": plan.np}
     save_status(out, status)
-    for sub in ("front", "snapshots", "forces"):
-        shutil.rmtree(out / sub, ignore_errors=True)
-    shutil.rmtree(out / granular.CFD_DIR, ignore_errors=True)
-    walls = granular.run_release(scene, plan, out, progress)
-    status["wall_time_s"]["release"] = walls.pop("release")
-    status["wall_time_s"]["cfd_tools"] = sum(walls.values())
+    walls = granular.run_release(scene, plan, out, progress, start)
+    status["wall_time_s"]["release"] = status["wall_time_s"].get("release", 0.0) + walls.pop("release")
+    status["wall_time_s"]["cfd_tools"] = status["wall_time_s"].get("cfd_tools", 0.0) + sum(walls.values())
     status["release_done"] = True
     save_status(out, status)
+    last = f"release_{plan.stages[1].steps}.restart"
+    for old in (out / "restart").glob("release_*.restart"):
+        if old.name != last:
+            old.unlink()
 
 
 def _run_dem(scene: Scene, plan: Plan, out: Path, status: dict, progress: bool) -> None:

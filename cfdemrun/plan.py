@@ -185,7 +185,9 @@ def make_plan(scene: Scene, nranks: int = 1) -> Plan:
         Stage("settle", settle_box, settle_grid, settle_bal, settle_steps),
         Stage("release", release_box, release_grid, release_bal, release_steps),
     ]
-    events = release_events(scene, dt, t_unit, gate_clear, release_steps, quantum, restarts=not scene.fluid)
+    # A coupled run restarts where the DEM restart and the CFD fields were written together.
+    restart_every = fluid.write_every_steps * quantum if fluid else None
+    events = release_events(scene, dt, t_unit, gate_clear, release_steps, quantum, restart_every)
     every = max(1, int(round(scene.outputs.runout_every_T * t_unit / dt)))
 
     warnings = []
@@ -236,10 +238,11 @@ def make_plan(scene: Scene, nranks: int = 1) -> Plan:
 
 
 def release_events(scene: Scene, dt: float, t_unit: float, gate_clear: float, release_steps: int,
-                   quantum: int = 1, restarts: bool = True) -> list[Event]:
+                   quantum: int = 1, restart_every: int | None = None) -> list[Event]:
     """Snapshots, force dumps, the gate's stop and restart points, in time order, on steps
-    that are multiples of quantum (the coupling interval of a submerged run, which writes no
-    DEM restarts: it resumes from the settled column)."""
+    that are multiples of quantum (the coupling interval of a submerged run). Restarts come
+    every restart_every steps (a submerged run: with the CFD fields) or else every unit of T
+    once the gate has stopped."""
     acts: dict[int, set[str]] = {}
 
     def add(step: int, action: str):
@@ -251,13 +254,16 @@ def release_events(scene: Scene, dt: float, t_unit: float, gate_clear: float, re
     for T in scene.outputs.forces_T:
         add(int(round(T * t_unit / dt)), "forces")
     add(int(math.ceil(gate_clear / dt / quantum)) * quantum, "gate_stop")
-    T = 1.0
-    while restarts and T < scene.end_T:
-        if T * t_unit > gate_clear:
-            add(int(round(T * t_unit / dt)), "restart")
-        T += 1.0
-    if restarts:
-        add(release_steps, "restart")
+    if restart_every:
+        for step in range(restart_every, release_steps, restart_every):
+            add(step, "restart")
+    else:
+        T = 1.0
+        while T < scene.end_T:
+            if T * t_unit > gate_clear:
+                add(int(round(T * t_unit / dt)), "restart")
+            T += 1.0
+    add(release_steps, "restart")
     order = ["gate_stop", "snapshot", "forces", "restart"]
     return [
         Event(step * dt, step, sorted(a, key=order.index), f"T{step * dt / t_unit:.2f}")

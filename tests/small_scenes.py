@@ -20,3 +20,8 @@ SMALL_SUBMERGED_COLLAPSE = SMALL_COLLAPSE + [
     "end_T=8", "outputs.velocity_T=[2]", "outputs.profiles_T=[0,2,4]",
     "fluid.tank_height=0.04", "fluid.water_depth=0.025",
 ]
+# The small slide under water: 120 x 32 cells of 2.5 mm, water 7 cm deep.
+SMALL_SUBMERGED_SLIDE = SMALL_SLIDE + [
+    "fluid.tank_height=0.08", "fluid.water_depth=0.07", "outputs.profiles_T=[1,2,3]", "outputs.velocity_T=[2]",
+    "outputs.forces_T=[2]",
+]

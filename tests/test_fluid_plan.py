@@ -38,12 +38,14 @@ def test_dry_scenes_plan_no_cfd():
     assert plan.engines == ["dem"] and plan.fluid is None
 
 
-def test_coupled_events_fall_on_coupling_steps_and_write_no_dem_restarts():
+def test_coupled_events_fall_on_coupling_steps_and_restarts_on_cfd_writes():
     plan = make_plan(submerged(), 2)
     k = plan.fluid.coupling_interval
     assert plan.stages[1].steps % k == 0
     assert all(ev.step % k == 0 for ev in plan.events)
-    assert not any("restart" in ev.actions for ev in plan.events)
+    restarts = [ev.step for ev in plan.events if "restart" in ev.actions]
+    every = plan.fluid.write_every_steps * k  # with the CFD fields
+    assert restarts == list(range(every, plan.stages[1].steps, every)) + [plan.stages[1].steps]
     assert any("gate_stop" in ev.actions for ev in plan.events)
 
 

@@ -47,17 +47,21 @@ def test_serial_and_two_ranks_agree(runs):
     assert b["final_runout"] == pytest.approx(a["final_runout"], rel=0.02)
 
 
-def test_submerged_collapse_is_slower_and_keeps_its_height(runs):
+def test_submerged_collapse_is_slower_and_shorter_than_dry(runs):
     wet, dry = runs["parallel"], runs["dry"]
-    assert wet.summary["final_height_ratio"] == pytest.approx(1.0, abs=0.05)
 
-    def time_to(result, fraction):
+    def peak_front_speed(result):
+        """Largest runout gained per unit of T, over windows of one T."""
         r = result.runout
-        return float(r["T"][r["runout"] >= fraction * r["runout"].iloc[-1]].iloc[0])
+        gain = np.interp(r["T"] + 1.0, r["T"], r["runout"]) - r["runout"]
+        return float(gain[r["T"] <= r["T"].max() - 1].max())
 
-    # the water holds the grains back: half the final runout is reached much later
-    assert time_to(wet, 0.5) > 1.5 * time_to(dry, 0.5)
-    assert wet.summary["final_runout"] < dry.summary["final_runout"]
+    # the water holds the grains back: the front moves at most half as fast, and stops shorter
+    assert peak_front_speed(wet) < 0.5 * peak_front_speed(dry)
+    assert wet.summary["final_runout"] < 0.75 * dry.summary["final_runout"]
+    # a small loosely packed column (solid fraction 0.56) slumps more under water than dry;
+    # the preset column keeps h0 (see the closing notes of issue 5)
+    assert wet.summary["final_height_ratio"] > 0.75
 
 
 def test_regime_numbers_and_fluid_outputs(runs):
@@ -74,5 +78,37 @@ def test_regime_numbers_and_fluid_outputs(runs):
     # the free surface stays near the still-water level (2.5 cm) within a cell
     assert np.abs(surface["z_surface"] - 0.025).max() < 0.0025
     timing = s["fluid"]["solver_timing"]
-    assert {"DEM", "p", "U", "alpha"} <= set(timing)
+    assert {"DEM_s", "p_s", "U_s", "alpha_s", "total_s"} <= set(timing)
     assert json.loads((out / "plan.json").read_text())["fluid"]["gate"] is not None
+
+
+def test_interrupted_coupled_run_resumes_from_its_last_restart(tmp_path):
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    out = tmp_path / "r"
+    cmd = [sys.executable, "-m", "cfdemrun.cli", "collapse", "--submerged", "--out", str(out), "--np", "1",
+           *sum((["--set", s] for s in SMALL_SUBMERGED_COLLAPSE), [])]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    log = out / "cfd" / "log.liggghts"
+    deadline = time.time() + 600
+    while time.time() < deadline and proc.poll() is None:
+        if log.exists() and log.read_text(errors="replace").count("restart written at step") >= 2:
+            break
+        time.sleep(0.5)
+    os.killpg(proc.pid, signal.SIGINT)
+    proc.wait(timeout=60)
+    assert proc.returncode == 130
+    res = subprocess.run(cmd + ["--resume"], capture_output=True, text=True, timeout=900)
+    assert res.returncode == 0, res.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["particles"]["conserved"]
+    assert abs(summary["fluid"]["water_volume"]["relative_change"]) < 1e-6
+    assert list(out.glob("log.release.until_*")), "the release was resumed, not restarted"
+    assert "# resumed from" in (out / "cfd" / "in.liggghts").read_text()
+    # runout continues where it stopped: one sample per output step, no gap
+    r = pd.read_csv(out / "runout.csv")
+    assert np.diff(r["T"]).max() < 0.2

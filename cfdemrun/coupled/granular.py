@@ -108,18 +108,29 @@ def mesh_case(scene: Scene, plan: Plan, case: Path) -> dict:
     return walls
 
 
-def run_release(scene: Scene, plan: Plan, out: Path, progress: bool) -> dict:
-    """Render, mesh and run the coupled release; returns wall times [s] by step."""
+def run_release(scene: Scene, plan: Plan, out: Path, progress: bool, start_step: int = 0) -> dict:
+    """Render, mesh and run the coupled release, or resume it from start_step (a DEM restart
+    written together with the CFD fields); returns wall times [s] by step."""
     solver = solver_path()
     if not os.access(solver, os.X_OK):
         raise RunError(f"cfdemSolverVOF not built at {solver}: run 'make setup'")
-    case = render_case(scene, plan, out)
-    walls = mesh_case(scene, plan, case)
+    case = out / CFD_DIR
+    log = out / "log.release"
+    if start_step:
+        walls = {}
+        _drop_times_after(case, start_step * plan.timestep + 0.5 * plan.fluid.dt)
+        for old in (log, case / "log.liggghts"):
+            if old.exists():
+                old.rename(old.with_name(f"{old.name}.until_{start_step}"))
+        render.render_release(scene, plan, out, start_step, f"restart/release_{start_step}.restart", coupled_dir=case)
+    else:
+        shutil.rmtree(case, ignore_errors=True)
+        case = render_case(scene, plan, out)
+        walls = mesh_case(scene, plan, case)
     if plan.np > 1:
         argv = mpi_command(plan.np, [str(solver), "-parallel"])
     else:
         argv = ["stdbuf", "-oL", "-eL", str(solver)]
-    log = out / "log.release"
     watch = FoamLogWatch(plan.fluid.end_time, "release (CFD-DEM)", progress)
     try:
         walls["release"] = run_engine(argv, case, log, "release (CFD-DEM)", 1, on_line=watch.check,
@@ -137,6 +148,46 @@ def run_release(scene: Scene, plan: Plan, out: Path, progress: bool) -> dict:
     return walls
 
 
+def _field_roots(case: Path) -> list[Path]:
+    """Where time directories live: the case, and each processor directory of a parallel run."""
+    return [case, *sorted(case.glob("processor[0-9]*"))]
+
+
+def _times(root: Path) -> dict[float, Path]:
+    out = {}
+    for d in root.iterdir() if root.is_dir() else []:
+        try:
+            out[float(d.name)] = d
+        except ValueError:
+            continue
+    return out
+
+
+def _drop_times_after(case: Path, t: float) -> None:
+    for root in _field_roots(case):
+        for time, d in _times(root).items():
+            if time > t:
+                shutil.rmtree(d)
+
+
+def resume_step(plan: Plan, out: Path) -> int:
+    """Newest DEM step whose restart LIGGGHTS reported complete and whose CFD fields were
+    written on every rank (0: none, start the release again from the settled column)."""
+    case = out / CFD_DIR
+    pat = re.compile(r"cfdemrun: restart written at step (\d+)")
+    steps = {int(m.group(1)) for log in case.glob("log.liggghts*")
+             for m in pat.finditer(log.read_text(errors="replace"))}
+    roots = _field_roots(case)[1:] if plan.np > 1 else [case]
+    if not roots or len(roots) != plan.np:
+        return 0
+    for step in sorted(steps, reverse=True):
+        t = step * plan.timestep
+        written = all(any(abs(time - t) < 0.5 * plan.fluid.dt for time in _times(r)) for r in roots)
+        if written and (out / "restart" / f"release_{step}.restart").exists():
+            return step
+    return 0
+
+
 def _dem_error(log: Path) -> str:
     if not log.exists():
         return ""
@@ -146,10 +197,12 @@ def _dem_error(log: Path) -> str:
     return ""
 
 
-def water_volumes(log: Path) -> list[float]:
-    """sum(eps alpha1 V) of every CFD step the solver reported, in order."""
+def water_volumes(out: Path) -> list[float]:
+    """sum(eps alpha1 V) of every CFD step the solver reported, in order, over resumed parts."""
     pat = re.compile(r"^Water volume sum\(eps alpha1 V\) = (\S+)")
-    return [float(m.group(1)) for line in log.read_text(errors="replace").splitlines() if (m := pat.match(line))]
+    parts = sorted(out.glob("log.release.until_*"), key=lambda p: int(p.name.rsplit("_", 1)[1]))
+    return [float(m.group(1)) for log in [*parts, out / "log.release"] if log.exists()
+            for line in log.read_text(errors="replace").splitlines() if (m := pat.match(line))]
 
 
 def written_times(case: Path) -> dict[float, Path]:

@@ -87,9 +87,9 @@ class FluidFrames:
                              "voidfraction": eps[wet]})
 
 
-def water_volume_change(log: Path) -> dict:
+def water_volume_change(out: Path) -> dict:
     """First and last sum(eps alpha V) of the run and the largest relative departure."""
-    v = np.array(granular.water_volumes(log))
+    v = np.array(granular.water_volumes(out))
     if v.size == 0:
         return {}
     return {"initial_m3": float(v[0]), "final_m3": float(v[-1]),
@@ -133,7 +133,7 @@ def report_fluid(scene, plan, out: Path, summary: dict, profiles: pd.DataFrame) 
         "coupling_interval": plan.fluid.coupling_interval,
         "courant_estimate": plan.fluid.courant,
         "water_depth_m": scene.fluid.water_depth,
-        "water_volume": water_volume_change(out / "log.release"),
+        "water_volume": water_volume_change(out),
         "max_fluid_speed_m_s": {f"T{T:g}": float(g["speed"].max()) for T, g in velocity.groupby("T")},
         "solver_timing": timing,
     }

@@ -5,6 +5,7 @@
 #include "library_cfd_coupling.h"
 
 #include <cctype>
+#include <cstdint>
 #include <cstdlib>
 #include <fstream>
 
@@ -51,6 +52,14 @@ demEngine::demEngine(const std::string& script, const std::string& logFile)
             << "LIGGGHTS could not be opened as a library" << exit(FatalError);
     }
     lammps_file(lmp_, script.c_str());
+
+    // A script resumed from a restart keeps the restart's step (no
+    // reset_timestep): count from there, so the events keep their steps
+    void* ntimestep = lammps_extract_global(lmp_, const_cast<char*>("ntimestep"));
+    if (ntimestep)
+    {
+        step_ = long(*static_cast<int64_t*>(ntimestep));
+    }
 }
 
 

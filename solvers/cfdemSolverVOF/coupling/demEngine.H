@@ -6,7 +6,7 @@
     fix couple/cfd/force in the DEM script). Buffers are indexed by atom tag
     and hold every particle on every rank (the library Allreduces them).
 
-    Counts the DEM steps it has run (0 once the script is read) and runs
+    Counts the DEM steps (from the script's step: 0, or a restart's) and runs
     the commands of an events file at their steps ("STEP command" per line),
     e.g. to stop the gate's motion: unfix gate_move.
 \*---------------------------------------------------------------------------*/
@@ -28,7 +28,7 @@ class demEngine
     bool setupDone_;
     int nParticles_;
 
-    //- DEM steps run since the script was read
+    //- DEM step: the script's after it is read (0, or a restart's), plus the steps run
     long step_;
 
     struct event
