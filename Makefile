@@ -36,6 +36,7 @@ test: setup
 bench: setup
 	@$(VENV)/bin/cfdemrun bench collapse
 	@$(VENV)/bin/cfdemrun bench dambreak
+	@$(VENV)/bin/cfdemrun bench collapse_submerged
 
 clean:
 	rm -rf runs .pytest_cache

@@ -251,7 +251,7 @@ def stress(scene, nranks, out, jobs):
 
 
 @main.command()
-@click.argument("scene", type=click.Choice(["collapse", "dambreak"]))
+@click.argument("scene", type=click.Choice(["collapse", "dambreak", "collapse_submerged"]))
 @click.option("--out", type=click.Path(file_okay=False, path_type=Path), default=None,
               help="directory of the points and tables [default: bench-results/bench-<scene>]")
 @click.option("--tolerance", type=click.FloatRange(0, 1, min_open=True), default=0.05, show_default=True,
@@ -260,8 +260,22 @@ def stress(scene, nranks, out, jobs):
               help="points at once (1 keeps the timings honest)")
 def bench(scene, out, tolerance, jobs):
     """Accuracy against wall time: collapse over the DEM step and Young's modulus (recommends the
-    cheapest setting); dambreak over the cell size 15/10/5 mm against Lobovsky's measurements."""
+    cheapest setting); dambreak over the cell size 15/10/5 mm against Lobovsky's measurements;
+    collapse_submerged over the CFD cell and the coupling interval."""
     out = out or Path("bench-results") / f"bench-{scene}"
+    if scene == "collapse_submerged":
+        from .bench_coupled import bench_submerged
+
+        try:
+            table, info = bench_submerged(out, tolerance, echo=click.echo)
+        except (SceneError, RunError) as exc:
+            _fail(exc)
+        click.echo(f"results: {out / 'bench.csv'}, {out / 'pareto.png'}, {out / 'bench.json'}")
+        cols = ["fluid.cell", "fluid.coupling_interval", "final_runout", "runout_error", "runout_curve_rmse",
+                "wall_time_s", "state"]
+        click.echo(table[cols].to_string(index=False))
+        click.echo(f"  recommended: {info['recommended']}")
+        return
     if scene == "dambreak":
         from .dambreak.bench import CELLS, mesh_study, recommend
 

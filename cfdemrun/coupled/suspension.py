@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..dambreak.foamio import read_internal_scalar, time_dirs
+from ..dambreak.foamio import read_internal_scalar, read_internal_vector, time_dirs
 from ..errors import RunError, SceneError
 from ..runner import run_engine
 from . import analytic
@@ -133,22 +133,6 @@ def read_water_volume(case_dir: Path) -> np.ndarray:
     if len(values) < 2:
         raise RunError(f"no 'Water volume' lines in {log}: solver too old?")
     return np.array(values)
-
-
-def read_internal_vector(path: Path, n_cells: int) -> np.ndarray:
-    text = path.read_text()
-    m = re.search(r"internalField\s+uniform\s+\(([^)]*)\)\s*;", text)
-    if m:
-        return np.tile(np.array(m.group(1).split(), dtype=float), (n_cells, 1))
-    m = re.search(r"internalField\s+nonuniform\s+List<vector>\s*(\d+)\s*\(", text)
-    if not m:
-        raise ValueError(f"{path}: no ASCII internalField")
-    count = int(m.group(1))
-    rows = re.findall(r"\(([^()]*)\)", text[m.end():])[:count]
-    vec = np.array([r.split() for r in rows], dtype=float).reshape(-1, 3)
-    if vec.shape != (n_cells, 3):
-        raise ValueError(f"{path}: {vec.shape[0]} vectors for {n_cells} cells")
-    return vec
 
 
 def cell_centres(case: SuspensionCase) -> np.ndarray:

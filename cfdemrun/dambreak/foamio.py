@@ -88,6 +88,22 @@ def read_internal_scalar(path: Path, n_cells: int) -> np.ndarray:
     return values
 
 
+def read_internal_vector(path: Path, n_cells: int) -> np.ndarray:
+    """internalField of an ASCII volVectorField [n, 3], uniform or nonuniform."""
+    text = path.read_text()
+    m = re.search(r"internalField\s+uniform\s+\(([^)]*)\)\s*;", text)
+    if m:
+        return np.tile(np.array(m.group(1).split(), dtype=float), (n_cells, 1))
+    m = re.search(r"internalField\s+nonuniform\s+List<vector>\s*(\d+)\s*\(", text)
+    if not m:
+        raise ValueError(f"{path}: no ASCII internalField")
+    body = text[m.end():].split("\n)", 1)[0]
+    values = np.array(body.replace("(", " ").replace(")", " ").split(), dtype=float).reshape(-1, 3)
+    if values.shape[0] != n_cells:
+        raise ValueError(f"{path}: {values.shape[0]} values for {n_cells} cells")
+    return values
+
+
 def cell_centres(plan: Plan) -> np.ndarray:
     """Cell centres [n, 3] in blockMesh order for the plan's block layout (k-major tiles)."""
     xs, ys, zs = plan.x, plan.y, plan.z

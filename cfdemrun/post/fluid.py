@@ -12,26 +12,10 @@ import numpy as np
 import pandas as pd
 
 from ..coupled import granular
-from ..dambreak.foamio import read_internal_scalar
+from ..dambreak.foamio import read_internal_scalar, read_internal_vector
 from ..runner import run_engine
 
 WET = 0.5  # alpha.water above this: the cell counts as water for the velocity field
-
-
-def read_internal_vector(path: Path, n_cells: int) -> np.ndarray:
-    """internalField of an ASCII volVectorField [n, 3], uniform or nonuniform."""
-    text = path.read_text()
-    m = re.search(r"internalField\s+uniform\s+\(([^)]*)\)\s*;", text)
-    if m:
-        return np.tile(np.array(m.group(1).split(), dtype=float), (n_cells, 1))
-    m = re.search(r"internalField\s+nonuniform\s+List<vector>\s*(\d+)\s*\(", text)
-    if not m:
-        raise ValueError(f"{path}: no ASCII internalField")
-    body = text[m.end():].split("\n)", 1)[0]
-    values = np.array(body.replace("(", " ").replace(")", " ").split(), dtype=float).reshape(-1, 3)
-    if values.shape[0] != n_cells:
-        raise ValueError(f"{path}: {values.shape[0]} values for {n_cells} cells")
-    return values
 
 
 def cell_centres(case: Path) -> np.ndarray:

@@ -1,0 +1,98 @@
+"""Accuracy against cost of the coupling: CFD cell and coupling interval on the small
+submerged collapse (the tests' scene, ~2.4 k beads, 36 x 16 cells of 2.5 mm).
+
+Every point runs serially, one at a time (honest timings). The error of a point is the RMS
+difference of its runout curve from the finest point's (smallest cell, shortest interval)
+over the whole run, and the difference of the final runouts; the recommendation is the
+cheapest point within the tolerance. Results: bench.csv, pareto.csv, pareto.png, bench.json.
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from .bench import pareto
+from .errors import SceneError
+from .scene import deep_merge, load_preset
+from .sweep import RUN, resolve, run_points, summary_row
+
+SMALL_SUBMERGED = {
+    "geometry": {"column_length": 0.03, "column_height": 0.015, "tank_length": 0.09},
+    "numerics": {"settle_time": 0.12},
+    "fluid": {"tank_height": 0.04, "water_depth": 0.025},
+    "end_T": 8.0,
+    "outputs": {"profiles_T": [0.0, 4.0], "velocity_T": [2.0], "forces_T": [2.0], "vtk": False, "plots": False},
+}
+CELLS = (0.0025, 0.005)           # m: cell / particle 3.1 and 6.3
+INTERVALS = (5, 10, 20, 40)       # DEM steps per CFD step: 5e-5 .. 4e-4 s
+
+
+def ladder() -> list[dict]:
+    return [{"fluid.cell": c, "fluid.coupling_interval": k} for c in CELLS for k in INTERVALS]
+
+
+def curve_error(runout: pd.DataFrame, ref: pd.DataFrame) -> float:
+    """RMS difference of two runout curves, on the reference's T samples."""
+    return float(np.sqrt(np.mean((np.interp(ref["T"], runout["T"], runout["runout"]) - ref["runout"]) ** 2)))
+
+
+def bench_submerged(out: Path, tolerance: float = 0.05, echo=print) -> tuple[pd.DataFrame, dict]:
+    base = deep_merge(load_preset("collapse_submerged"), SMALL_SUBMERGED)
+    points = resolve(base, ladder(), 1)
+    bad = [f"{p.label()}: {x}" for p in points for x in p.problems]
+    if bad:
+        raise SceneError(bad)
+    out.mkdir(parents=True, exist_ok=True)
+    statuses = run_points(points, out, 1, 1, echo)
+    table = pd.DataFrame([summary_row(p, out / p.key, s) for p, s in zip(points, statuses)])
+    done = table[table["state"] == "done"]
+    if done.empty:
+        raise SceneError([f"bench: no point finished; see {out}"])
+    finest = done.sort_values(["fluid.cell", "fluid.coupling_interval"]).iloc[0]
+    ref_curve = pd.read_csv(out / finest["point"] / RUN / "runout.csv")
+    errors = []
+    for _, row in table.iterrows():
+        path = out / row["point"] / RUN / "runout.csv"
+        errors.append(curve_error(pd.read_csv(path), ref_curve) if path.exists() else np.nan)
+    table["runout_curve_rmse"] = errors
+    table["runout_error"] = (table["final_runout"] - finest["final_runout"]).abs() / finest["final_runout"]
+    table.to_csv(out / "bench.csv", index=False)
+    front = pareto(table)
+    front.to_csv(out / "pareto.csv", index=False)
+    ok = table[(table["runout_error"] <= tolerance) & (table["state"] == "done")].sort_values("wall_time_s")
+    info = {"reference": {"point": finest["point"], "cell": float(finest["fluid.cell"]),
+                          "coupling_interval": int(finest["fluid.coupling_interval"]),
+                          "final_runout": float(finest["final_runout"])},
+            "tolerance": tolerance,
+            "recommended": None if ok.empty else {
+                "point": ok.iloc[0]["point"], "cell": float(ok.iloc[0]["fluid.cell"]),
+                "coupling_interval": int(ok.iloc[0]["fluid.coupling_interval"]),
+                "runout_error": float(ok.iloc[0]["runout_error"]), "wall_time_s": float(ok.iloc[0]["wall_time_s"])}}
+    (out / "bench.json").write_text(json.dumps(info, indent=2))
+    _plot(table, front, out / "pareto.png")
+    return table, info
+
+
+def _plot(table: pd.DataFrame, front: pd.DataFrame, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for cell, sub in table.groupby("fluid.cell"):
+        ax.scatter(sub["wall_time_s"], sub["runout_error"] * 100, label=f"cell {cell * 1e3:g} mm")
+        for _, r in sub.iterrows():
+            ax.annotate(f"{int(r['fluid.coupling_interval'])}", (r["wall_time_s"], r["runout_error"] * 100),
+                        xytext=(3, 3), textcoords="offset points", fontsize=7)
+    ax.plot(front["wall_time_s"], front["runout_error"] * 100, "k--", lw=0.8, label="Pareto front")
+    ax.set_xlabel("wall time of the point [s] (1 core)")
+    ax.set_ylabel("final runout error vs finest [%]")
+    ax.set_title("small submerged collapse: labels are DEM steps per CFD step", fontsize=9)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
