@@ -115,7 +115,10 @@ class Fluid(Strict):
     max_courant: float = Field(0.5, gt=0, le=1, description="largest Courant number allowed at the gate speed "
                                                             "or the fastest expected flow")
     void_fraction_model: Literal["divided", "centre", "bigParticle"] = "divided"
-    void_fraction_min: float = Field(0.3, gt=0, lt=1, description="floor of the void fraction")
+    void_fraction_min: float = Field(
+        0.2, gt=0, lt=1,
+        description="floor of the void fraction; below the densest packing a cell reaches (about 0.28 "
+                    "at 2.5 mm): a floor that clips turns the grains' motion into spurious d(eps)/dt")
     drag: Literal["DiFelice", "SchillerNaumann"] = "DiFelice"
     gate_in_fluid: bool = Field(True, description="the gate is an impermeable plate lifted through the fluid too "
                                                   "(false: the thesis's set-up, gate in the DEM only)")

@@ -10,7 +10,7 @@ from cfdemrun import api
 from cfdemrun.coupled.settle import solver_path
 from cfdemrun.scene import apply_sets, build_scene, load_preset
 
-from small_scenes import SMALL_COLLAPSE, SMALL_SUBMERGED_COLLAPSE, needs_liggghts
+from small_scenes import SMALL_COLLAPSE, SMALL_SUBMERGED_COLLAPSE, SMALL_SUBMERGED_SLIDE, needs_liggghts
 
 pytestmark = [needs_liggghts, pytest.mark.engine,
               pytest.mark.skipif(not solver_path().exists(), reason="cfdemSolverVOF not built (make setup)")]
@@ -112,3 +112,19 @@ def test_interrupted_coupled_run_resumes_from_its_last_restart(tmp_path):
     # runout continues where it stopped: one sample per output step, no gap
     r = pd.read_csv(out / "runout.csv")
     assert np.diff(r["T"]).max() < 0.2
+
+
+def test_submerged_slide_with_k_epsilon(tmp_path):
+    scene = build_scene(apply_sets(load_preset("slide_submerged"),
+                                   SMALL_SUBMERGED_SLIDE + ["end_T=3", "fluid.turbulence=kEpsilon"]))
+    res = api.run(scene, tmp_path / "slide", np=1, progress=False)
+    s = res.summary
+    assert s["particles"]["conserved"]
+    assert abs(s["fluid"]["water_volume"]["relative_change"]) < 1e-6
+    assert s["fluid"]["models"]["turbulence"] == "kEpsilon"
+    log = (res.path / "log.release").read_text()
+    assert "Selecting RAS turbulence model kEpsilon" in log
+    # the mass has left the gate and moves down the incline, under water
+    assert s["final_runout"] > 0.2
+    # cells under the incline were removed: fewer than the 120 x 32 box
+    assert s["fluid"]["cells"] < 120 * 32

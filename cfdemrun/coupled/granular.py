@@ -8,7 +8,6 @@ run directory exactly as a dry release does, so the dry post-processing applies 
 """
 from __future__ import annotations
 
-import math
 import os
 import re
 import shutil
@@ -197,22 +196,24 @@ def _dem_error(log: Path) -> str:
     return ""
 
 
+def release_logs(out: Path) -> list[Path]:
+    """The solver logs of the release in order: resumed parts first, then the current one."""
+    parts = sorted(out.glob("log.release.until_*"), key=lambda p: int(p.name.rsplit("_", 1)[1]))
+    return [log for log in [*parts, out / "log.release"] if log.exists()]
+
+
+def clipped_steps(out: Path) -> int:
+    """CFD steps in which the void fraction floor clipped particle volume."""
+    return sum(log.read_text(errors="replace").count("Coupling: void fraction floor") for log in release_logs(out))
+
+
 def water_volumes(out: Path) -> list[float]:
     """sum(eps alpha1 V) of every CFD step the solver reported, in order, over resumed parts."""
     pat = re.compile(r"^Water volume sum\(eps alpha1 V\) = (\S+)")
-    parts = sorted(out.glob("log.release.until_*"), key=lambda p: int(p.name.rsplit("_", 1)[1]))
-    return [float(m.group(1)) for log in [*parts, out / "log.release"] if log.exists()
+    return [float(m.group(1)) for log in release_logs(out)
             for line in log.read_text(errors="replace").splitlines() if (m := pat.match(line))]
 
 
 def written_times(case: Path) -> dict[float, Path]:
     """Reconstructed time directories holding the fluid fields, by time [s]."""
-    out = {}
-    for d in case.iterdir():
-        try:
-            t = float(d.name)
-        except ValueError:
-            continue
-        if d.is_dir() and (d / "alpha.water").exists() and math.isfinite(t):
-            out[t] = d
-    return dict(sorted(out.items()))
+    return dict(sorted((t, d) for t, d in _times(case).items() if (d / "alpha.water").exists()))

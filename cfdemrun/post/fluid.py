@@ -118,6 +118,7 @@ def report_fluid(scene, plan, out: Path, summary: dict, profiles: pd.DataFrame) 
         "courant_estimate": plan.fluid.courant,
         "water_depth_m": scene.fluid.water_depth,
         "water_volume": water_volume_change(out),
+        "void_fraction_floor_clipped_steps": granular.clipped_steps(out),
         "max_fluid_speed_m_s": {f"T{T:g}": float(g["speed"].max()) for T, g in velocity.groupby("T")},
         "solver_timing": timing,
     }
