@@ -34,6 +34,7 @@ particleCloud::particleCloud
     cfdStepsPerCoupling_(1),
     epsMin_(dict_.getOrDefault<scalar>("voidFractionMin", 0.3)),
     twoWay_(dict_.getOrDefault<bool>("twoWayCoupling", true)),
+    particleDensity_(dict_.getOrDefault<scalar>("particleDensity", 0)),
     dem_
     (
         caseFile(mesh, dict_.get<fileName>("demScript")),
@@ -316,6 +317,7 @@ void particleCloud::computeForces
     KU = Zero;
     const scalarField& V = mesh_.V();
 
+    const scalar couplingTime = couplingInterval_*dem_.timeStep();
     for (label i = 0; i < n; ++i)
     {
         const scalar* q = &s[i*nq];
@@ -336,7 +338,16 @@ void particleCloud::computeForces
         const scalar d = 2*dem_.radius(i);
         const scalar Vp = constant::mathematical::pi/6*pow3(d);
 
-        const scalar beta = drag_->beta(d, rhoP, muP, q[6], mag(Uf - Up));
+        scalar beta = drag_->beta(d, rhoP, muP, q[6], mag(Uf - Up));
+        if (particleDensity_ > 0)
+        {
+            // Semi-implicit over the coupling interval: the drag held constant
+            // for couplingInterval DEM steps may at most bring the particle to
+            // the fluid's velocity, never past it (explicit drag oscillates,
+            // period two, once beta dt / m > 2 in dense beds). Both sides see
+            // the same coefficient, so momentum stays conserved.
+            beta /= 1 + beta*couplingTime/(particleDensity_*Vp);
+        }
         const vector F = beta*(Uf - Up) - Vp*gp;
 
         // Every rank knows F; one writes it, as the library sums ranks

@@ -48,6 +48,8 @@ class particleCloud
     label cfdStepsPerCoupling_;
     scalar epsMin_;
     bool twoWay_;
+    //- Particle density for the semi-implicit drag (0: explicit drag)
+    scalar particleDensity_;
     demEngine dem_;
     cellLocator locator_;
     autoPtr<voidFractionModel> voidFraction_;
