@@ -43,8 +43,13 @@ def test_no_particle_lost_and_water_volume_conserved(runs):
 
 
 def test_serial_and_two_ranks_agree(runs):
-    a, b = runs["serial"].summary, runs["parallel"].summary
-    assert b["final_runout"] == pytest.approx(a["final_runout"], rel=0.02)
+    # The DEM is chaotic: grains take other paths on other decompositions, so the runout
+    # distance L (front from the back wall) is compared, within 2 % (one grain is 1.4 % of L
+    # here, 2.7 % of (L - l0) / l0), and the whole runout curve within 3 % of its final value.
+    a, b = runs["serial"].runout, runs["parallel"].runout
+    assert b["front_x"].iloc[-1] == pytest.approx(a["front_x"].iloc[-1], rel=0.02)
+    b_on_a = np.interp(a["T"], b["T"], b["runout"])
+    assert np.sqrt(np.mean((b_on_a - a["runout"]) ** 2)) < 0.03 * a["runout"].iloc[-1]
 
 
 def test_submerged_collapse_is_slower_and_shorter_than_dry(runs):
