@@ -18,7 +18,7 @@ fluid:
   tank_height: 0.1
   cell: 0.0025             # cell / particle = 3.125, 'divided' void fraction
   coupling_interval: 20    # CFD step 2e-4 s
-end_T: 16.0                # the thesis sees deceleration from T ~ 8
+end_T: 10.0                # the thesis sees deceleration from T ~ 8; beyond T ~ 10 the coupled run blows up (open problem, docs/physics.md)
 outputs:
   profiles_T: [0, 2, 5, 8]
   velocity_T: [2, 4, 6]
