@@ -25,3 +25,14 @@ SMALL_SUBMERGED_SLIDE = SMALL_SLIDE + [
     "fluid.tank_height=0.08", "fluid.water_depth=0.07", "outputs.profiles_T=[1,2,3]", "outputs.velocity_T=[2]",
     "outputs.forces_T=[2]",
 ]
+
+
+def start_interruptible(cmd):
+    """A cfdemrun CLI process in its own session that a SIGINT can stop: a shell that runs
+    the tests in the background starts them with SIGINT ignored, and Python then never
+    installs its KeyboardInterrupt handler."""
+    import signal
+    import subprocess
+
+    return subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))

@@ -12,7 +12,7 @@ import pytest
 from cfdemrun import api
 from cfdemrun.scene import apply_sets, build_scene, load_preset
 
-from small_scenes import SMALL_COLLAPSE, SMALL_SLIDE, needs_liggghts
+from small_scenes import SMALL_COLLAPSE, SMALL_SLIDE, needs_liggghts, start_interruptible
 
 pytestmark = [needs_liggghts, pytest.mark.engine]
 D = 8e-4  # bead diameter of the presets
@@ -91,8 +91,7 @@ def test_interrupted_run_resumes_from_its_last_restart(tmp_path):
     cmd = [sys.executable, "-m", "cfdemrun.cli", "collapse", "--out", str(out), "--np", "1",
            *sum((["--set", s] for s in SMALL_COLLAPSE), [])]
     env = dict(os.environ)
-    proc = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                            start_new_session=True)
+    proc = start_interruptible(cmd)
     deadline = time.time() + 600
     log = out / "log.release"
     while time.time() < deadline:

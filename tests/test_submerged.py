@@ -10,7 +10,8 @@ from cfdemrun import api
 from cfdemrun.coupled.settle import solver_path
 from cfdemrun.scene import apply_sets, build_scene, load_preset
 
-from small_scenes import SMALL_COLLAPSE, SMALL_SUBMERGED_COLLAPSE, SMALL_SUBMERGED_SLIDE, needs_liggghts
+from small_scenes import (SMALL_COLLAPSE, SMALL_SUBMERGED_COLLAPSE, SMALL_SUBMERGED_SLIDE, needs_liggghts,
+                          start_interruptible)
 
 pytestmark = [needs_liggghts, pytest.mark.engine,
               pytest.mark.skipif(not solver_path().exists(), reason="cfdemSolverVOF not built (make setup)")]
@@ -97,7 +98,7 @@ def test_interrupted_coupled_run_resumes_from_its_last_restart(tmp_path):
     out = tmp_path / "r"
     cmd = [sys.executable, "-m", "cfdemrun.cli", "collapse", "--submerged", "--out", str(out), "--np", "1",
            *sum((["--set", s] for s in SMALL_SUBMERGED_COLLAPSE), [])]
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    proc = start_interruptible(cmd)
     log = out / "cfd" / "log.liggghts"
     deadline = time.time() + 600
     while time.time() < deadline and proc.poll() is None:

@@ -67,11 +67,7 @@ int main(int argc, char *argv[])
         // then sees the new void fraction and Ksl
         if (cloud.couplingDue())
         {
-            // MULES lets alpha1 overshoot [0, 1] slightly where eps changes;
-            // the particles see the density of a bounded alpha1, never less
-            // than the air's (a negative one stops the drag law)
-            const volScalarField alphaBounded(min(max(alpha1, scalar(0)), scalar(1)));
-            cloud.evolve(U, p, alphaBounded*rho1 + (1 - alphaBounded)*rho2, mixture.mu()());
+            cloud.evolve(U, p, rho, mixture.mu()());
         }
 
         while (pimple.loop())

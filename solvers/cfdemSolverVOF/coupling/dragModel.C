@@ -27,9 +27,13 @@ autoPtr<dragModel> dragModel::New(const dictionary& dict)
 
 scalar DiFeliceDrag::beta
 (
-    scalar d, scalar rho, scalar mu, scalar eps, scalar magUr
+    scalar d, scalar rhoMixture, scalar mu, scalar eps, scalar magUr
 ) const
 {
+    // MULES lets alpha1 overshoot [0, 1] slightly, so the mixture density
+    // of an air cell can dip below zero: the drag needs a positive one
+    // (rho cancels out of beta at low Re, so the floor changes nothing else)
+    const scalar rho = std::max(rhoMixture, VSMALL);
     const scalar Re = std::max(eps*rho*d*magUr/mu, 1e-12);
     // Cd |Ur| written so that it stays finite when the slip vanishes
     const scalar sqrtCdUr =
