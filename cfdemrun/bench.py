@@ -117,9 +117,16 @@ def bench_plot(table: pd.DataFrame, front: pd.DataFrame, info: dict, path: Path)
     if info["seed_scatter_rel"] == info["seed_scatter_rel"]:
         ax.axhspan(0, info["seed_scatter_rel"] * 100, color="0.85", zorder=0,
                    label="seed-to-seed scatter (1 sd)")
+    finish_pareto_plot(fig, ax, "small collapse: labels are DEM step / Rayleigh time", path)
+
+
+def finish_pareto_plot(fig, ax, title: str, path: Path) -> None:
+    """Axis labels of a run-time-against-error plot, legend, save and close."""
+    import matplotlib.pyplot as plt
+
     ax.set_xlabel("wall time of the point [s] (1 core)")
     ax.set_ylabel("final runout error vs finest [%]")
-    ax.set_title("small collapse: labels are DEM step / Rayleigh time", fontsize=9)
+    ax.set_title(title, fontsize=9)
     ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=120)

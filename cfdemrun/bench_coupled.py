@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .bench import pareto
+from .bench import finish_pareto_plot, pareto
 from .errors import SceneError
 from .scene import deep_merge, load_preset
 from .sweep import RUN, resolve, run_points, summary_row
@@ -89,10 +89,4 @@ def _plot(table: pd.DataFrame, front: pd.DataFrame, path: Path) -> None:
             ax.annotate(f"{int(r['fluid.coupling_interval'])}", (r["wall_time_s"], r["runout_error"] * 100),
                         xytext=(3, 3), textcoords="offset points", fontsize=7)
     ax.plot(front["wall_time_s"], front["runout_error"] * 100, "k--", lw=0.8, label="Pareto front")
-    ax.set_xlabel("wall time of the point [s] (1 core)")
-    ax.set_ylabel("final runout error vs finest [%]")
-    ax.set_title("small submerged collapse: labels are DEM steps per CFD step", fontsize=9)
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    finish_pareto_plot(fig, ax, "small submerged collapse: labels are DEM steps per CFD step", path)
