@@ -66,12 +66,17 @@ def save_status(out: Path, status: dict) -> None:
     tmp.replace(out / STATUS)
 
 
+def reported_restarts(out: Path, log: Path) -> list[int]:
+    """Steps of the release restarts LIGGGHTS reported complete in log (and its earlier parts)
+    whose files still exist, newest first."""
+    done = {int(s) for old in log.parent.glob(log.name + "*")
+            for s in re.findall(r"cfdemrun: restart written at step (\d+)", old.read_text(errors="replace"))}
+    return sorted((s for s in done if (out / "restart" / f"release_{s}.restart").exists()), reverse=True)
+
+
 def latest_release_restart(out: Path, log: Path) -> int:
     """Step of the newest release restart that LIGGGHTS reported complete (0: none)."""
-    done = [int(s) for old in log.parent.glob(log.name + "*")
-            for s in re.findall(r"cfdemrun: restart written at step (\d+)", old.read_text(errors="replace"))]
-    done = [s for s in done if (out / "restart" / f"release_{s}.restart").exists()]
-    return max(done, default=0)
+    return next(iter(reported_restarts(out, log)), 0)
 
 
 def run(scene: Scene, out: str | Path, np: int = 1, force: bool = False, resume: bool = False,

@@ -173,17 +173,15 @@ def _drop_times_after(case: Path, t: float) -> None:
 def resume_step(plan: Plan, out: Path) -> int:
     """Newest DEM step whose restart LIGGGHTS reported complete and whose CFD fields were
     written on every rank (0: none, start the release again from the settled column)."""
+    from ..api import reported_restarts
+
     case = out / CFD_DIR
-    pat = re.compile(r"cfdemrun: restart written at step (\d+)")
-    steps = {int(m.group(1)) for log in case.glob("log.liggghts*")
-             for m in pat.finditer(log.read_text(errors="replace"))}
     roots = _field_roots(case)[1:] if plan.np > 1 else [case]
     if not roots or len(roots) != plan.np:
         return 0
-    for step in sorted(steps, reverse=True):
+    for step in reported_restarts(out, case / "log.liggghts"):
         t = step * plan.timestep
-        written = all(any(abs(time - t) < 0.5 * plan.fluid.dt for time in _times(r)) for r in roots)
-        if written and (out / "restart" / f"release_{step}.restart").exists():
+        if all(any(abs(time - t) < 0.5 * plan.fluid.dt for time in _times(r)) for r in roots):
             return step
     return 0
 
