@@ -146,7 +146,7 @@ def _run_coupled(scene: Scene, plan: Plan, out: Path, status: dict, progress: bo
             shutil.rmtree(out / sub, ignore_errors=True)
     status |= {"state": "releasing", "release_started": True, "np": plan.np}
     save_status(out, status)
-    walls = granular.run_release(scene, plan, out, progress, start)
+    walls = granular.run_release(scene, plan, out, progress, Watch(_max_kinetic_energy(scene, plan)), start)
     status["wall_time_s"]["release"] = status["wall_time_s"].get("release", 0.0) + walls.pop("release")
     status["wall_time_s"]["cfd_tools"] = status["wall_time_s"].get("cfd_tools", 0.0) + sum(walls.values())
     status["release_done"] = True

@@ -228,17 +228,21 @@ def sweep(sweep_file, nranks, out, jobs, executor):
 
 
 @main.command()
-@click.argument("scene", type=click.Choice(["collapse"]))
+@click.argument("scene", type=click.Choice(["collapse", "collapse_submerged"]))
 @click.option("--np", "nranks", type=click.IntRange(1, 64), default=1, show_default=True, help="MPI ranks per point")
-@click.option("--out", type=click.Path(file_okay=False, path_type=Path), default=Path("bench-results/stress-collapse"),
-              show_default=True, help="directory of the points, stress.csv and stress.png")
+@click.option("--out", type=click.Path(file_okay=False, path_type=Path), default=None,
+              help="directory of the points, stress.csv and stress.png [default: bench-results/stress-SCENE]")
 @click.option("--jobs", type=click.IntRange(1, 64), default=None, help="points at once [default: cores // --np]")
 def stress(scene, nranks, out, jobs):
-    """Stress map of a tiny dry collapse: which settings the preflight refuses, which diverge."""
+    """Stress map of a tiny dry collapse (DEM settings) or a small submerged one (coupling
+    settings): which settings the preflight refuses, which diverge."""
     from .stress import stress_collapse
+    from .stress_coupled import stress_submerged
 
+    out = out or Path("bench-results") / f"stress-{scene}"
+    run_map = stress_submerged if scene == "collapse_submerged" else stress_collapse
     try:
-        table = stress_collapse(out, nranks, jobs, echo=click.echo)
+        table = run_map(out, nranks, jobs, echo=click.echo)
     except (SceneError, RunError) as exc:
         _fail(exc)
     click.echo(f"results: {out / 'stress.csv'}, {out / 'stress.png'}")

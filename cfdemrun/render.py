@@ -75,6 +75,9 @@ def render_settle(scene: Scene, plan: Plan, case: Path) -> Path:
         "trim_height": plan.trim_height,
         "restart_out": "restart/settle.restart",
     }
+    mu = scene.numerics.settle_friction
+    if mu is not None:
+        ctx["friction_matrix"] = _matrix(mu, mu, mu)
     return _write(case / "in.settle", environment().get_template("liggghts/in.settle.j2").render(ctx))
 
 

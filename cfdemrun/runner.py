@@ -64,6 +64,45 @@ class Watch:
         return None
 
 
+def parse_thermo(line: str) -> Thermo | None:
+    m = THERMO.match(line)
+    if not m:
+        return None
+    try:
+        return Thermo(int(m.group(1)), int(m.group(2)), float(m.group(3)))
+    except ValueError:
+        return None
+
+
+class ThermoTail:
+    """Follows the LIGGGHTS log that a coupled solver writes beside its own and applies a Watch
+    to the thermo lines added since the last look: LIGGGHTS prints one after every coupling
+    step, so a DEM blow-up inside a coupled run is caught within one coupling interval."""
+
+    def __init__(self, log: Path, watch: Watch):
+        self.log, self.watch = log, watch
+        self._file = None
+        self._partial = ""
+
+    def check(self) -> str | None:
+        if self._file is None:
+            if not self.log.exists():
+                return None
+            self._file = open(self.log, errors="replace")
+        lines = (self._partial + self._file.read()).split("\n")
+        self._partial = lines.pop()
+        for line in lines:
+            t = parse_thermo(line)
+            reason = self.watch.check(t) if t else None
+            if reason:
+                return f"{reason}; DEM log: {self.log}"
+        return None
+
+    def close(self) -> None:
+        if self._file:
+            self._file.close()
+
+
 def run_engine(
     argv: list[str],
     cwd: Path,
@@ -123,12 +162,8 @@ def _handle(line, watch, bar, first_step, on_line):
         reason = on_line(line)
         if reason:
             return reason
-    m = THERMO.match(line)
-    if not m:
-        return None
-    try:
-        t = Thermo(int(m.group(1)), int(m.group(2)), float(m.group(3)))
-    except ValueError:
+    t = parse_thermo(line)
+    if t is None:
         return None
     bar.update(t.step - first_step)
     return watch.check(t) if watch else None

@@ -82,6 +82,10 @@ class Numerics(Strict):
     fill_excess: float = Field(1.12, ge=1.0, le=2.0, description="particles inserted / particles kept after trimming the top")
     expected_packing: float = Field(0.6, gt=0.3, lt=0.74, description="settled solid fraction used to size the insertion")
     settle_time: float = Field(0.2, gt=0, description="settling stage duration [s]")
+    settle_friction: float | None = Field(
+        None, ge=0, le=1.0,
+        description="sliding friction of every contact while the column settles (None: the material's); "
+        "lower packs denser, the release always uses the material's")
     seed: int = Field(5731, gt=0, lt=2**31)
 
 

@@ -62,6 +62,8 @@ def stress_points(base: dict) -> list[tuple[str, str, float, dict]]:
 def criterion(message: str) -> str:
     """Which divergence criterion a RunError names."""
     text = message.lower()
+    if "courant number" in text and "is nan" not in text:
+        return "Courant blow-up"
     if "nan" in text or "blow-up" in text or "inf " in text:
         return "NaN"
     if "exceeds the potential energy" in text:
@@ -94,6 +96,13 @@ def classify(point: Point, status: dict) -> dict:
         if particles and not particles.get("conserved", True):
             return {"outcome": "diverged", "criterion": "lost particles",
                     "detail": f"finished with {particles.get('final')} of {particles.get('initial')} particles"}
+        fluid = status.get("fluid") or {}
+        if fluid.get("void_fraction_floor_clipped_steps"):
+            return {"outcome": "diverged", "criterion": "void fraction floor",
+                    "detail": f"the floor clipped the void fraction in {fluid['void_fraction_floor_clipped_steps']} steps"}
+        change = abs((fluid.get("water_volume") or {}).get("relative_change") or 0.0)
+        if change > 1e-6:
+            return {"outcome": "diverged", "criterion": "water volume", "detail": f"relative change {change:.2g}"}
         runout = (status.get("summary") or {}).get("final_runout")
         if isinstance(runout, float) and not math.isfinite(runout):
             return {"outcome": "diverged", "criterion": "NaN", "detail": "non-finite final runout"}
@@ -113,9 +122,14 @@ def _plan_numbers(point: Point) -> dict:
 
 def stress_collapse(out: Path, nranks: int = 1, jobs: int | None = None, echo=print,
                     points: list[tuple[str, str, float, dict]] | None = None) -> pd.DataFrame:
-    """Run the map (points already done are kept), write stress.csv and stress.png."""
     base = tiny_collapse()
-    spec = points if points is not None else stress_points(base)
+    return stress_map(base, points if points is not None else stress_points(base), out, nranks, jobs, echo,
+                      "DEM stress map, small collapse (a = 0.5, ~600 beads, T = 2)")
+
+
+def stress_map(base: dict, spec: list[tuple[str, str, float, dict]], out: Path, nranks: int, jobs: int | None,
+               echo, title: str) -> pd.DataFrame:
+    """Run the map (points already done are kept), write stress.csv and stress.png."""
     resolved = resolve(base, [p[3] for p in spec], nranks)
     out.mkdir(parents=True, exist_ok=True)
     accepted = [p for p in resolved if not p.problems]
@@ -135,11 +149,11 @@ def stress_collapse(out: Path, nranks: int = 1, jobs: int | None = None, echo=pr
         rows.append(row)
     table = pd.DataFrame(rows)
     table.to_csv(out / "stress.csv", index=False)
-    stress_plot(table, out / "stress.png")
+    stress_plot(table, out / "stress.png", title)
     return table
 
 
-def stress_plot(table: pd.DataFrame, path: Path) -> None:
+def stress_plot(table: pd.DataFrame, path: Path, title: str) -> None:
     """One row per family: where the run stayed stable, diverged, or was refused."""
     import matplotlib
 
@@ -152,8 +166,8 @@ def stress_plot(table: pd.DataFrame, path: Path) -> None:
              "refused": ("x", "0.4"), "not run": ("s", "0.8")}
     for ax, fam in zip(axes[:, 0], families):
         sub = table[table["family"] == fam].copy()
-        combo = fam.startswith("rayleigh_fraction=1")
-        if combo:  # categories: one slot per pair
+        combo = fam.startswith("rayleigh_fraction=1") or fam.endswith("model")  # one slot per setting
+        if combo:
             sub["value"] = range(len(sub))
             ax.set_xticks(sub["value"], [r.split(", ", 1)[-1] for r in sub["setting"]], fontsize=7)
             ax.set_xlim(-0.5, len(sub) - 0.5)
@@ -175,7 +189,7 @@ def stress_plot(table: pd.DataFrame, path: Path) -> None:
     for ax in axes[:, 0]:
         for h, l in zip(*ax.get_legend_handles_labels()):
             handles.setdefault(l, h)
-    fig.suptitle("DEM stress map, small collapse (a = 0.5, ~600 beads, T = 2)", fontsize=9)
+    fig.suptitle(title, fontsize=9)
     fig.tight_layout(rect=(0, 0.07, 1, 0.97))
     fig.legend(handles.values(), handles.keys(), loc="lower center", ncol=4, fontsize=7)
     fig.savefig(path, dpi=120)

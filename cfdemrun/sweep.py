@@ -202,7 +202,7 @@ def run_point(point_dir: str, nranks: int) -> dict:
         scene = build_scene(load_yaml(d / PARAMS))
         result = api.run(scene, d / RUN, np=nranks, force=True, progress=False)
         status.update(state="done", summary={k: result.summary.get(k) for k in HEADLINE},
-                      particles=result.summary.get("particles"))
+                      particles=result.summary.get("particles"), fluid=result.summary.get("fluid"))
     except SceneError as exc:
         status.update(state="refused", error="; ".join(exc.problems), error_type="SceneError")
     except RunError as exc:

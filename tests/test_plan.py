@@ -60,3 +60,14 @@ def test_events_are_ordered_and_gate_removed_after_it_clears_the_column():
     assert gate.time * scene.gate.speed > scene.geometry.column_height
     assert plan.events[-1].step == plan.stages[1].steps
     assert "restart" in plan.events[-1].actions
+
+
+def test_settle_friction_applies_to_the_settling_stage_only(tmp_path):
+    from cfdemrun import render
+
+    scene = collapse("numerics.settle_friction=0.05")
+    plan = make_plan(scene, 1)
+    settle = render.render_settle(scene, plan, tmp_path).read_text()
+    release = render.render_release(scene, plan, tmp_path).read_text()
+    assert "coefficientFriction peratomtypepair 3 " + " ".join(["0.05"] * 9) in settle
+    assert "coefficientFriction peratomtypepair 3 0.4 0.4 0.6" in release

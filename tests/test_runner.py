@@ -4,7 +4,7 @@ import sys
 import pytest
 
 from cfdemrun.errors import RunError
-from cfdemrun.runner import Thermo, Watch, run_engine
+from cfdemrun.runner import Thermo, ThermoTail, Watch, run_engine
 
 
 def test_watch_flags_nan_runaway_energy_and_lost_particles():
@@ -34,3 +34,16 @@ def test_engine_error_line_is_reported(tmp_path):
 def test_missing_engine_says_how_to_install(tmp_path):
     with pytest.raises(RunError, match="make setup"):
         run_engine(["no-such-engine-xyz"], tmp_path, tmp_path / "log", "x", 1, show_progress=False)
+
+
+def test_thermo_tail_reads_only_new_complete_lines(tmp_path):
+    log = tmp_path / "log.liggghts"
+    tail = ThermoTail(log, Watch(1.0))
+    assert tail.check() is None  # not written yet
+    log.write_text("    Step    Atoms         KinEng            CPU \n   20  50  0.5  0.1\n   40  50  9")
+    assert tail.check() is None  # the half-written line waits
+    with open(log, "a") as f:
+        f.write("e9  0.2\n")
+    reason = tail.check()
+    assert "diverged" in reason and "step 40" in reason and str(log) in reason
+    tail.close()

@@ -42,6 +42,33 @@ def test_classify_outcomes():
     assert (failed["outcome"], failed["criterion"]) == ("diverged", "NaN")
 
 
+def test_classify_coupled_outcomes():
+    from cfdemrun.foam_watch import FoamLogWatch
+
+    ok = Point({}, None, "k")
+    done = {"state": "done", "summary": {"final_runout": 0.3}, "particles": {"conserved": True}}
+    clipped = classify(ok, done | {"fluid": {"void_fraction_floor_clipped_steps": 12}})
+    assert (clipped["outcome"], clipped["criterion"]) == ("diverged", "void fraction floor")
+    leak = classify(ok, done | {"fluid": {"water_volume": {"relative_change": 3e-4}}})
+    assert (leak["outcome"], leak["criterion"]) == ("diverged", "water volume")
+    assert classify(ok, done | {"fluid": {"water_volume": {"relative_change": 1e-12}}})["outcome"] == "stable"
+    w = FoamLogWatch(1.0, "t", show_progress=False)
+    assert criterion(run_error(w.check("Courant Number mean: 0.1 max: 35"))) == "Courant blow-up"
+    assert criterion(run_error(w.check("Courant Number mean: nan max: nan"))) == "NaN"
+
+
+def test_coupled_stress_grid_spans_both_sides_of_the_preflight():
+    from cfdemrun.stress_coupled import coupled_stress_points, tiny_submerged
+
+    spec = coupled_stress_points()
+    assert len(spec) >= 20
+    points = resolve(tiny_submerged(), [p[3] for p in spec], 1)
+    refused = {label for (_, label, _, _), p in zip(spec, points) if p.problems}
+    # Courant over the limit, cells finer than the grain, exchange over the relaxation time
+    assert {"coupling_interval=400", "cell=0.625 mm", "water_viscosity=0.1", "centre, cell 1.25 mm"} <= refused
+    assert len(refused) < len(spec) // 2
+
+
 def test_stress_grid_covers_the_breaking_settings():
     base = tiny_collapse()
     spec = stress_points(base)

@@ -18,7 +18,7 @@ from ..errors import RunError
 from ..foam_watch import FoamLogWatch
 from ..physics import G
 from ..plan import Plan
-from ..runner import mpi_command, run_engine
+from ..runner import ThermoTail, Watch, mpi_command, run_engine
 from ..scene import Scene
 from .settle import render_templates, solver_path
 
@@ -108,33 +108,55 @@ def mesh_case(scene: Scene, plan: Plan, case: Path) -> dict:
     return walls
 
 
-def run_release(scene: Scene, plan: Plan, out: Path, progress: bool, start_step: int = 0) -> dict:
+def run_release(scene: Scene, plan: Plan, out: Path, progress: bool, dem_watch: Watch,
+                start_step: int = 0) -> dict:
     """Render, mesh and run the coupled release, or resume it from start_step (a DEM restart
     written together with the CFD fields); returns wall times [s] by step."""
+    _solver_argv(plan)  # no solver: say so before meshing
+    case, walls = prepare_release(scene, plan, out, start_step)
+    walls["release"] = solve_release(plan, case, out / "log.release", progress, dem_watch)
+    if plan.np > 1:
+        _tool(case, "reconstructPar", ["reconstructPar", "-newTimes", "-fields", RECONSTRUCTED], walls)
+    return walls
+
+
+def _solver_argv(plan: Plan) -> list[str]:
     solver = solver_path()
     if not os.access(solver, os.X_OK):
         raise RunError(f"cfdemSolverVOF not built at {solver}: run 'make setup'")
+    if plan.np > 1:
+        return mpi_command(plan.np, [str(solver), "-parallel"])
+    return ["stdbuf", "-oL", "-eL", str(solver)]
+
+
+def prepare_release(scene: Scene, plan: Plan, out: Path, start_step: int = 0) -> tuple[Path, dict]:
+    """The case ready for the solver: new (rendered and meshed) or cut back to start_step."""
     case = out / CFD_DIR
-    log = out / "log.release"
-    if start_step:
-        walls = {}
-        _drop_times_after(case, start_step * plan.timestep + 0.5 * plan.fluid.dt)
-        for old in (log, case / "log.liggghts"):
-            if old.exists():
-                old.rename(old.with_name(f"{old.name}.until_{start_step}"))
-        render.render_release(scene, plan, out, start_step, f"restart/release_{start_step}.restart", coupled_dir=case)
-    else:
+    if not start_step:
         shutil.rmtree(case, ignore_errors=True)
         case = render_case(scene, plan, out)
-        walls = mesh_case(scene, plan, case)
-    if plan.np > 1:
-        argv = mpi_command(plan.np, [str(solver), "-parallel"])
-    else:
-        argv = ["stdbuf", "-oL", "-eL", str(solver)]
-    watch = FoamLogWatch(plan.fluid.end_time, "release (CFD-DEM)", progress)
+        return case, mesh_case(scene, plan, case)
+    _drop_times_after(case, start_step * plan.timestep + 0.5 * plan.fluid.dt)
+    for old in (out / "log.release", case / "log.liggghts"):
+        if old.exists():
+            old.rename(old.with_name(f"{old.name}.until_{start_step}"))
+    render.render_release(scene, plan, out, start_step, f"restart/release_{start_step}.restart", coupled_dir=case)
+    return case, {}
+
+
+def solve_release(plan: Plan, case: Path, log: Path, progress: bool, dem_watch: Watch) -> float:
+    """cfdemSolverVOF on a prepared case; returns its wall time [s]. The fluid log (NaN, FOAM
+    FATAL, Courant blow-up) and, at every CFD step, the DEM's thermo lines (NaN, runaway
+    kinetic energy) stop a diverging run within one coupling interval."""
+    argv = _solver_argv(plan)
+    fluid = FoamLogWatch(plan.fluid.end_time, "release (CFD-DEM)", progress)
+    dem = ThermoTail(case / "log.liggghts", dem_watch)
+
+    def on_line(line: str) -> str | None:
+        return fluid.check(line) or (dem.check() if line.startswith("Time =") else None)
+
     try:
-        walls["release"] = run_engine(argv, case, log, "release (CFD-DEM)", 1, on_line=watch.check,
-                                      show_progress=False)
+        return run_engine(argv, case, log, "release (CFD-DEM)", 1, on_line=on_line, show_progress=False)
     except RunError as exc:
         dem_error = _dem_error(case / "log.liggghts")
         if dem_error:
@@ -142,10 +164,8 @@ def run_release(scene: Scene, plan: Plan, out: Path, progress: bool, start_step:
                            f"{case / 'log.liggghts'}") from None
         raise exc
     finally:
-        watch.close()
-    if plan.np > 1:
-        _tool(case, "reconstructPar", ["reconstructPar", "-newTimes", "-fields", RECONSTRUCTED], walls)
-    return walls
+        fluid.close()
+        dem.close()
 
 
 def _field_roots(case: Path) -> list[Path]:

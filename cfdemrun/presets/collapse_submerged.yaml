@@ -13,11 +13,15 @@ material:
   friction_gate: 0.4
   # the dry preset's calibration (deposit angle = repose angle of glass beads), same beads
   rolling_friction: 0.45
+numerics:
+  # the thesis's bulk density 1536 kg/m3 is a solid fraction of 0.61; settling with the
+  # material's friction packs 0.58, and a loose column under water contracts and runs on
+  settle_friction: 0.05
 fluid:
   water_depth: 0.07
   tank_height: 0.1
   cell: 0.0025             # cell / particle = 3.125, 'divided' void fraction
-  coupling_interval: 20    # CFD step 2e-4 s
+  coupling_interval: 10    # CFD step 1e-4 s: `cfdemrun bench collapse_submerged` puts it within 4 % of 5
 end_T: 10.0                # the thesis sees deceleration from T ~ 8; beyond T ~ 10 the coupled run blows up (open problem, docs/physics.md)
 outputs:
   profiles_T: [0, 2, 5, 8]
