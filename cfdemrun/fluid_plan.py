@@ -14,11 +14,23 @@ from . import physics
 from .errors import SceneError
 from .scene import Scene
 
-# Largest particle diameter / cell size each void fraction model tolerates (the solver's own
-# limits, coupling/voidFractionModel.C): the unresolved model needs cells larger than grains.
-MAX_DIAMETER_TO_CELL = {"centre": 0.35, "divided": 1.0, "bigParticle": 2.0}
+# Largest particle diameter / cell size each void fraction model tolerates: the unresolved
+# model needs cells larger than grains. The solver's own limits (coupling/voidFractionModel.C),
+# except 'centre' in a moving packed bed: a grain crossing a face moves all its volume at once;
+# the stress map measured d / cell 0.16 stable, 0.32 diverged (the solver allows 0.35).
+MAX_DIAMETER_TO_CELL = {"centre": 0.2, "divided": 1.0, "bigParticle": 2.0}
 # The explicit exchange must be much faster than a grain's response to the fluid.
 MAX_COUPLING_OVER_RELAXATION = 0.1
+# Bed coupling number: the Ergun (viscous) drag of the packed bed over one CFD step per unit
+# grain mass, times (d / cell)^2 - how hard the pore pressure that one step's grain motion
+# builds in a cell pushes back on the grains in the next step. The stress map of the small
+# submerged collapse (`cfdemrun stress collapse_submerged`, packing 0.61) ran stable up to
+# 0.011 and diverged within T = 1.5 from 0.022 up (coupling interval, cell and viscosity alike).
+# Necessary, not sufficient: the full-size collapse blows up after T ~ 7-10 below it.
+MAX_BED_COUPLING = 0.012
+# The densest a bed of monodisperse spheres packs (random close packing): a void fraction
+# floor above 1 - this clips every cell of a settled bed.
+RANDOM_CLOSE_PACKING = 0.64
 # Above the water, the fluid gate keeps rising this far before it is gone [cells].
 GATE_EXIT_CELLS = 2
 
@@ -91,6 +103,15 @@ def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: f
     if dt > MAX_COUPLING_OVER_RELAXATION * tau:
         problems.append(f"fluid.coupling_interval: the exchange interval {dt:.3g} s must stay below "
                         f"{MAX_COUPLING_OVER_RELAXATION} x the grains' relaxation time {tau:.3g} s")
+    bed = bed_coupling_number(scene, dt)
+    if bed > MAX_BED_COUPLING:
+        problems.append(f"fluid.coupling_interval: the bed coupling number {bed:.3g} of a {f.cell:.4g} m cell and a "
+                        f"CFD step of {dt:.3g} s exceeds {MAX_BED_COUPLING} (the pore pressure feedback of the packed "
+                        f"bed grows): coupling_interval <= {int(f.coupling_interval * MAX_BED_COUPLING / bed)} "
+                        "or a larger fluid.cell")
+    if f.void_fraction_min > 1 - RANDOM_CLOSE_PACKING:
+        problems.append(f"fluid.void_fraction_min: {f.void_fraction_min} clips every cell of a settled bed "
+                        f"(void fraction down to {1 - RANDOM_CLOSE_PACKING:.2f}); allowed (0, {1 - RANDOM_CLOSE_PACKING:.2f}]")
     if problems:
         raise SceneError(problems)
 
@@ -125,6 +146,14 @@ def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: f
                 "free_surface": "VOF (MULES)", "gate_in_fluid": f.gate_in_fluid},
         regime=physics.regime_numbers(m.diameter, m.density, f.water_density, f.water_viscosity, sin_theta),
     )
+
+
+def bed_coupling_number(scene: Scene, dt: float) -> float:
+    """Ergun's viscous drag coefficient of a bed at the scene's packing, 150 mu (1 - eps)^2 /
+    (eps^3 d^2), times dt / rho_p and (d / cell)^2: the grain size cancels."""
+    eps = 1.0 - scene.numerics.expected_packing
+    f = scene.fluid
+    return 150 * (1 - eps) ** 2 / eps**3 * f.water_viscosity / scene.material.density * dt / f.cell**2
 
 
 def cfd_grid(nranks: int, nx: int, nz: int) -> tuple[int, int, int]:

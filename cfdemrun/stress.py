@@ -180,8 +180,9 @@ def stress_plot(table: pd.DataFrame, path: Path, title: str) -> None:
                    label="preflight warning")
         if fam in ("rayleigh_fraction", "timestep/t_R"):
             ax.axvline(1.0, color="0.5", ls="--", lw=0.8, label="Rayleigh limit (preflight)")
-        if fam == "youngs_modulus":
+        if fam in ("youngs_modulus", "coupling_interval") or "viscosity" in fam:
             ax.set_xscale("log")
+        if fam == "youngs_modulus":
             ax.axvline(5e6, color="tab:purple", ls=":", lw=0.8, label="LIGGGHTS minimum (SI)")
         ax.set_yticks([])
         ax.set_ylabel(fam, rotation=0, ha="right", va="center", fontsize=8)

@@ -12,8 +12,10 @@ from .bench_coupled import SMALL_SUBMERGED
 from .scene import deep_merge, load_preset
 from .stress import stress_map
 
-# The bench's small submerged collapse (~2.4 k beads, 36 x 16 cells) cut at T = 3.
-TINY_SUBMERGED = deep_merge(SMALL_SUBMERGED, {"end_T": 3.0, "outputs": {"profiles_T": [0.0, 2.0]}})
+# The bench's small submerged collapse (~2.4 k beads, 36 x 16 cells) cut at T = 3, packed to
+# the thesis's 0.61 (settled with low friction): a dense bed is the harder case for the coupling.
+TINY_SUBMERGED = deep_merge(SMALL_SUBMERGED, {"end_T": 3.0, "outputs": {"profiles_T": [0.0, 2.0]},
+                                              "numerics": {"settle_friction": 0.05}})
 
 
 def tiny_submerged() -> dict:
@@ -31,7 +33,7 @@ def coupled_stress_points() -> list[tuple[str, str, float, dict]]:
         pts.append(("void_fraction_min", f"void_fraction_min={f}", f, {"fluid.void_fraction_min": f}))
     for mu in (1e-4, 1e-2, 1e-1):
         pts.append(("water_viscosity [Pa s]", f"water_viscosity={mu:g}", mu, {"fluid.water_viscosity": mu}))
-    for i, c in enumerate((2.5, 1.25)):
+    for i, c in enumerate((5.0, 2.5, 1.25)):
         pts.append(("void fraction model", f"centre, cell {c:g} mm", i,
                     {"fluid.void_fraction_model": "centre", "fluid.cell": c * 1e-3}))
     return pts

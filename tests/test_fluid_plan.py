@@ -68,13 +68,32 @@ def test_slide_mesh_and_gate_on_the_incline():
 
 
 def test_cells_smaller_than_grains_are_refused():
-    (line,) = refused("fluid.cell=0.0005", "fluid.coupling_interval=2")
+    line = refused("fluid.cell=0.0005", "fluid.coupling_interval=1")[0]
     assert line.startswith("fluid.cell:") and "cell >= 0.0008 m" in line
-    make_plan(submerged("collapse", "fluid.void_fraction_model=centre"), 1)  # d / cell = 0.32 <= 0.35
-    lines = refused("fluid.cell=0.0015", "fluid.void_fraction_model=centre", "fluid.coupling_interval=5",
-                    "geometry.tank_length=0.291", "geometry.column_length=0.096", "fluid.tank_height=0.099")
-    assert lines == ["fluid.cell: 0.0015 m is too small for particles of 0.0008 m with the 'centre' void fraction "
-                     "model (diameter / cell 0.53 must be <= 0.35; cell >= 0.002286 m)"]
+    # 'centre' in a moving bed: d / cell 0.16 ran stable in the stress map, 0.32 diverged
+    make_plan(submerged("collapse", "fluid.void_fraction_model=centre", "fluid.cell=0.005",
+                        "geometry.tank_length=0.295", "geometry.column_length=0.095"), 1)
+    lines = refused("fluid.void_fraction_model=centre")
+    assert lines == ["fluid.cell: 0.0025 m is too small for particles of 0.0008 m with the 'centre' void fraction "
+                     "model (diameter / cell 0.32 must be <= 0.2; cell >= 0.004 m)"]
+
+
+def test_bed_coupling_number_and_void_fraction_floor_are_checked():
+    from cfdemrun.fluid_plan import MAX_BED_COUPLING, bed_coupling_number
+
+    scene = submerged("collapse")
+    plan = make_plan(scene, 1)
+    # 150 (0.6)^2 / 0.4^3 x 1e-3 Pa s / 2500 kg/m3 x 1e-4 s / (2.5 mm)^2
+    assert bed_coupling_number(scene, plan.fluid.dt) == pytest.approx(843.75 * 4e-7 * plan.fluid.dt / 2.5e-3**2)
+    assert bed_coupling_number(scene, plan.fluid.dt) < MAX_BED_COUPLING
+    make_plan(submerged("collapse", "fluid.coupling_interval=20"), 1)  # 0.011: stable in the stress map
+    (line,) = refused("fluid.coupling_interval=40")  # 0.022: diverged there
+    assert line.startswith("fluid.coupling_interval: the bed coupling number 0.0218") and "<= 22" in line
+    (line,) = refused("fluid.water_viscosity=0.01")
+    assert "bed coupling number" in line
+    (line,) = refused("fluid.void_fraction_min=0.4")
+    assert line == ("fluid.void_fraction_min: 0.4 clips every cell of a settled bed (void fraction down to 0.36); "
+                    "allowed (0, 0.36]")
 
 
 def test_courant_and_tank_multiples_are_refused():

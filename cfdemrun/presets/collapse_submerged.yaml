@@ -13,10 +13,6 @@ material:
   friction_gate: 0.4
   # the dry preset's calibration (deposit angle = repose angle of glass beads), same beads
   rolling_friction: 0.45
-numerics:
-  # the thesis's bulk density 1536 kg/m3 is a solid fraction of 0.61; settling with the
-  # material's friction packs 0.58, and a loose column under water contracts and runs on
-  settle_friction: 0.05
 fluid:
   water_depth: 0.07
   tank_height: 0.1
