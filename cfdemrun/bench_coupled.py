@@ -41,10 +41,12 @@ def curve_error(runout: pd.DataFrame, ref: pd.DataFrame) -> float:
 
 def bench_submerged(out: Path, tolerance: float = 0.05, echo=print) -> tuple[pd.DataFrame, dict]:
     base = deep_merge(load_preset("collapse_submerged"), SMALL_SUBMERGED)
-    points = resolve(base, ladder(), 1)
-    bad = [f"{p.label()}: {x}" for p in points for x in p.problems]
-    if bad:
-        raise SceneError(bad)
+    points = []
+    for p in resolve(base, ladder(), 1):
+        if p.problems:  # e.g. the bed coupling number of long intervals on 2.5 mm cells
+            echo(f"  {p.label()}: refused by the preflight, not run: {p.problems[0]}")
+        else:
+            points.append(p)
     out.mkdir(parents=True, exist_ok=True)
     statuses = run_points(points, out, 1, 1, echo)
     table = pd.DataFrame([summary_row(p, out / p.key, s) for p, s in zip(points, statuses)])

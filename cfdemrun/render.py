@@ -76,6 +76,7 @@ def render_settle(scene: Scene, plan: Plan, case: Path) -> Path:
         "restart_out": "restart/settle.restart",
     }
     mu = scene.numerics.settle_friction
+    ctx["release_friction_matrix"] = ctx["friction_matrix"] if mu is not None else ""
     if mu is not None:
         ctx["friction_matrix"] = _matrix(mu, mu, mu)
     return _write(case / "in.settle", environment().get_template("liggghts/in.settle.j2").render(ctx))

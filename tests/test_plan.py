@@ -69,5 +69,7 @@ def test_settle_friction_applies_to_the_settling_stage_only(tmp_path):
     plan = make_plan(scene, 1)
     settle = render.render_settle(scene, plan, tmp_path).read_text()
     release = render.render_release(scene, plan, tmp_path).read_text()
-    assert "coefficientFriction peratomtypepair 3 " + " ".join(["0.05"] * 9) in settle
+    low = settle.index("coefficientFriction peratomtypepair 3 " + " ".join(["0.05"] * 9))
+    # the relaxation after the trim runs at the material's friction: at rest when released
+    assert low < settle.index("delete_atoms") < settle.index("coefficientFriction peratomtypepair 3 0.4 0.4 0.6")
     assert "coefficientFriction peratomtypepair 3 0.4 0.4 0.6" in release
