@@ -124,6 +124,10 @@ class Fluid(Strict):
         description="floor of the void fraction; below the densest packing a cell reaches (about 0.28 "
                     "at 2.5 mm): a floor that clips turns the grains' motion into spurious d(eps)/dt")
     drag: Literal["DiFelice", "SchillerNaumann"] = "DiFelice"
+    smoothing_length: float = Field(
+        0.0, ge=0, le=0.05,
+        description="length of the implicit diffusion that smooths the void fraction and drag fields "
+                    "after each exchange [m] (0: off)")
     gate_in_fluid: bool = Field(True, description="the gate is an impermeable plate lifted through the fluid too "
                                                   "(false: the thesis's set-up, gate in the DEM only)")
     turbulence: Literal["laminar", "kEpsilon"] = "laminar"

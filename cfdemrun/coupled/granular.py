@@ -70,6 +70,7 @@ def context(scene: Scene, plan: Plan) -> dict:
         "smoothing_radius": 2 * f.cell,
         "drag_model": fl.drag,
         "void_fraction_min": fl.void_fraction_min,
+        "smoothing_length": fl.smoothing_length,
         "particle_density": scene.material.density,
         "gate": f.gate,
         "turbulence": fl.turbulence,

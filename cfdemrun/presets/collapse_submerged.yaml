@@ -13,12 +13,17 @@ material:
   friction_gate: 0.4
   # the dry preset's calibration (deposit angle = repose angle of glass beads), same beads
   rolling_friction: 0.45
+numerics:
+  # the thesis's bulk density 1536 kg/m3 is a solid fraction of 0.61: settled with friction
+  # 0.05 (relaxed at the material's), against 0.58 with the material's friction
+  settle_friction: 0.05
 fluid:
   water_depth: 0.07
   tank_height: 0.1
+  smoothing_length: 0.0025 # one cell: without it the packed bed is fluidised by cell-scale flow noise
   cell: 0.0025             # cell / particle = 3.125, 'divided' void fraction
   coupling_interval: 10    # CFD step 1e-4 s: `cfdemrun bench collapse_submerged` puts it within 4 % of 5
-end_T: 10.0                # the thesis sees deceleration from T ~ 8; beyond T ~ 10 the coupled run blows up (open problem, docs/physics.md)
+end_T: 10.0                # the thesis sees deceleration from T ~ 8
 outputs:
   profiles_T: [0, 2, 5, 8]
   velocity_T: [2, 4, 6]

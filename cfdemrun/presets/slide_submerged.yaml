@@ -13,9 +13,14 @@ material:
   friction_wall: 0.1
   friction_gate: 0.4
   rolling_friction: 0.45
+numerics:
+  # the thesis's bulk density 1536 kg/m3 is a solid fraction of 0.61: settled with friction
+  # 0.05 (relaxed at the material's), against 0.58 with the material's friction
+  settle_friction: 0.05
 fluid:
   water_depth: 0.25
   tank_height: 0.3
+  smoothing_length: 0.0025 # one cell: without it the packed bed is fluidised by cell-scale flow noise
   cell: 0.0025
   coupling_interval: 20
 end_T: 12.0

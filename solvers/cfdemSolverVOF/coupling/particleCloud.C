@@ -35,6 +35,7 @@ particleCloud::particleCloud
     epsMin_(dict_.getOrDefault<scalar>("voidFractionMin", 0.3)),
     twoWay_(dict_.getOrDefault<bool>("twoWayCoupling", true)),
     particleDensity_(dict_.getOrDefault<scalar>("particleDensity", 0)),
+    smoothingLength_(dict_.getOrDefault<scalar>("smoothingLength", 0)),
     dem_
     (
         caseFile(mesh, dict_.get<fileName>("demScript")),
@@ -67,6 +68,29 @@ particleCloud::particleCloud
         << drag_->name() << " drag, " << couplingInterval_
         << " DEM steps per exchange, "
         << (twoWay_ ? "two-way" : "one-way") << " momentum coupling" << endl;
+    if (smoothingLength_ > 0)
+    {
+        Info<< "Coupling: void fraction and drag fields smoothed over "
+            << smoothingLength_ << " m" << endl;
+    }
+}
+
+
+template<class Type>
+void particleCloud::smooth(GeometricField<Type, fvPatchField, volMesh>& f) const
+{
+    if (smoothingLength_ <= 0)
+    {
+        return;
+    }
+    const GeometricField<Type, fvPatchField, volMesh> raw(f.name() + "Raw", f);
+    const dimensionedScalar D("D", dimArea, sqr(smoothingLength_));
+    fvMatrix<Type> eqn
+    (
+        fvm::Sp(dimensionedScalar("one", dimless, 1.0), f) - fvm::laplacian(D, f)
+     == raw
+    );
+    eqn.solve(mesh_.solverDict("smoothing"));
 }
 
 
@@ -235,15 +259,18 @@ void particleCloud::buildVoidFraction()
             e[cells_[k]] -= Vp*weights_[k]/V[cells_[k]];
         }
     }
+    eps_.correctBoundaryConditions();
+    smooth(eps_);
 
     // Floor keeps the fluid equations solvable; say how much was lost
+    scalarField& es = eps_.primitiveFieldRef();
     scalar clipped = 0;
-    forAll(e, c)
+    forAll(es, c)
     {
-        if (e[c] < epsMin_)
+        if (es[c] < epsMin_)
         {
-            clipped += (epsMin_ - e[c])*V[c];
-            e[c] = epsMin_;
+            clipped += (epsMin_ - es[c])*V[c];
+            es[c] = epsMin_;
         }
     }
     reduce(clipped, sumOp<scalar>());
@@ -372,6 +399,8 @@ void particleCloud::computeForces
     }
     Ksl_.correctBoundaryConditions();
     KslUs_.correctBoundaryConditions();
+    smooth(Ksl_);
+    smooth(KslUs_);
     timer_.stop();
 }
 

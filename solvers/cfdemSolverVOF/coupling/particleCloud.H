@@ -50,6 +50,9 @@ class particleCloud
     bool twoWay_;
     //- Particle density for the semi-implicit drag (0: explicit drag)
     scalar particleDensity_;
+    //- Length of the implicit diffusion that smooths the void fraction and
+    //  the drag fields after each exchange (0: off)
+    scalar smoothingLength_;
     demEngine dem_;
     cellLocator locator_;
     autoPtr<voidFractionModel> voidFraction_;
@@ -73,6 +76,11 @@ class particleCloud
 
     void locate();
     void buildVoidFraction();
+    //- Solve (1 - L^2 laplacian) f_smooth = f: conserves the field's volume
+    //  integral (zero-gradient walls) and damps cell-to-cell noise, a
+    //  checkerboard by 1/(1 + pi^2 L^2/dx^2)
+    template<class Type>
+    void smooth(GeometricField<Type, fvPatchField, volMesh>& f) const;
     //- DEM steps, then fetch, locate and rebuild the void fraction (timed by phase)
     void advanceParticles(label demSteps);
     void computeForces(const volVectorField& U, const volScalarField& p,
