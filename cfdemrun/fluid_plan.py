@@ -24,10 +24,10 @@ MAX_COUPLING_OVER_RELAXATION = 0.1
 # Bed coupling number: the Ergun (viscous) drag of the packed bed over one CFD step per unit
 # grain mass, times (d / cell)^2 - how hard the pore pressure that one step's grain motion
 # builds in a cell pushes back on the grains in the next step. The stress map of the small
-# submerged collapse (`cfdemrun stress collapse_submerged`, packing 0.61) ran stable up to
-# 0.011 and diverged within T = 1.5 from 0.022 up (coupling interval, cell and viscosity alike).
-# Necessary, not sufficient: the full-size collapse blows up after T ~ 7-10 below it.
-MAX_BED_COUPLING = 0.012
+# submerged collapse packed to 0.61 (`cfdemrun stress collapse_submerged`) ran stable up to
+# 0.011 and diverged within T = 1.5 from 0.022 up (coupling interval, cell and viscosity alike);
+# the full-size slide packed to 0.61 diverged within 600 DEM steps at 0.011. So 0.008.
+MAX_BED_COUPLING = 0.008
 # The densest a bed of monodisperse spheres packs (random close packing): a void fraction
 # floor above 1 - this clips every cell of a settled bed.
 RANDOM_CLOSE_PACKING = 0.64

@@ -86,9 +86,8 @@ def test_bed_coupling_number_and_void_fraction_floor_are_checked():
     # 150 (0.6)^2 / 0.4^3 x 1e-3 Pa s / 2500 kg/m3 x 1e-4 s / (2.5 mm)^2
     assert bed_coupling_number(scene, plan.fluid.dt) == pytest.approx(843.75 * 4e-7 * plan.fluid.dt / 2.5e-3**2)
     assert bed_coupling_number(scene, plan.fluid.dt) < MAX_BED_COUPLING
-    make_plan(submerged("collapse", "fluid.coupling_interval=20"), 1)  # 0.011: stable in the stress map
-    (line,) = refused("fluid.coupling_interval=40")  # 0.022: diverged there
-    assert line.startswith("fluid.coupling_interval: the bed coupling number 0.0218") and "<= 22" in line
+    (line,) = refused("fluid.coupling_interval=20")  # 0.011: the full-size dense slide diverged
+    assert line.startswith("fluid.coupling_interval: the bed coupling number 0.0109") and "<= 14" in line
     (line,) = refused("fluid.water_viscosity=0.01")
     assert "bed coupling number" in line
     (line,) = refused("fluid.void_fraction_min=0.4")

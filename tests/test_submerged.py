@@ -43,6 +43,26 @@ def test_no_particle_lost_and_water_volume_conserved(runs):
         assert volume["max_relative_departure"] < 1e-6, (key, volume)
 
 
+def test_smoothed_void_fraction_holds_the_grains_volume(runs):
+    """The void fraction after the smoothing still accounts for every grain's volume."""
+    from cfdemrun.dambreak.foamio import read_internal_scalar, time_dirs
+    from cfdemrun.physics import sphere_volume
+    from cfdemrun.post.fluid import cell_centres
+
+    res = runs["serial"]
+    scene = res.path / "scene.yaml"
+    assert "smoothing_length: 0.0025" in scene.read_text()
+    case = res.path / "cfd"
+    n = len(cell_centres(case))
+    cell_volume = 0.0025 * 0.0025 * 0.0024
+    times = sorted(t for t in time_dirs(case, "voidfraction") if t > 0)
+    grains = res.summary["particles"]["final"] * sphere_volume(8e-4)
+    for t in (times[0], times[-1]):
+        eps = read_internal_scalar(time_dirs(case, "voidfraction")[t] / "voidfraction", n)
+        assert ((1 - eps) * cell_volume).sum() == pytest.approx(grains, rel=1e-6), t
+        assert eps.min() > 0.3  # smoothed: no cell near the floor of 0.2
+
+
 def test_serial_and_two_ranks_agree(runs):
     # The DEM is chaotic: grains take other paths on other decompositions, so the runout
     # distance L (front from the back wall) is compared, within 2 % (one grain is 1.4 % of L
@@ -67,7 +87,7 @@ def test_submerged_collapse_is_slower_and_shorter_than_dry(runs):
     assert wet.summary["final_runout"] < 0.75 * dry.summary["final_runout"]
     # a small loosely packed column (solid fraction 0.56) slumps more under water than dry;
     # the preset column keeps h0 (see the closing notes of issue 5)
-    assert wet.summary["final_height_ratio"] > 0.7  # the thesis: ~1 (open problem, docs/physics.md)
+    assert wet.summary["final_height_ratio"] > 0.93  # the top stays: h0 within 5 %, one grain is 5 % here
 
 
 def test_regime_numbers_and_fluid_outputs(runs):

@@ -22,8 +22,8 @@ fluid:
   tank_height: 0.3
   smoothing_length: 0.0025 # one cell: without it the packed bed is fluidised by cell-scale flow noise
   cell: 0.0025
-  coupling_interval: 20
-end_T: 12.0
+  coupling_interval: 10    # bed coupling number 0.0054 (<= 0.008; at 20 the packed mass diverges)
+end_T: 10.0
 outputs:
   profiles_T: [2, 3, 4, 5]
   velocity_T: [2, 4]
