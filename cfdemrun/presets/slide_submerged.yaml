@@ -13,16 +13,14 @@ material:
   friction_wall: 0.1
   friction_gate: 0.4
   rolling_friction: 0.45
-numerics:
-  # the thesis's bulk density 1536 kg/m3 is a solid fraction of 0.61: settled with friction
-  # 0.05 (relaxed at the material's), against 0.58 with the material's friction
-  settle_friction: 0.05
+# Packed as the material settles (0.58): packed to 0.61 with a low settling friction, the
+# full-size slide diverged within 300 DEM steps of the release (docs/physics.md).
 fluid:
   water_depth: 0.25
   tank_height: 0.3
   smoothing_length: 0.0025 # one cell: without it the packed bed is fluidised by cell-scale flow noise
   cell: 0.0025
-  coupling_interval: 10    # bed coupling number 0.0054 (<= 0.008; at 20 the packed mass diverges)
+  coupling_interval: 10    # bed coupling number 0.0054 (the preflight allows <= 0.008)
 end_T: 10.0
 outputs:
   profiles_T: [2, 3, 4, 5]
