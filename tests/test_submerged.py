@@ -156,34 +156,26 @@ def test_submerged_slide_with_k_epsilon(tmp_path):
     assert s["fluid"]["cells"] < 120 * 32
 
 
-def test_diverging_coupled_run_is_stopped_within_one_coupling_interval(tmp_path):
-    """A real blow-up: the settled column released with a contact stiffness 400 times the one
-    its DEM step was chosen for (the step 20 times over the Rayleigh limit), which the preflight
-    would refuse and is therefore set by editing the rendered DEM script."""
-    import re
-
-    from cfdemrun.coupled import granular
+def test_diverging_coupled_run_is_stopped_within_one_coupling_interval(tmp_path, monkeypatch):
+    """A real blow-up: the packed bed coupled every 40 DEM steps without smoothing, which the
+    stress map saw diverge at T ~ 1 and the preflight (bed coupling number) refuses; the
+    check is lifted here."""
+    from cfdemrun import fluid_plan
     from cfdemrun.errors import RunError
     from cfdemrun.plan import make_plan
-    from cfdemrun.runner import Watch, parse_thermo
+    from cfdemrun.runner import parse_thermo
 
-    scene = submerged()
-    plan = make_plan(scene, 1)
+    monkeypatch.setattr(fluid_plan, "MAX_BED_COUPLING", 1.0)
+    scene = submerged("fluid.coupling_interval=40", "fluid.smoothing_length=0", "end_T=3", "outputs.profiles_T=[0,2]")
     out = tmp_path / "run"
-    out.mkdir()
-    api._settle(scene, plan, out, {"wall_time_s": {}}, False)
-    case, _ = granular.prepare_release(scene, plan, out)
-    script = case / "in.liggghts"
-    stiff = 400 * scene.material.youngs_modulus
-    text, n = re.subn(r"(youngsModulus peratomtype)( \S+)+", rf"\1 {stiff:g} {stiff:g} {stiff:g}", script.read_text())
-    assert n == 1
-    script.write_text(text)
-    limit = api._max_kinetic_energy(scene, plan)
     with pytest.raises(RunError) as info:
-        granular.solve_release(plan, case, out / "log.release", False, Watch(limit))
-    msg = str(info.value)
+        api.run(scene, out, np=1, progress=False)
+    msg, case = str(info.value), out / "cfd"
     assert "kinetic energy" in msg and str(case / "log.liggghts") in msg and str(out / "log.release") in msg
+    limit = api._max_kinetic_energy(scene, make_plan(scene, 1))
     thermo = [t for t in map(parse_thermo, (case / "log.liggghts").read_text().splitlines()) if t]
     first_bad = next(t.step for t in thermo if not t.kinetic_energy <= limit)
     cfd_steps = (out / "log.release").read_text().count("\nTime = ")
-    assert cfd_steps <= first_bad // plan.fluid.coupling_interval + 2, (cfd_steps, first_bad)
+    assert cfd_steps <= first_bad // 40 + 2, (cfd_steps, first_bad)
+    assert json.loads((out / "status.json").read_text())["state"] != "done"
+
