@@ -149,8 +149,9 @@ def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: f
 
 
 def bed_coupling_number(scene: Scene, dt: float) -> float:
-    """Ergun's viscous drag coefficient of a bed at the scene's packing, 150 mu (1 - eps)^2 /
-    (eps^3 d^2), times dt / rho_p and (d / cell)^2: the grain size cancels."""
+    """Ergun's viscous term for a bed at the scene's packing (pressure gradient per superficial
+    velocity), 150 mu (1 - eps)^2 / (eps^3 d^2), times dt / rho_p and (d / cell)^2: the grain
+    size cancels."""
     eps = 1.0 - scene.numerics.expected_packing
     f = scene.fluid
     return 150 * (1 - eps) ** 2 / eps**3 * f.water_viscosity / scene.material.density * dt / f.cell**2
