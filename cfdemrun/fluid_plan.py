@@ -31,6 +31,12 @@ MAX_BED_COUPLING = 0.008
 # The densest a bed of monodisperse spheres packs (random close packing): a void fraction
 # floor above 1 - this clips every cell of a settled bed.
 RANDOM_CLOSE_PACKING = 0.64
+# The fluid sees the grains' void fraction through a first-order filter of this many pore water
+# relaxation times (scene default): a packed bed under still water is at rest with 1 and 2
+# (mean grain speed 5e-6 m/s, as dry) and jitters at 4e-4 m/s without (docs/physics.md).
+RELAXATION_PER_PORE_TIME = 2.0
+# ... and no longer than this fraction of the time unit sqrt(h0 / g): the fluid sees the grains late.
+MAX_RELAXATION_OVER_T = 0.1
 # Above the water, the fluid gate keeps rising this far before it is gone [cells].
 GATE_EXIT_CELLS = 2
 
@@ -47,6 +53,7 @@ class FluidPlan:
     courant: float
     capillary_dt: float
     relaxation_time: float
+    void_fraction_relaxation_time: float
     grid: tuple[int, int, int]
     gate: dict | None
     incline: dict | None
@@ -109,6 +116,11 @@ def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: f
                         f"CFD step of {dt:.3g} s exceeds {MAX_BED_COUPLING} (the pore pressure feedback of the packed "
                         f"bed grows): coupling_interval <= {int(f.coupling_interval * MAX_BED_COUPLING / bed)} "
                         "or a larger fluid.cell")
+    relax = void_fraction_relaxation_time(scene)
+    if relax > MAX_RELAXATION_OVER_T * t_unit:
+        problems.append(f"fluid.void_fraction_relaxation_time: {relax:.3g} s exceeds {MAX_RELAXATION_OVER_T} x the "
+                        f"time unit sqrt(h0 / g) = {t_unit:.3g} s: the fluid would see the grains too late "
+                        f"(allowed [0, {MAX_RELAXATION_OVER_T * t_unit:.3g}] s)")
     if f.void_fraction_min > 1 - RANDOM_CLOSE_PACKING:
         problems.append(f"fluid.void_fraction_min: {f.void_fraction_min} clips every cell of a settled bed "
                         f"(void fraction down to {1 - RANDOM_CLOSE_PACKING:.2f}); allowed (0, {1 - RANDOM_CLOSE_PACKING:.2f}]")
@@ -139,6 +151,7 @@ def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: f
         courant=courant,
         capillary_dt=capillary,
         relaxation_time=tau,
+        void_fraction_relaxation_time=relax,
         grid=cfd_grid(nranks, nx, nz),
         gate=gate,
         incline=incline,
@@ -155,6 +168,17 @@ def bed_coupling_number(scene: Scene, dt: float) -> float:
     eps = 1.0 - scene.numerics.expected_packing
     f = scene.fluid
     return 150 * (1 - eps) ** 2 / eps**3 * f.water_viscosity / scene.material.density * dt / f.cell**2
+
+
+def void_fraction_relaxation_time(scene: Scene) -> float:
+    """The scene's filter time constant [s], or RELAXATION_PER_PORE_TIME pore water relaxation times
+    of the bed at the scene's packing."""
+    f = scene.fluid
+    if f.void_fraction_relaxation_time is not None:
+        return f.void_fraction_relaxation_time
+    porosity = 1.0 - scene.numerics.expected_packing
+    return RELAXATION_PER_PORE_TIME * physics.pore_water_relaxation_time(
+        scene.material.diameter, porosity, f.water_density, f.water_viscosity)
 
 
 def cfd_grid(nranks: int, nx: int, nz: int) -> tuple[int, int, int]:

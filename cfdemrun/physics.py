@@ -39,6 +39,17 @@ def time_unit(height: float) -> float:
     return math.sqrt(height / G)
 
 
+def carman_kozeny_permeability(d: float, porosity: float) -> float:
+    """Permeability [m2] of a bed of spheres of diameter d: d^2 eps^3 / (180 (1 - eps)^2)."""
+    return d**2 * porosity**3 / (180.0 * (1.0 - porosity) ** 2)
+
+
+def pore_water_relaxation_time(d: float, porosity: float, rho_f: float, mu_f: float) -> float:
+    """rho_f k / (mu_f eps): how long the water in a packed bed's pores keeps its momentum against
+    the bed's resistance. Slower changes move it as Darcy flow, faster ones only through its inertia."""
+    return rho_f * carman_kozeny_permeability(d, porosity) / (mu_f * porosity)
+
+
 def regime_numbers(d: float, rho_p: float, rho_f: float, mu_f: float, sin_theta: float = 1.0) -> dict:
     """Courrech du Pont et al. (2003) Stokes number St, density ratio r and Re = St / r."""
     st = math.sqrt(rho_p * (rho_p - rho_f) * G * sin_theta * d**3) / (18.0 * math.sqrt(2.0) * mu_f)

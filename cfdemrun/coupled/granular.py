@@ -71,6 +71,7 @@ def context(scene: Scene, plan: Plan) -> dict:
         "drag_model": fl.drag,
         "void_fraction_min": fl.void_fraction_min,
         "smoothing_length": fl.smoothing_length,
+        "void_fraction_relaxation_time": f.void_fraction_relaxation_time,
         "particle_density": scene.material.density,
         "gate": f.gate,
         "turbulence": fl.turbulence,

@@ -105,6 +105,7 @@ int main(int argc, char *argv[])
         {
             timer.write(runTime.value());
             gate.report();
+            cloud.reportWork();
         }
 
         runTime.printExecutionTime(Info);

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 
 namespace Foam
 {
@@ -139,8 +140,9 @@ void demEngine::readEvents(const std::string& file, long couplingInterval)
 
 void demEngine::run(int nSteps)
 {
-    // Full set-up only when needed (first run, or an event may have changed
-    // fixes); otherwise keep neighbour lists and fixes
+    // Full set-up only when needed (first run, or an event that may have
+    // changed the fixes or the atoms' order); otherwise keep neighbour lists
+    // and fixes
     std::string cmd = "run " + std::to_string(nSteps);
     if (setupDone_)
     {
@@ -168,13 +170,29 @@ int demEngine::runEvents()
         lammps_command(lmp_, &ev.command[0]);
         ev.done = true;
         ++n;
-    }
-    if (n)
-    {
-        // An event may have removed or added a fix: set up again
-        setupDone_ = false;
+        if (!leavesSetup(ev.command))
+        {
+            setupDone_ = false;
+        }
     }
     return n;
+}
+
+
+bool demEngine::leavesSetup(const std::string& command)
+{
+    // A dump of the particles or a print leaves LIGGGHTS as it was: no
+    // set-up after them, for a set-up is not free. It kicks a bed at rest
+    // (dry or wet; seen with the presets' rolling friction model cdt): the
+    // kinetic energy of a settled column jumps ~10x and decays over ~150 DEM
+    // steps. Anything else may change the fixes or the atoms' order and gets
+    // one: a restart written without one (it re-sorts the atoms) left stale
+    // neighbour lists that threw a bed at rest up at 7 cm/s, and a local
+    // dump of the contacts recomputes the pair forces.
+    std::istringstream in(command);
+    std::string word, group, style;
+    in >> word >> group >> style;
+    return word == "print" || (word == "write_dump" && style == "custom");
 }
 
 

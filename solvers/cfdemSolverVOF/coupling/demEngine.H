@@ -51,6 +51,9 @@ class demEngine
 
     table x_, v_, r_, f_;
 
+    //- Whether a command leaves LIGGGHTS' set-up valid (output only)
+    static bool leavesSetup(const std::string& command);
+
 public:
 
     //- Open LIGGGHTS on MPI_COMM_WORLD (initialising MPI in a serial run),

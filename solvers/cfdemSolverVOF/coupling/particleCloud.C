@@ -1,5 +1,6 @@
 #include "particleCloud.H"
 #include "mathematicalConstants.H"
+#include "uniformDimensionedFields.H"
 
 #include <cmath>
 
@@ -36,6 +37,7 @@ particleCloud::particleCloud
     twoWay_(dict_.getOrDefault<bool>("twoWayCoupling", true)),
     particleDensity_(dict_.getOrDefault<scalar>("particleDensity", 0)),
     smoothingLength_(dict_.getOrDefault<scalar>("smoothingLength", 0)),
+    relaxationTime_(dict_.getOrDefault<scalar>("voidFractionRelaxationTime", 0)),
     dem_
     (
         caseFile(mesh, dict_.get<fileName>("demScript")),
@@ -48,7 +50,10 @@ particleCloud::particleCloud
     eps_(eps),
     Ksl_(Ksl),
     KslUs_(KslUs),
-    clippedTotal_(0)
+    clippedTotal_(0),
+    span_(boundBox(mesh.points(), true).span()),
+    workDrag_(0),
+    workPressure_(0)
 {
     if (couplingInterval_ < 1)
     {
@@ -72,6 +77,17 @@ particleCloud::particleCloud
     {
         Info<< "Coupling: void fraction and drag fields smoothed over "
             << smoothingLength_ << " m" << endl;
+    }
+    if (relaxationTime_ < 0)
+    {
+        FatalIOErrorInFunction(dict_)
+            << "voidFractionRelaxationTime must be >= 0 s, got "
+            << relaxationTime_ << exit(FatalIOError);
+    }
+    if (relaxationTime_ > 0)
+    {
+        Info<< "Coupling: the fluid sees the void fraction relaxed over "
+            << relaxationTime_ << " s" << endl;
     }
 }
 
@@ -151,7 +167,11 @@ void particleCloud::advanceParticles(const label demSteps)
 
 void particleCloud::initialise()
 {
+    // eps(t = 0) is the particles' own: nothing to relax from
+    const scalar tau = relaxationTime_;
+    relaxationTime_ = 0;
     advanceParticles(0);
+    relaxationTime_ = tau;
     eps_.oldTime() == eps_;
 
     Info<< "Coupling: " << dem_.size() << " particle(s) at the start" << endl;
@@ -179,6 +199,7 @@ void particleCloud::evolve
 )
 {
     advanceParticles(couplingInterval_);
+    accumulateWork();
     computeForces(U, p, rho, mu);
 
     timer_.start(phaseTimer::EXCHANGE);
@@ -245,6 +266,8 @@ void particleCloud::locate()
 
 void particleCloud::buildVoidFraction()
 {
+    // The void fraction the fluid saw over the last interval
+    const scalarField seen(eps_.primitiveField());
     scalarField& e = eps_.primitiveFieldRef();
     const scalarField& V = mesh_.V();
     e = 1;
@@ -261,6 +284,21 @@ void particleCloud::buildVoidFraction()
     }
     eps_.correctBoundaryConditions();
     smooth(eps_);
+
+    // The fluid sees eps through a first-order filter: a packed bed's pore
+    // water answers a change of eps within one step with an inertial
+    // pressure that the grains feel one exchange later, and fed back that
+    // way the grains' motion at the exchange rate (their contacts' own
+    // vibration included) grows instead of decaying (solver README). The
+    // filter is linear, so the particles' volume stays exact.
+    if (relaxationTime_ > 0)
+    {
+        const scalar w =
+            1 - std::exp(-couplingInterval_*dem_.timeStep()/relaxationTime_);
+        scalarField& es = eps_.primitiveFieldRef();
+        es = seen + w*(es - seen);
+        eps_.correctBoundaryConditions();
+    }
 
     // Floor keeps the fluid equations solvable; say how much was lost
     scalarField& es = eps_.primitiveFieldRef();
@@ -345,8 +383,14 @@ void particleCloud::computeForces
     const scalarField& V = mesh_.V();
 
     const scalar couplingTime = couplingInterval_*dem_.timeStep();
+    const vector g =
+        mesh_.time().lookupObject<uniformDimensionedVectorField>("g").value();
+    lastDrag_.setSize(n);
+    lastPressure_.setSize(n);
     for (label i = 0; i < n; ++i)
     {
+        lastDrag_[i] = Zero;
+        lastPressure_[i] = Zero;
         const scalar* q = &s[i*nq];
         if (q[9] < 0.5)
         {
@@ -376,6 +420,8 @@ void particleCloud::computeForces
             beta /= 1 + beta*couplingTime/(particleDensity_*Vp);
         }
         const vector F = beta*(Uf - Up) - Vp*gp;
+        lastDrag_[i] = beta*(Uf - Up);
+        lastPressure_[i] = -Vp*(gp - rhoP*g);
 
         // Every rank knows F; one writes it, as the library sums ranks
         if (Pstream::master())
@@ -402,6 +448,43 @@ void particleCloud::computeForces
     smooth(Ksl_);
     smooth(KslUs_);
     timer_.stop();
+}
+
+void particleCloud::accumulateWork()
+{
+    const label n = dem_.size();
+    if (lastX_.size() == n && lastDrag_.size() == n)
+    {
+        // Displacements across the periodic direction wrap
+        const vector& span = span_;
+        for (label i = 0; i < n; ++i)
+        {
+            vector dx(dem_.x(i)[0], dem_.x(i)[1], dem_.x(i)[2]);
+            dx -= lastX_[i];
+            for (direction d = 0; d < 3; ++d)
+            {
+                if (mag(dx[d]) > 0.5*span[d])
+                {
+                    dx[d] -= sign(dx[d])*span[d];
+                }
+            }
+            workDrag_ += lastDrag_[i] & dx;
+            workPressure_ += lastPressure_[i] & dx;
+        }
+    }
+    lastX_.setSize(n);
+    for (label i = 0; i < n; ++i)
+    {
+        lastX_[i] = vector(dem_.x(i)[0], dem_.x(i)[1], dem_.x(i)[2]);
+    }
+}
+
+
+void particleCloud::reportWork() const
+{
+    Info<< "Coupling: work on the particles since the start: drag "
+        << workDrag_ << " J, pressure less buoyancy " << workPressure_
+        << " J" << endl;
 }
 
 } // End namespace Foam

@@ -53,6 +53,9 @@ class particleCloud
     //- Length of the implicit diffusion that smooths the void fraction and
     //  the drag fields after each exchange (0: off)
     scalar smoothingLength_;
+    //- Time constant of the first-order filter between the particles' void
+    //  fraction and the one the fluid sees (0: off)
+    scalar relaxationTime_;
     demEngine dem_;
     cellLocator locator_;
     autoPtr<voidFractionModel> voidFraction_;
@@ -74,7 +77,19 @@ class particleCloud
 
     scalar clippedTotal_;
 
+    // Work of the fluid forces on the particles, summed from the start: each
+    // force is held over a coupling interval, so force . displacement is
+    // exact. The pressure part is counted without the hydrostatic buoyancy.
+    vector span_;
+    List<vector> lastX_;
+    List<vector> lastDrag_;
+    List<vector> lastPressure_;
+    scalar workDrag_;
+    scalar workPressure_;
+
     void locate();
+    //- Add the last interval's work, the particles having moved
+    void accumulateWork();
     void buildVoidFraction();
     //- Solve (1 - L^2 laplacian) f_smooth = f: conserves the field's volume
     //  integral (zero-gradient walls) and damps cell-to-cell noise, a
@@ -114,6 +129,9 @@ public:
 
     //- After the time loop: run the DEM events still due, report the count
     void finish();
+
+    //- Log the work of the fluid forces on the particles so far
+    void reportWork() const;
 
     //- constant/couplingProperties (also read by the fluid gate)
     const dictionary& dict() const { return dict_; }
