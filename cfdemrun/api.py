@@ -13,7 +13,7 @@ import pandas as pd
 from . import physics, render
 from .errors import RunError, SceneError
 from .plan import Plan, make_plan
-from .runner import Watch, mpi_command, run_engine
+from .runner import Watch, log_parts, mpi_command, rest_step, run_engine
 from .scene import Scene
 
 STATUS = "status.json"
@@ -69,7 +69,7 @@ def save_status(out: Path, status: dict) -> None:
 def reported_restarts(out: Path, log: Path) -> list[int]:
     """Steps of the release restarts LIGGGHTS reported complete in log (and its earlier parts)
     whose files still exist, newest first."""
-    done = {int(s) for old in log.parent.glob(log.name + "*")
+    done = {int(s) for old in log_parts(log)
             for s in re.findall(r"cfdemrun: restart written at step (\d+)", old.read_text(errors="replace"))}
     return sorted((s for s in done if (out / "restart" / f"release_{s}.restart").exists()), reverse=True)
 
@@ -151,7 +151,7 @@ def _run_coupled(scene: Scene, plan: Plan, out: Path, status: dict, progress: bo
     status["wall_time_s"]["cfd_tools"] = status["wall_time_s"].get("cfd_tools", 0.0) + sum(walls.values())
     status["release_done"] = True
     save_status(out, status)
-    last = f"release_{plan.stages[1].steps}.restart"
+    last = f"release_{latest_release_restart(out, out / granular.CFD_DIR / 'log.liggghts')}.restart"
     for old in (out / "restart").glob("release_*.restart"):
         if old.name != last:
             old.unlink()
@@ -162,7 +162,7 @@ def _run_dem(scene: Scene, plan: Plan, out: Path, status: dict, progress: bool) 
     watch = Watch(_max_kinetic_energy(scene, plan))
     log = out / "log.release"
     done_step = latest_release_restart(out, log) if status.get("release_started") else 0
-    if done_step >= release.steps:
+    if done_step >= release.steps or (status.get("release_started") and _stopped_at_rest(plan, log)):
         return
     status["state"] = "releasing"
     status["release_started"] = True
@@ -186,5 +186,10 @@ def _run_dem(scene: Scene, plan: Plan, out: Path, status: dict, progress: bool) 
                       on_line=prune, show_progress=progress, seconds_per_step=plan.timestep)
     status["wall_time_s"]["release"] = status["wall_time_s"].get("release", 0.0) + wall
     save_status(out, status)
-    if latest_release_restart(out, log) < release.steps:
+    if latest_release_restart(out, log) < release.steps and not _stopped_at_rest(plan, log):
         raise RunError(f"release: LIGGGHTS ended before the end time; log: {log}")
+
+
+def _stopped_at_rest(plan: Plan, log: Path) -> bool:
+    """Whether the release ended early because the mass came to rest (end_T 'auto')."""
+    return plan.rest["stop"] and rest_step(log) is not None

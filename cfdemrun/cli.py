@@ -61,6 +61,12 @@ def _execute(data: dict, nranks, out, sets, dry_run, force, resume):
     click.echo("  summary.json, runout.csv/.png, profiles.csv/.png, velocity_T*.png, forces_T*.png, vtk/")
     click.echo(f"  final runout {s['final_runout']:.3f}, final height / h0 {s['final_height_ratio']:.3f}, "
                f"{s['particles']['final']} particles, wall time {sum(s['timings_s'].values()):.0f} s")
+    rest = s["rest"]
+    if rest["at_rest"]:
+        click.echo(f"  at rest from T = {rest['time_of_rest_T']:.1f}"
+                   + (f" (stopped at T = {rest['detected_T']:.1f})" if rest["stopped_at_rest"] else ""))
+    else:
+        click.echo(f"  not at rest at T = {s['end_T']:.1f}" + (" (the cap rest.max_T)" if rest["cap_reached"] else ""))
     if "fluid" in s:
         click.echo("  fluid: water_surface.csv/surfaces.png, fluid_velocity.csv/fluid_velocity_T*.png, cfd/ "
                    f"(OpenFOAM case); water volume change {s['fluid']['water_volume'].get('relative_change', 0):.1e}, "

@@ -36,7 +36,7 @@ RANDOM_CLOSE_PACKING = 0.64
 # (mean grain speed 5e-6 m/s, as dry) and jitters at 4e-4 m/s without (docs/physics.md).
 RELAXATION_PER_PORE_TIME = 2.0
 # ... and no longer than this fraction of the time unit sqrt(h0 / g): the fluid sees the grains late.
-MAX_RELAXATION_OVER_T = 0.1
+MAX_RELAXATION_OVER_T = 0.2
 # Above the water, the fluid gate keeps rising this far before it is gone [cells].
 GATE_EXIT_CELLS = 2
 
@@ -94,7 +94,8 @@ def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: f
 
     dt = f.coupling_interval * dt_dem
     drop = scene.height_scale if g.kind == "collapse" else scene.slide_top
-    u_scale = max(scene.gate.speed if f.gate_in_fluid else 0.0, math.sqrt(2 * physics.G * drop))
+    gate_speed = 0.0 if scene.gate.held else scene.gate.speed
+    u_scale = max(gate_speed if f.gate_in_fluid else 0.0, math.sqrt(2 * physics.G * drop))
     courant = u_scale * dt / f.cell
     if courant > f.max_courant:
         problems.append(
@@ -129,13 +130,13 @@ def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: f
 
     nx, nz = cells["geometry.tank_length"], cells["fluid.tank_height"]
     gate = None
-    if f.gate_in_fluid:
+    if f.gate_in_fluid and not scene.closed_box:
         from .geometry import gate_span
 
         z_bottom, _ = gate_span(scene)
-        gate = {"x": g.column_length, "z_bottom": z_bottom, "z_top": f.tank_height,
-                "velocity": scene.gate.speed,
-                "gone_after_s": (f.water_depth + GATE_EXIT_CELLS * f.cell - z_bottom) / scene.gate.speed}
+        gate = {"x": g.column_length, "z_bottom": z_bottom, "z_top": f.tank_height, "velocity": gate_speed,
+                "gone_after_s": (f.water_depth + GATE_EXIT_CELLS * f.cell - z_bottom) / gate_speed
+                if gate_speed else None}
     incline = None
     if g.kind == "slide":
         incline = {"top": scene.slide_top, "toe": g.slope_toe}

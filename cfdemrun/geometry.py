@@ -89,7 +89,10 @@ def walls(scene: Scene, stage: str) -> list[dict]:
 
     out = [plane("back", "xplane", 0.0)]
     if stage == "settle":
-        out.append(plane("gate_closed", "xplane", g.column_length, material=3))
+        if scene.closed_box:
+            out.append(plane("end", "xplane", g.tank_length))
+        else:
+            out.append(plane("gate_closed", "xplane", g.column_length, material=3))
         if g.kind == "collapse":
             out.append(plane("floor", "zplane", 0.0))
         return out

@@ -79,6 +79,7 @@ class Plan:
     stages: list[Stage]
     events: list[Event]
     runout_every_steps: int
+    rest: dict
     outputs: dict
     fluid: FluidPlan | None = None
     warnings: list[str] = field(default_factory=list)
@@ -168,9 +169,9 @@ def make_plan(scene: Scene, nranks: int = 1) -> Plan:
 
     gate_top = mz1 + 2 * d
     lift = (mz1 - mz0) + GATE_CLEARANCE * d
-    gate_clear = lift / scene.gate.speed
+    gate_clear = math.inf if scene.gate.held else lift / scene.gate.speed
     release_top = gate_top + lift + 2 * d
-    release_time = scene.end_T * t_unit
+    release_time = scene.last_T * t_unit
 
     settle_box = Box((0.0, 0.0, mz0 - d if g.kind == "slide" else 0.0), (mx1, g.width, fill_top + d))
     release_box = Box((0.0, 0.0, 0.0), (g.tank_length, g.width, release_top))
@@ -187,8 +188,10 @@ def make_plan(scene: Scene, nranks: int = 1) -> Plan:
     ]
     # A coupled run restarts where the DEM restart and the CFD fields were written together.
     restart_every = fluid.write_every_steps * quantum if fluid else None
-    events = release_events(scene, dt, t_unit, gate_clear, release_steps, quantum, restart_every)
     every = max(1, int(round(scene.outputs.runout_every_T * t_unit / dt)))
+    rest = rest_check(scene, every, quantum, dt, t_unit)
+    events = release_events(scene, dt, t_unit, gate_clear, release_steps, quantum, restart_every,
+                            rest["check_every_steps"])
 
     warnings = []
     if max(settle_bal, release_bal) > 1.3 and nranks > 1:
@@ -225,9 +228,10 @@ def make_plan(scene: Scene, nranks: int = 1) -> Plan:
         stages=stages,
         events=events,
         runout_every_steps=every,
+        rest=rest,
         outputs={
             "runout_every_T": scene.outputs.runout_every_T,
-            "snapshots_T": sorted({0.0, *scene.outputs.profiles_T, *scene.outputs.velocity_T, scene.end_T}),
+            "snapshots_T": sorted({0.0, *scene.outputs.profiles_T, *scene.outputs.velocity_T, scene.last_T}),
             "forces_T": sorted(set(scene.outputs.forces_T)),
             "vtk": scene.outputs.vtk,
             "plots": scene.outputs.plots,
@@ -237,34 +241,55 @@ def make_plan(scene: Scene, nranks: int = 1) -> Plan:
     )
 
 
+def rest_check(scene: Scene, runout_every: int, quantum: int, dt: float, t_unit: float) -> dict:
+    """The rest criterion in the engines' terms: checked every check_every_steps (the runout
+    sampling, on a multiple of quantum), at rest after window_checks checks in a row in which
+    the rms grain speed stayed below max_rms_speed_m_s and the foremost grain moved less than
+    max_front_move_m since the window began."""
+    r, d = scene.rest, scene.material.diameter
+    every = max(quantum, int(round(runout_every / quantum)) * quantum)
+    return {
+        "check_every_steps": every,
+        "check_every_T": every * dt / t_unit,
+        "window_checks": max(1, int(round(r.window_T * t_unit / (every * dt)))),
+        "max_rms_speed_m_s": r.speed_fraction * math.sqrt(physics.G * scene.height_scale),
+        "max_front_move_m": r.front_diameters_per_T * d * r.window_T,
+        "stop": scene.stops_at_rest,
+        "cap_T": scene.last_T,
+    }
+
+
 def release_events(scene: Scene, dt: float, t_unit: float, gate_clear: float, release_steps: int,
-                   quantum: int = 1, restart_every: int | None = None) -> list[Event]:
-    """Snapshots, force dumps, the gate's stop and restart points, in time order, on steps
-    that are multiples of quantum (the coupling interval of a submerged run). Restarts come
-    every restart_every steps (a submerged run: with the CFD fields) or else every unit of T
-    once the gate has stopped."""
+                   quantum: int = 1, restart_every: int | None = None, rest_every: int | None = None) -> list[Event]:
+    """Snapshots, force dumps, the gate's stop, restart points and rest checks, in time order,
+    on steps that are multiples of quantum (the coupling interval of a submerged run). Restarts
+    come every restart_every steps (a submerged run: with the CFD fields) or else every unit of T
+    once the gate has stopped; rest checks every rest_every steps."""
     acts: dict[int, set[str]] = {}
 
     def add(step: int, action: str):
         step = int(round(step / quantum)) * quantum
         acts.setdefault(min(max(step, 0), release_steps), set()).add(action)
 
-    for T in {0.0, *scene.outputs.profiles_T, *scene.outputs.velocity_T, scene.end_T}:
+    for T in {0.0, *scene.outputs.profiles_T, *scene.outputs.velocity_T, scene.last_T}:
         add(int(round(T * t_unit / dt)), "snapshot")
     for T in scene.outputs.forces_T:
         add(int(round(T * t_unit / dt)), "forces")
-    add(int(math.ceil(gate_clear / dt / quantum)) * quantum, "gate_stop")
+    if not scene.gate.held:
+        add(int(math.ceil(gate_clear / dt / quantum)) * quantum, "gate_stop")
     if restart_every:
         for step in range(restart_every, release_steps, restart_every):
             add(step, "restart")
     else:
         T = 1.0
-        while T < scene.end_T:
-            if T * t_unit > gate_clear:
+        while T < scene.last_T:
+            if scene.gate.held or T * t_unit > gate_clear:
                 add(int(round(T * t_unit / dt)), "restart")
             T += 1.0
     add(release_steps, "restart")
-    order = ["gate_stop", "snapshot", "forces", "restart"]
+    for step in range(rest_every or release_steps + 1, release_steps, rest_every or 1):
+        add(step, "rest_check")
+    order = ["gate_stop", "snapshot", "forces", "restart", "rest_check"]
     return [
         Event(step * dt, step, sorted(a, key=order.index), f"T{step * dt / t_unit:.2f}")
         for step, a in sorted(acts.items())
@@ -286,10 +311,10 @@ def check_scene(scene: Scene, nranks: int) -> None:
     if g.width < 2 * d:
         problems.append(f"geometry.width: {g.width:.3g} m must be at least 2 particle diameters ({2 * d:.3g} m)")
     if g.kind == "collapse":
-        if g.column_length >= g.tank_length:
+        if g.column_length >= g.tank_length and not scene.closed_box:
             problems.append(
                 f"geometry.column_length: {g.column_length:.3g} m must be shorter than "
-                f"geometry.tank_length ({g.tank_length:.3g} m)")
+                f"geometry.tank_length ({g.tank_length:.3g} m), or equal to it with gate.held (a closed box)")
         for key in ("column_length", "column_height"):
             if getattr(g, key) < 4 * d:
                 problems.append(f"geometry.{key}: {getattr(g, key):.3g} m must be at least 4 diameters ({4 * d:.3g} m)")

@@ -98,7 +98,9 @@ def render_release(scene: Scene, plan: Plan, case: Path, start_step: int = 0, re
             continue
         events.append({"step": ev.step, "delta": ev.step - previous, "actions": ev.actions})
         previous = ev.step
-    gate_stop = next(ev.step for ev in plan.events if "gate_stop" in ev.actions)
+    gate_stop = next((ev.step for ev in plan.events if "gate_stop" in ev.actions), None)
+    gate_moving = gate_stop is not None and start_step < gate_stop
+    gate_stl = "" if scene.closed_box else meshes["gate" if gate_stop is None or gate_moving else "gate_raised"]
     for sub in ("front", "snapshots", "forces", "restart"):
         (case / sub).mkdir(exist_ok=True)
     io = "" if coupled_dir is None else os.path.relpath(case, coupled_dir) + "/"
@@ -109,12 +111,13 @@ def render_release(scene: Scene, plan: Plan, case: Path, start_step: int = 0, re
         "resume": start_step > 0,
         "start_step": start_step,
         "restart_in": restart_in or "restart/settle.restart",
-        "gate_moving": start_step < gate_stop,
-        "gate_stl": io + (meshes["gate"] if start_step < gate_stop else meshes["gate_raised"]),
+        "gate_moving": gate_moving,
+        "gate_stl": io + gate_stl if gate_stl else "",
         "gate_speed": scene.gate.speed,
         "front_every": plan.runout_every_steps,
         "events": events,
         "coupled": coupled_dir is not None,
+        "rest": plan.rest,
         "coupling_interval": plan.fluid.coupling_interval if plan.fluid else 1,
         "io": io,
     }

@@ -16,6 +16,19 @@ from typing import Callable
 from .errors import RunError
 
 THERMO = re.compile(r"^\s*(\d+)\s+(\d+)\s+(\S+)\s+(\S+)\s*$")
+AT_REST = re.compile(r"^cfdemrun: at rest at step (\d+)", re.M)
+
+
+def log_parts(log: Path) -> list[Path]:
+    """A log and the parts of it that resumed runs set aside (log.NAME.until_STEP)."""
+    return sorted(log.parent.glob(log.name + "*"))
+
+
+def rest_step(log: Path) -> int | None:
+    """The DEM step at which the release's rest check (case_templates/liggghts/rest.j2) found the
+    mass at rest, from a LIGGGHTS log and its resumed parts; None: not (yet) at rest."""
+    steps = [int(s) for part in log_parts(log) for s in AT_REST.findall(part.read_text(errors="replace"))]
+    return min(steps) if steps else None
 
 
 def engine_env() -> dict:

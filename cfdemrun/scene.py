@@ -10,7 +10,7 @@ from pathlib import Path
 from typing import Literal
 
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from .errors import SceneError
 
@@ -70,6 +70,10 @@ class Geometry(Strict):
 
 class Gate(Strict):
     speed: float = Field(1.0, gt=0, le=100, description="upward gate speed [m/s]")
+    held: bool = Field(
+        False, description="the gate never opens: the mass stays behind it for the whole run (a bed at rest, "
+                           "the static-bed check); a collapse with geometry.tank_length = column_length has no "
+                           "gate at all, the column fills a closed box")
 
 
 class Numerics(Strict):
@@ -98,6 +102,19 @@ class Outputs(Strict):
     forces_T: list[float] = Field(default_factory=lambda: [2.0])
     vtk: bool = True
     plots: bool = True
+
+
+class Rest(Strict):
+    """When the granular mass counts as at rest, checked while the release runs (every
+    outputs.runout_every_T): over window_T the front (the foremost grain) has moved less than
+    front_diameters_per_T diameters per unit T and the rms grain speed has stayed below
+    speed_fraction x sqrt(g h0). With end_T 'auto' the run stops there; else it only reports it."""
+
+    front_diameters_per_T: float = Field(0.5, gt=0, le=100, description="[diameters per unit T]")
+    speed_fraction: float = Field(0.01, gt=0, lt=1, description="rms grain speed limit / sqrt(g h0) (the "
+                                                               "static cells' limit of the velocity maps)")
+    window_T: float = Field(1.0, gt=0, le=100, description="how long both must hold [T]")
+    max_T: float = Field(30.0, gt=0, le=1000, description="end_T 'auto' stops here if the mass is still moving [T]")
 
 
 class Fluid(Strict):
@@ -146,18 +163,45 @@ class Scene(Strict):
     gate: Gate = Gate()
     numerics: Numerics = Numerics()
     outputs: Outputs = Outputs()
-    end_T: float = Field(7.0, gt=0, le=1000, description="end time in units of sqrt(h0/g) after the gate opens")
+    end_T: float | Literal["auto"] = Field(
+        "auto", description="end time in units of sqrt(h0/g) after the gate opens, or 'auto': when the mass "
+                            "comes to rest (see rest), at most rest.max_T")
+    rest: Rest = Rest()
     fluid: Fluid | None = Field(None, description="absent: dry (DEM only); present: submerged (CFD-DEM)")
+
+    @field_validator("end_T", mode="before")
+    @classmethod
+    def _end_T(cls, value):
+        if value == "auto":
+            return value
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 < value <= 1000:
+            raise ValueError("must be 'auto' or a number in (0, 1000]")
+        return float(value)
 
     @model_validator(mode="after")
     def _times_inside_run(self):
+        last = "rest.max_T" if self.stops_at_rest else "end_T"
         for key in ("profiles_T", "velocity_T", "forces_T"):
             for t in getattr(self.outputs, key):
-                if not 0 <= t <= self.end_T:
-                    raise ValueError(f"outputs.{key}: {t} must lie in [0, end_T = {self.end_T}]")
+                if not 0 <= t <= self.last_T:
+                    raise ValueError(f"outputs.{key}: {t} must lie in [0, {last} = {self.last_T}]")
         return self
 
+    @property
+    def stops_at_rest(self) -> bool:
+        return self.end_T == "auto"
+
+    @property
+    def last_T(self) -> float:
+        """The planned end of the release [T]: end_T, or the cap rest.max_T of end_T 'auto'."""
+        return self.rest.max_T if self.stops_at_rest else self.end_T
+
     # ---- derived geometry (one place, used by plan, render and post) ----
+    @property
+    def closed_box(self) -> bool:
+        """A held collapse column that fills its tank: end wall, no gate."""
+        g = self.geometry
+        return self.gate.held and g.kind == "collapse" and abs(g.tank_length - g.column_length) <= 1e-9
     @property
     def height_scale(self) -> float:
         """h0 for T = t / sqrt(h0 / g): the column height (collapse) or the mass height (slide)."""

@@ -66,6 +66,7 @@ def context(scene: Scene, plan: Plan) -> dict:
         "sigma": fl.surface_tension,
         "gravity": G,
         "coupling_interval": f.coupling_interval,
+        "stop_at_rest": plan.rest["stop"],
         "void_fraction_model": fl.void_fraction_model,
         "smoothing_radius": 2 * f.cell,
         "drag_model": fl.drag,

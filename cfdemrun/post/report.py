@@ -10,6 +10,7 @@ import pandas as pd
 from .. import physics, vtk
 from ..dumps import frames, read_frame
 from ..plan import Plan
+from ..runner import rest_step
 from ..scene import Scene
 from . import fields, mass, plots, reference
 
@@ -122,6 +123,7 @@ def report(scene: Scene, plan: Plan, out: Path, status: dict):
         "final_max_speed_m_s": float(speed_final.max()),
         "at_rest": bool(speed_final.mean() < static),
         "static_speed_m_s": static,
+        "rest": rest_summary(scene, plan, out),
         "regime": _regime(scene),
         "time_unit_s": t_unit,
         "end_T": T_final,
@@ -153,6 +155,26 @@ def report(scene: Scene, plan: Plan, out: Path, status: dict):
 
         tables |= report_fluid(scene, plan, out, summary, profiles)
     return Result(out, summary, tables)
+
+
+def rest_summary(scene: Scene, plan: Plan, out: Path) -> dict:
+    """When the release's rest check (plan.rest) found the mass at rest: time_of_rest_T is the
+    start of the quiet window, detected_T its end (where end_T 'auto' stops the run)."""
+    from ..coupled.granular import CFD_DIR
+
+    step = rest_step(out / CFD_DIR / "log.liggghts" if scene.fluid else out / "log.release")
+    detected = None if step is None else step * plan.timestep / plan.time_unit
+    rest = plan.rest
+    return {
+        "at_rest": step is not None,
+        "time_of_rest_T": None if step is None else detected - rest["window_checks"] * rest["check_every_T"],
+        "detected_T": detected,
+        "stopped_at_rest": rest["stop"] and step is not None,
+        "cap_T": rest["cap_T"],
+        "cap_reached": rest["stop"] and step is None,
+        "criterion": {"max_rms_speed_m_s": rest["max_rms_speed_m_s"], "max_front_move_m": rest["max_front_move_m"],
+                      "window_T": rest["window_checks"] * rest["check_every_T"]},
+    }
 
 
 def _regime(scene: Scene) -> dict:

@@ -7,7 +7,9 @@ geometry:
   column_height: 0.049
   tank_length: 0.2925      # 3 l0
   width: 0.0024            # periodic slab, 3 diameters
-end_T: 6.0
+end_T: auto                # until the mass is at rest (rest), at most T = rest.max_T
+rest:
+  max_T: 20.0
 outputs:
   profiles_T: [0, 2, 4]
   velocity_T: [1, 2, 3]

@@ -23,7 +23,9 @@ fluid:
   smoothing_length: 0.0025 # one cell: without it the packed bed is fluidised by cell-scale flow noise
   cell: 0.0025             # cell / particle = 3.125, 'divided' void fraction
   coupling_interval: 10    # CFD step 1e-4 s: `cfdemrun bench collapse_submerged` puts it within 4 % of 5
-end_T: 10.0                # the thesis sees deceleration from T ~ 8
+end_T: auto                # until the mass is at rest (rest), at most T = rest.max_T
+rest:
+  max_T: 30.0
 outputs:
   profiles_T: [0, 2, 5, 8]
   velocity_T: [2, 4, 6]

@@ -8,7 +8,9 @@ geometry:
   slope_toe: 0.2
   tank_length: 0.7
   width: 0.0024
-end_T: 10.0
+end_T: auto                # until the mass is at rest (rest), at most T = rest.max_T
+rest:
+  max_T: 20.0
 outputs:
   profiles_T: [1, 2, 3]
   velocity_T: [1, 2, 3]

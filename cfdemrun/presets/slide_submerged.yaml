@@ -21,7 +21,9 @@ fluid:
   smoothing_length: 0.0025 # one cell: without it the packed bed is fluidised by cell-scale flow noise
   cell: 0.0025
   coupling_interval: 10    # bed coupling number 0.0054 (the preflight allows <= 0.008)
-end_T: 10.0
+end_T: auto                # until the mass is at rest (rest), at most T = rest.max_T
+rest:
+  max_T: 30.0
 outputs:
   profiles_T: [2, 3, 4, 5]
   velocity_T: [2, 4]

@@ -100,7 +100,16 @@ int main(int argc, char *argv[])
             }
         }
 
-        runTime.write();
+        // The DEM asked to end here (e.g. the grains are at rest): write this
+        // time, which the DEM's own final output matches, and stop
+        if (cloud.stopRequested())
+        {
+            runTime.writeAndEnd();
+        }
+        else
+        {
+            runTime.write();
+        }
         if (runTime.writeTime())
         {
             timer.write(runTime.value());

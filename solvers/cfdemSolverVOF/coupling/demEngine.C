@@ -29,6 +29,7 @@ demEngine::demEngine(const std::string& script, const std::string& logFile)
     lmp_(nullptr),
     ownsMPI_(false),
     setupDone_(false),
+    eventsRan_(0),
     nParticles_(0),
     step_(0)
 {
@@ -151,7 +152,7 @@ void demEngine::run(int nSteps)
     lammps_command(lmp_, &cmd[0]);
     setupDone_ = true;
     step_ += nSteps;
-    runEvents();
+    eventsRan_ = runEvents();
 }
 
 
@@ -193,6 +194,26 @@ bool demEngine::leavesSetup(const std::string& command)
     std::string word, group, style;
     in >> word >> group >> style;
     return word == "print" || (word == "write_dump" && style == "custom");
+}
+
+
+double demEngine::variable(const std::string& name) const
+{
+    // An equal-style variable (collective: its formula may reduce over ranks)
+    std::string n(name);
+    double* value = static_cast<double*>
+    (
+        lammps_extract_variable(lmp_, &n[0], nullptr)
+    );
+    if (!value)
+    {
+        FatalErrorInFunction
+            << "LIGGGHTS has no equal-style variable '" << name.c_str()
+            << "' (stopWhen in constant/couplingProperties)" << exit(FatalError);
+    }
+    const double v = *value;
+    lammps_free(value);
+    return v;
 }
 
 

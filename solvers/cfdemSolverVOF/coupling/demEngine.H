@@ -26,6 +26,8 @@ class demEngine
     void* lmp_;
     bool ownsMPI_;
     bool setupDone_;
+    //- Events run after the last run()
+    int eventsRan_;
     int nParticles_;
 
     //- DEM step: the script's after it is read (0, or a restart's), plus the steps run
@@ -77,6 +79,12 @@ public:
     int runEvents();
 
     long step() const { return step_; }
+
+    //- How many events ran at the end of the last run()
+    int eventsRan() const { return eventsRan_; }
+
+    //- Value of a LIGGGHTS equal-style variable (collective)
+    double variable(const std::string& name) const;
     int nEvents() const { return int(events_.size()); }
     int nEventsRun() const;
 

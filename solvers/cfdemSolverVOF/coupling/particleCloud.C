@@ -47,6 +47,8 @@ particleCloud::particleCloud
     voidFraction_(voidFractionModel::New(dict_, mesh, locator_)),
     drag_(dragModel::New(dict_)),
     timer_(timer),
+    stopWhen_(dict_.getOrDefault<word>("stopWhen", word::null)),
+    stopRequested_(false),
     eps_(eps),
     Ksl_(Ksl),
     KslUs_(KslUs),
@@ -199,6 +201,12 @@ void particleCloud::evolve
 )
 {
     advanceParticles(couplingInterval_);
+    if (!stopWhen_.empty() && dem_.eventsRan() && dem_.variable(stopWhen_) != 0)
+    {
+        stopRequested_ = true;
+        Info<< "Coupling: the DEM asks to stop (" << stopWhen_ << ") at DEM step "
+            << dem_.step() << endl;
+    }
     accumulateWork();
     computeForces(U, p, rho, mu);
 

@@ -61,6 +61,9 @@ class particleCloud
     autoPtr<voidFractionModel> voidFraction_;
     autoPtr<dragModel> drag_;
     phaseTimer& timer_;
+    //- LIGGGHTS variable that ends the run when nonzero (empty: none)
+    word stopWhen_;
+    bool stopRequested_;
 
     volScalarField& eps_;
     volScalarField& Ksl_;
@@ -129,6 +132,10 @@ public:
 
     //- After the time loop: run the DEM events still due, report the count
     void finish();
+
+    //- Whether the DEM asked to end the run (stopWhen): checked after each
+    //  coupling at which DEM events ran
+    bool stopRequested() const { return stopRequested_; }
 
     //- Log the work of the fluid forces on the particles so far
     void reportWork() const;
