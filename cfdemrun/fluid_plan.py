@@ -48,7 +48,7 @@ class FluidPlan:
     dt: float
     coupling_interval: int
     end_time: float
-    write_every_steps: int
+    write_interval: float
     velocity_scale: float
     courant: float
     capillary_dt: float
@@ -147,7 +147,7 @@ def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: f
         dt=dt,
         coupling_interval=f.coupling_interval,
         end_time=release_steps * dt_dem,
-        write_every_steps=max(1, round(f.write_every_T * t_unit / dt)),
+        write_interval=f.write_every_T * t_unit,
         velocity_scale=u_scale,
         courant=courant,
         capillary_dt=capillary,

@@ -187,7 +187,7 @@ def make_plan(scene: Scene, nranks: int = 1) -> Plan:
         Stage("release", release_box, release_grid, release_bal, release_steps),
     ]
     # A coupled run restarts where the DEM restart and the CFD fields were written together.
-    restart_every = fluid.write_every_steps * quantum if fluid else None
+    restart_every = scene.fluid.write_every_T if fluid else None
     every = max(1, int(round(scene.outputs.runout_every_T * t_unit / dt)))
     rest = rest_check(scene, every, quantum, dt, t_unit)
     events = release_events(scene, dt, t_unit, gate_clear, release_steps, quantum, restart_every,
@@ -259,36 +259,41 @@ def rest_check(scene: Scene, runout_every: int, quantum: int, dt: float, t_unit:
     }
 
 
+def nearest_step(t: float, dt: float, quantum: int = 1) -> int:
+    """The multiple of quantum DEM steps nearest to time t, by OpenFOAM's rule for the time steps
+    at which runTime-controlled writes happen (the first step with t_step + dt_cfd / 2 >= t), so
+    that a coupled run's DEM output, restarts and fluid fields land on the same steps."""
+    return quantum * max(0, math.ceil(t / (quantum * dt) - 0.5 - 1e-9))
+
+
 def release_events(scene: Scene, dt: float, t_unit: float, gate_clear: float, release_steps: int,
-                   quantum: int = 1, restart_every: int | None = None, rest_every: int | None = None) -> list[Event]:
+                   quantum: int = 1, restart_every_T: float | None = None,
+                   rest_every: int | None = None) -> list[Event]:
     """Snapshots, force dumps, the gate's stop, restart points and rest checks, in time order,
     on steps that are multiples of quantum (the coupling interval of a submerged run). Restarts
-    come every restart_every steps (a submerged run: with the CFD fields) or else every unit of T
-    once the gate has stopped; rest checks every rest_every steps."""
+    come every restart_every_T (a submerged run: where the fluid fields are written) or else every
+    unit of T once the gate has stopped; rest checks every rest_every steps."""
     acts: dict[int, set[str]] = {}
 
-    def add(step: int, action: str):
-        step = int(round(step / quantum)) * quantum
-        acts.setdefault(min(max(step, 0), release_steps), set()).add(action)
+    def add(T: float, action: str):
+        step = nearest_step(T * t_unit, dt, quantum)
+        acts.setdefault(min(step, release_steps), set()).add(action)
 
-    for T in {0.0, *scene.outputs.profiles_T, *scene.outputs.velocity_T, scene.last_T}:
-        add(int(round(T * t_unit / dt)), "snapshot")
+    for T in {0.0, *scene.outputs.profiles_T, *scene.outputs.velocity_T}:
+        add(T, "snapshot")
     for T in scene.outputs.forces_T:
-        add(int(round(T * t_unit / dt)), "forces")
+        add(T, "forces")
     if not scene.gate.held:
-        add(int(math.ceil(gate_clear / dt / quantum)) * quantum, "gate_stop")
-    if restart_every:
-        for step in range(restart_every, release_steps, restart_every):
-            add(step, "restart")
-    else:
-        T = 1.0
-        while T < scene.last_T:
-            if scene.gate.held or T * t_unit > gate_clear:
-                add(int(round(T * t_unit / dt)), "restart")
-            T += 1.0
-    add(release_steps, "restart")
+        acts.setdefault(min(int(math.ceil(gate_clear / dt / quantum)) * quantum, release_steps), set()).add("gate_stop")
+    every = restart_every_T or 1.0
+    k = 1
+    while k * every < scene.last_T - 1e-9:
+        if restart_every_T or scene.gate.held or k * every * t_unit > gate_clear:
+            add(k * every, "restart")
+        k += 1
+    acts.setdefault(release_steps, set()).update({"snapshot", "restart"})
     for step in range(rest_every or release_steps + 1, release_steps, rest_every or 1):
-        add(step, "rest_check")
+        acts.setdefault(step, set()).add("rest_check")
     order = ["gate_stop", "snapshot", "forces", "restart", "rest_check"]
     return [
         Event(step * dt, step, sorted(a, key=order.index), f"T{step * dt / t_unit:.2f}")

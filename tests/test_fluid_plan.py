@@ -1,4 +1,5 @@
 """Submerged scenes' plans: mesh, coupling, gate, regime numbers and the up-front refusals."""
+import math
 from pathlib import Path
 
 import pandas as pd
@@ -44,9 +45,21 @@ def test_coupled_events_fall_on_coupling_steps_and_restarts_on_cfd_writes():
     assert plan.stages[1].steps % k == 0
     assert all(ev.step % k == 0 for ev in plan.events)
     restarts = [ev.step for ev in plan.events if "restart" in ev.actions]
-    every = plan.fluid.write_every_steps * k  # with the CFD fields
-    assert restarts == list(range(every, plan.stages[1].steps, every)) + [plan.stages[1].steps]
+    # OpenFOAM writes (writeControl runTime) at the first step n with (n + 1/2) dt >= j interval
+    dt, interval = plan.fluid.dt, plan.fluid.write_interval
+    writes = [k * math.ceil(j * interval / dt - 0.5) for j in range(1, 100) if j * interval < plan.release_time - 1e-9]
+    assert restarts == writes + [plan.stages[1].steps]
     assert any("gate_stop" in ev.actions for ev in plan.events)
+
+
+def test_coupled_snapshots_at_whole_T_come_with_the_restarts():
+    """Unit-T snapshots taken where the restarts are, before the DEM's set-up after the restart
+    (a set-up kicks a bed at rest)."""
+    plan = make_plan(submerged("collapse", "outputs.velocity_T=[1,2,3,4,5,6,7,8]"), 1)
+    restarts = [ev for ev in plan.events if "restart" in ev.actions and ev.time <= 8.01 * plan.time_unit]
+    assert len(restarts) == 8
+    for ev in restarts:
+        assert "snapshot" in ev.actions, ev
 
 
 @pytest.mark.skipif(not (REFDATA / "granular_fluid_regime_numbers.csv").exists(), reason="shared/refdata not present")

@@ -58,7 +58,7 @@ def context(scene: Scene, plan: Plan) -> dict:
         "water_depth": fl.water_depth,
         "end_time": f.end_time,
         "dt_cfd": f.dt,
-        "write_every_steps": f.write_every_steps,
+        "write_interval": f.write_interval,
         "nranks": plan.np,
         "cfd_grid": list(f.grid),
         "water": {"rho": fl.water_density, "nu": fl.water_viscosity / fl.water_density},
