@@ -37,6 +37,7 @@ bench: setup
 	@$(VENV)/bin/cfdemrun bench collapse
 	@$(VENV)/bin/cfdemrun bench dambreak
 	@$(VENV)/bin/cfdemrun bench collapse_submerged
+	@$(VENV)/bin/cfdemrun bench static_bed
 
 clean:
 	rm -rf runs .pytest_cache

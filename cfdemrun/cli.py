@@ -261,7 +261,7 @@ def stress(scene, nranks, out, jobs):
 
 
 @main.command()
-@click.argument("scene", type=click.Choice(["collapse", "dambreak", "collapse_submerged"]))
+@click.argument("scene", type=click.Choice(["collapse", "dambreak", "collapse_submerged", "static_bed"]))
 @click.option("--out", type=click.Path(file_okay=False, path_type=Path), default=None,
               help="directory of the points and tables [default: bench-results/bench-<scene>]")
 @click.option("--tolerance", type=click.FloatRange(0, 1, min_open=True), default=0.05, show_default=True,
@@ -271,8 +271,21 @@ def stress(scene, nranks, out, jobs):
 def bench(scene, out, tolerance, jobs):
     """Accuracy against wall time: collapse over the DEM step and Young's modulus (recommends the
     cheapest setting); dambreak over the cell size 15/10/5 mm against Lobovsky's measurements;
-    collapse_submerged over the CFD cell and the coupling interval."""
+    collapse_submerged over the CFD cell and the coupling interval; static_bed: a packed column
+    behind a shut gate, dry and under water, must stay at rest."""
     out = out or Path("bench-results") / f"bench-{scene}"
+    if scene == "static_bed":
+        from .bench_static import bench_static_bed
+
+        try:
+            _, info = bench_static_bed(out, echo=click.echo)
+        except (SceneError, RunError) as exc:
+            _fail(exc)
+        click.echo(f"results: {out / 'static_bed.csv'}, {out / 'static_bed.png'}, {out / 'static_bed.json'}")
+        for name, v in info.items():
+            click.echo(f"  {name}: {'at rest' if v['passes'] else 'MOVES'} (mean {v['mean_speed_m_s']:.2g}, p99 "
+                       f"{v['p99_speed_m_s']:.2g}, water in bed {v['fluid_max_in_bed_m_s']:.2g} m/s from T = 2)")
+        return
     if scene == "collapse_submerged":
         from .bench_coupled import bench_submerged
 
