@@ -277,7 +277,8 @@ def release_events(scene: Scene, dt: float, t_unit: float, gate_clear: float, re
 
     def add(T: float, action: str):
         step = nearest_step(T * t_unit, dt, quantum)
-        acts.setdefault(min(step, release_steps), set()).add(action)
+        # the end of the release is a whole number of exchanges: what falls within one goes there
+        acts.setdefault(release_steps if step >= release_steps - quantum else step, set()).add(action)
 
     for T in {0.0, *scene.outputs.profiles_T, *scene.outputs.velocity_T}:
         add(T, "snapshot")

@@ -182,18 +182,40 @@ int demEngine::runEvents()
 
 bool demEngine::leavesSetup(const std::string& command)
 {
-    // A dump of the particles or a print leaves LIGGGHTS as it was: no
-    // set-up after them, for a set-up is not free. It kicks a bed at rest
-    // (dry or wet; seen with the presets' rolling friction model cdt): the
-    // kinetic energy of a settled column jumps ~10x and decays over ~150 DEM
-    // steps. Anything else may change the fixes or the atoms' order and gets
-    // one: a restart written without one (it re-sorts the atoms) left stale
-    // neighbour lists that threw a bed at rest up at 7 cm/s, and a local
-    // dump of the contacts recomputes the pair forces.
+    // A dump of the particles, a print or a variable leaves LIGGGHTS as it
+    // was, and so does an "if" whose commands all do: no set-up after them,
+    // for a set-up is not free. It kicks a bed at rest (dry or wet; seen with
+    // the presets' rolling friction model cdt): the kinetic energy of a
+    // settled column jumps ~10x and decays over ~150 DEM steps. Anything else
+    // may change the fixes or the atoms' order and gets one: a restart
+    // written without one (it re-sorts the atoms) left stale neighbour lists
+    // that threw a bed at rest up at 7 cm/s, and a local dump of the contacts
+    // recomputes the pair forces.
     std::istringstream in(command);
     std::string word, group, style;
     in >> word >> group >> style;
-    return word == "print" || (word == "write_dump" && style == "custom");
+    if (word == "if")
+    {
+        // if "condition" then "command" "command" ...
+        const std::size_t then = command.find(" then ");
+        if (then == std::string::npos)
+        {
+            return false;
+        }
+        for (std::size_t b = command.find('"', then); b != std::string::npos;
+             b = command.find('"', b))
+        {
+            const std::size_t e = command.find('"', b + 1);
+            if (e == std::string::npos || !leavesSetup(command.substr(b + 1, e - b - 1)))
+            {
+                return false;
+            }
+            b = e + 1;
+        }
+        return true;
+    }
+    return word == "print" || word == "variable"
+        || (word == "write_dump" && style == "custom");
 }
 
 

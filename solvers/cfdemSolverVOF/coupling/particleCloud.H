@@ -22,7 +22,10 @@
         dragModel          DiFelice | SchillerNaumann;
         voidFractionMin    0.3;           // floor; clipped volume reported
         twoWayCoupling     true;          // false: fluid ignores particles
+        smoothingLength    0.0025;        // optional [m]: implicit diffusion
+        voidFractionRelaxationTime 3e-3;  // optional [s]: the fluid's eps filter
         demEvents          "dem_events";  // optional: "STEP command" lines
+        stopWhen           rest_seen;     // optional: LIGGGHTS variable, != 0 ends
 \*---------------------------------------------------------------------------*/
 
 #ifndef particleCloud_H
