@@ -13,8 +13,11 @@ material:
   friction_wall: 0.1
   friction_gate: 0.4
   rolling_friction: 0.45
-# Packed as the material settles (0.58): packed to 0.61 with a low settling friction, the
-# full-size slide diverged within 300 DEM steps of the release (docs/physics.md).
+numerics:
+  # the thesis's bulk density 1536 kg/m3 (solid fraction 0.61), as the submerged collapse: settled
+  # with friction 0.05 (relaxed at the material's); the pore water's feedback that made this dense
+  # slide diverge at the release is gone with the void fraction filter (cfdemSolverVOF README)
+  settle_friction: 0.05
 fluid:
   water_depth: 0.25
   tank_height: 0.3
