@@ -32,10 +32,12 @@ MAX_BED_COUPLING = 0.008
 # floor above 1 - this clips every cell of a settled bed.
 RANDOM_CLOSE_PACKING = 0.64
 # The fluid sees the grains' void fraction through a first-order filter of this many pore water
-# relaxation times (scene default): a packed bed under still water is at rest with 1 and 2
-# (mean grain speed 5e-6 m/s, as dry) and jitters at 4e-4 m/s without (docs/physics.md).
+# relaxation times (scene default): the small packed column under still water stayed at rest with
+# 0.6 and 1.9 of them (1 and 3 ms; mean grain speed 8e-6 m/s, as dry) and moved at 4e-4 m/s
+# without (solvers/cfdemSolverVOF/README.md).
 RELAXATION_PER_PORE_TIME = 2.0
-# ... and no longer than this fraction of the time unit sqrt(h0 / g): the fluid sees the grains late.
+# ... and no longer than this fraction of the time unit sqrt(h0 / g), or the fluid sees the grains
+# late: 0.16 T moved the small collapse's runout by 2 %.
 MAX_RELAXATION_OVER_T = 0.2
 # Above the water, the fluid gate keeps rising this far before it is gone [cells].
 GATE_EXIT_CELLS = 2

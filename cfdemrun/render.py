@@ -37,6 +37,13 @@ def _box(stage) -> list[float]:
     return [lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]]
 
 
+# Release events after which LIGGGHTS must set up again before it runs on: the gate's unfix, a
+# restart (it re-sorts the atoms) and a contact dump (it recomputes the pair forces). After the
+# others the run goes on with "pre no": a set-up is not free, it kicks a bed at rest (the same
+# rule as cfdemSolverVOF's, coupling/demEngine.C).
+NEEDS_SETUP = {"gate_stop", "restart", "forces"}
+
+
 def common_context(scene: Scene, plan: Plan) -> dict:
     m = scene.material
     return {
@@ -92,11 +99,12 @@ def render_release(scene: Scene, plan: Plan, case: Path, start_step: int = 0, re
     """
     meshes = geometry.write_meshes(scene, plan, case)
     release = plan.stages[1]
-    events, previous = [], start_step
+    events, previous, setup = [], start_step, True  # the first run after read_restart sets up
     for ev in plan.events:
         if ev.step <= start_step and start_step > 0:
             continue
-        events.append({"step": ev.step, "delta": ev.step - previous, "actions": ev.actions})
+        events.append({"step": ev.step, "delta": ev.step - previous, "actions": ev.actions, "setup": setup})
+        setup = (setup and ev.step == previous) or bool(set(ev.actions) & NEEDS_SETUP)
         previous = ev.step
     gate_stop = next((ev.step for ev in plan.events if "gate_stop" in ev.actions), None)
     gate_moving = gate_stop is not None and start_step < gate_stop
