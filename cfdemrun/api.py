@@ -40,8 +40,7 @@ def prepare_directory(scene: Scene, out: Path, force: bool, resume: bool) -> dic
             if not scene_file.exists():
                 raise SceneError([f"--resume: {out} holds no cfdemrun run (no scene.yaml)"])
             if scene_file.read_text() != scene.to_yaml():
-                raise SceneError([f"--resume: the scene differs from the one run in {out}; "
-                                  "use --force to start it again"])
+                return _extend(scene, out, scene_file)
             return load_status(out)
         if not force:
             raise SceneError([f"out: {out} already holds files; use --force to replace them "
@@ -53,6 +52,28 @@ def prepare_directory(scene: Scene, out: Path, force: bool, resume: bool) -> dic
     out.mkdir(parents=True, exist_ok=True)
     scene_file.write_text(scene.to_yaml())
     return {}
+
+
+def _extend(scene: Scene, out: Path, scene_file: Path) -> dict:
+    """--resume with a later end (end_T, or rest.max_T of end_T 'auto') and nothing else changed:
+    the release goes on from its last restart; the scene run so far is kept as scene.yaml.until_T."""
+    import yaml
+
+    old = Scene.model_validate(yaml.safe_load(scene_file.read_text()))
+    same = {k: v for k, v in scene.model_dump().items() if k not in ("end_T", "rest")}
+    rest = scene.rest.model_dump() | {"max_T": old.rest.max_T}
+    if ({k: v for k, v in old.model_dump().items() if k not in ("end_T", "rest")} != same
+            or old.rest.model_dump() != rest or old.stops_at_rest != scene.stops_at_rest
+            or scene.last_T <= old.last_T):
+        raise SceneError([f"--resume: the scene differs from the one run in {out} (only a later end_T or "
+                          "rest.max_T continues a run); use --force to start it again"])
+    status = load_status(out)
+    scene_file.rename(out / f"scene.yaml.until_T{old.last_T:g}")
+    scene_file.write_text(scene.to_yaml())
+    status["release_done"] = False
+    status.setdefault("extended", []).append({"from_T": old.last_T, "to_T": scene.last_T})
+    save_status(out, status)
+    return status
 
 
 def load_status(out: Path) -> dict:

@@ -1,6 +1,8 @@
 """The command line: bad input exits 2 with one line per problem and touches nothing."""
 import json
 
+import pytest
+
 from click.testing import CliRunner
 
 from cfdemrun.cli import main
@@ -92,3 +94,26 @@ def test_compare_overlays_finished_runs(tmp_path):
     assert len(png.with_suffix(".csv").read_text().splitlines()) == 5
     res = invoke("compare", str(tmp_path / "dry"), str(tmp_path / "cmp"), "--out", str(png))
     assert res.exit_code == 2 and "holds no finished run" in res.output
+
+
+def test_resume_with_a_later_end_continues_a_finished_run_and_nothing_else(tmp_path):
+    from cfdemrun.api import prepare_directory, save_status
+    from cfdemrun.errors import SceneError
+    from cfdemrun.scene import apply_sets, build_scene, load_preset
+
+    def scene(*sets):
+        return build_scene(apply_sets(load_preset("collapse_submerged"), list(sets)))
+
+    out = tmp_path / "run"
+    prepare_directory(scene(), out, force=False, resume=False)
+    save_status(out, {"settle_done": True, "release_started": True, "release_done": True, "state": "done"})
+    with pytest.raises(SceneError) as err:  # another physics is another run
+        prepare_directory(scene("material.friction_wall=0.2", "rest.max_T=40"), out, force=False, resume=True)
+    assert "only a later end_T or rest.max_T" in err.value.problems[0]
+    with pytest.raises(SceneError):  # an earlier end is not a continuation
+        prepare_directory(scene("rest.max_T=20"), out, force=False, resume=True)
+    status = prepare_directory(scene("rest.max_T=40"), out, force=False, resume=True)
+    assert status["release_done"] is False and status["settle_done"]
+    assert status["extended"] == [{"from_T": 30.0, "to_T": 40.0}]
+    assert "max_T: 40.0" in (out / "scene.yaml").read_text()
+    assert "max_T: 30.0" in (out / "scene.yaml.until_T30").read_text()
