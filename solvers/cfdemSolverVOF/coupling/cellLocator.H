@@ -52,6 +52,24 @@ public:
     //- Whether the lattice lookup is used (else mesh.findCell)
     bool lattice() const { return lattice_; }
 
+    //- How far p may move along any axis without crossing a lattice face,
+    //  so that it keeps its cell (0 off the lattice: no such promise)
+    scalar faceMargin(const point& p) const
+    {
+        if (!lattice_)
+        {
+            return 0;
+        }
+        scalar m = GREAT;
+        for (direction d = 0; d < 3; ++d)
+        {
+            const scalar s = (p[d] - origin_[d])*invH_[d];
+            const scalar f = s - std::floor(s);
+            m = min(m, min(f, 1 - f)/invH_[d]);
+        }
+        return m;
+    }
+
     //- Local cell holding p, -1 if none on this rank
     label findCell(const point& p) const
     {

@@ -53,6 +53,8 @@ particleCloud::particleCloud
     Ksl_(Ksl),
     KslUs_(KslUs),
     clippedTotal_(0),
+    stencilsBuilt_(0),
+    stencilsKept_(0),
     span_(boundBox(mesh.points(), true).span()),
     workDrag_(0),
     workPressure_(0)
@@ -219,27 +221,56 @@ void particleCloud::evolve
 void particleCloud::locate()
 {
     const label n = dem_.size();
-    cells_.clear();
-    weights_.clear();
-    start_.setSize(n + 1);
-    start_[0] = 0;
-    centreCell_.setSize(n);
+    const bool keep = stencilX_.size() == n;
+    DynamicList<label> cells(cells_.capacity());
+    DynamicList<scalar> raw(raw_.capacity());
+    labelList start(n + 1);
+    start[0] = 0;
+    centreCell_.setSize(n, -1);
+    stencilX_.setSize(n);
+    stencilR_.setSize(n, -1);
+    margin_.setSize(n, 0);
 
     for (label i = 0; i < n; ++i)
     {
         const point x(dem_.x(i)[0], dem_.x(i)[1], dem_.x(i)[2]);
         const scalar r = dem_.radius(i);
-        const label c = (r > 0 ? locator_.findCell(x) : -1);
-        centreCell_[i] = c;
-        if (r > 0)
+        const vector dx(x - stencilX_[i]);
+        if
+        (
+            keep && r == stencilR_[i]
+         && max(mag(dx.x()), max(mag(dx.y()), mag(dx.z()))) < margin_[i]
+        )
         {
-            voidFraction_->checkSize(2*r, c);
-            voidFraction_->stencil(x, r, c, cells_, weights_);
+            for (label k = start_[i]; k < start_[i + 1]; ++k)
+            {
+                cells.append(cells_[k]);
+                raw.append(raw_[k]);
+            }
+            ++stencilsKept_;
         }
-        start_[i + 1] = cells_.size();
+        else
+        {
+            const label c = (r > 0 ? locator_.findCell(x) : -1);
+            centreCell_[i] = c;
+            stencilX_[i] = x;
+            stencilR_[i] = r;
+            margin_[i] = 0;
+            if (r > 0)
+            {
+                voidFraction_->checkSize(2*r, c);
+                margin_[i] = voidFraction_->stencil(x, r, c, cells, raw);
+            }
+            ++stencilsBuilt_;
+        }
+        start[i + 1] = cells.size();
     }
+    cells_.transfer(cells);
+    raw_.transfer(raw);
+    start_.transfer(start);
 
     // Normalise each stencil over all ranks
+    weights_ = raw_;
     scalarList sums(n, Zero);
     for (label i = 0; i < n; ++i)
     {
@@ -492,7 +523,8 @@ void particleCloud::reportWork() const
 {
     Info<< "Coupling: work on the particles since the start: drag "
         << workDrag_ << " J, pressure less buoyancy " << workPressure_
-        << " J" << endl;
+        << " J; stencils kept " << stencilsKept_ << ", rebuilt "
+        << stencilsBuilt_ << endl;
 }
 
 } // End namespace Foam

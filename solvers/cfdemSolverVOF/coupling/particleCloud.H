@@ -73,10 +73,21 @@ class particleCloud
     volVectorField& KslUs_;
 
     // Stencils of all particles, compressed rows: particle i owns
-    // cells_[start_[i] .. start_[i+1])
+    // cells_[start_[i] .. start_[i+1]); weights_ are normalised over all
+    // ranks, raw_ as the void fraction model gave them
     DynamicList<label> cells_;
     DynamicList<scalar> weights_;
+    DynamicList<scalar> raw_;
     labelList start_;
+
+    // A particle keeps its stencil while it has moved less than its margin
+    // along every axis since the stencil was built: then none of the points
+    // the model looked at has crossed a cell face (lattice meshes only)
+    List<vector> stencilX_;
+    scalarList stencilR_;
+    scalarList margin_;
+    label stencilsBuilt_;
+    label stencilsKept_;
 
     // Cell holding each particle centre on this rank, -1 elsewhere
     labelList centreCell_;
@@ -140,7 +151,8 @@ public:
     //  coupling at which DEM events ran
     bool stopRequested() const { return stopRequested_; }
 
-    //- Log the work of the fluid forces on the particles so far
+    //- Log the work of the fluid forces on the particles so far, and how
+    //  many stencils were kept rather than rebuilt
     void reportWork() const;
 
     //- constant/couplingProperties (also read by the fluid gate)

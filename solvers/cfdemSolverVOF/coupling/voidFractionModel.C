@@ -97,9 +97,9 @@ centreVoidFraction::centreVoidFraction
 {}
 
 
-void centreVoidFraction::stencil
+scalar centreVoidFraction::stencil
 (
-    const point&,
+    const point& centre,
     scalar,
     label centreCell,
     DynamicList<label>& cells,
@@ -111,6 +111,7 @@ void centreVoidFraction::stencil
         cells.append(centreCell);
         weights.append(1.0);
     }
+    return locator_.faceMargin(centre);
 }
 
 
@@ -153,7 +154,7 @@ dividedVoidFraction::dividedVoidFraction
 }
 
 
-void dividedVoidFraction::stencil
+scalar dividedVoidFraction::stencil
 (
     const point& centre,
     scalar radius,
@@ -164,9 +165,12 @@ void dividedVoidFraction::stencil
 {
     // Cells of earlier particles precede ours in the lists: search ours only
     const label first = cells.size();
+    scalar margin = locator_.faceMargin(centre);
     for (const vector& o : offsets_)
     {
-        const label c = locator_.findCell(centre + radius*o);
+        const point p(centre + radius*o);
+        margin = min(margin, locator_.faceMargin(p));
+        const label c = locator_.findCell(p);
         if (c < 0)
         {
             continue;
@@ -189,6 +193,7 @@ void dividedVoidFraction::stencil
             weights[at] += 1.0;
         }
     }
+    return margin;
 }
 
 
@@ -223,7 +228,7 @@ bigParticleVoidFraction::bigParticleVoidFraction
 }
 
 
-void bigParticleVoidFraction::stencil
+scalar bigParticleVoidFraction::stencil
 (
     const point& centre,
     scalar radius,
@@ -260,6 +265,7 @@ void bigParticleVoidFraction::stencil
             }
         }
     }
+    return 0;   // the weights follow the centre continuously: never reused
 }
 
 

@@ -65,8 +65,9 @@ public:
     const word& name() const { return name_; }
 
     //- Local cells and raw weights for a particle; centreCell is -1 when
-    //  the centre is not on this rank
-    virtual void stencil
+    //  the centre is not on this rank. Returns how far the particle may
+    //  move along any axis and keep this stencil (0: it may not)
+    virtual scalar stencil
     (
         const point& centre,
         scalar radius,
@@ -92,7 +93,7 @@ public:
         const dictionary& coeffs
     );
 
-    void stencil(const point&, scalar, label, DynamicList<label>&,
+    scalar stencil(const point&, scalar, label, DynamicList<label>&,
         DynamicList<scalar>&) const override;
 };
 
@@ -111,7 +112,7 @@ public:
         const dictionary& coeffs
     );
 
-    void stencil(const point&, scalar, label, DynamicList<label>&,
+    scalar stencil(const point&, scalar, label, DynamicList<label>&,
         DynamicList<scalar>&) const override;
 };
 
@@ -139,7 +140,7 @@ public:
         const dictionary& coeffs
     );
 
-    void stencil(const point&, scalar, label, DynamicList<label>&,
+    scalar stencil(const point&, scalar, label, DynamicList<label>&,
         DynamicList<scalar>&) const override;
 
     void checkSize(scalar diameter, label centreCell) const override;
