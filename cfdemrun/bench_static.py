@@ -101,11 +101,11 @@ def _plot(table: pd.DataFrame, path: Path) -> None:
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(1, 3, figsize=(13, 4), sharex=True)
-    for name, sub in table.groupby("variant", sort=False):
+    for k, (name, sub) in enumerate(table.groupby("variant", sort=False)):
         sub = sub[sub["T"] > 0]
         for ax, col in zip(axes, ("mean_speed_m_s", "p99_speed_m_s", "fluid_max_in_bed_m_s")):
-            if sub[col].notna().any():
-                ax.semilogy(sub["T"], sub[col], "o-", ms=3, label=name)
+            if sub[col].notna().any():  # the dry column has no water
+                ax.semilogy(sub["T"], sub[col], "o-", ms=3, color=f"C{k}", label=name)
     for ax, title, limit in zip(axes, ("mean grain speed", "99th percentile grain speed",
                                        "largest water speed in the bed"),
                                 (MAX_MEAN_SPEED, MAX_P99_SPEED, MAX_WATER_SPEED_IN_BED)):
