@@ -140,6 +140,7 @@ def prepare_release(scene: Scene, plan: Plan, out: Path, start_step: int = 0) ->
         case = render_case(scene, plan, out)
         return case, mesh_case(scene, plan, case)
     _drop_times_after(case, start_step * plan.timestep + 0.5 * plan.fluid.dt)
+    render_templates(template_dirs(scene), context(scene, plan), case)  # a later end (--resume extends)
     for old in (out / "log.release", case / "log.liggghts"):
         if old.exists():
             old.rename(old.with_name(f"{old.name}.until_{start_step}"))

@@ -14,11 +14,12 @@ volVectorField U
     mesh
 );
 
-// Fluid volume / cell volume; rebuilt from the particles every step
+// Fluid volume / cell volume; rebuilt from the particles every step (read
+// only where a run resumes: the filtered void fraction the fluid saw)
 volScalarField voidfraction
 (
     IOobject("voidfraction", runTime.timeName(), mesh,
-        IOobject::NO_READ, IOobject::AUTO_WRITE),
+        IOobject::READ_IF_PRESENT, IOobject::AUTO_WRITE),
     mesh,
     dimensionedScalar("one", dimless, 1.0),
     "zeroGradient"

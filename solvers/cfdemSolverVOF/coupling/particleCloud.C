@@ -171,11 +171,26 @@ void particleCloud::advanceParticles(const label demSteps)
 
 void particleCloud::initialise()
 {
-    // eps(t = 0) is the particles' own: nothing to relax from
+    // eps(t = 0) is the particles' own: nothing to relax from. A resumed run
+    // goes on with the filtered eps it wrote, else the fluid would see the
+    // particles' own eps at once (the water volume jumped by 3e-9)
+    const bool resumed =
+        relaxationTime_ > 0
+     && IOobject
+        (
+            eps_.name(), mesh_.time().timeName(), mesh_, IOobject::MUST_READ
+        ).typeHeaderOk<volScalarField>(true);
+    const scalarField written(eps_.primitiveField());
     const scalar tau = relaxationTime_;
     relaxationTime_ = 0;
     advanceParticles(0);
     relaxationTime_ = tau;
+    if (resumed)
+    {
+        eps_.primitiveFieldRef() = written;
+        eps_.correctBoundaryConditions();
+        Info<< "Coupling: resumed with the void fraction the fluid saw" << endl;
+    }
     eps_.oldTime() == eps_;
 
     Info<< "Coupling: " << dem_.size() << " particle(s) at the start" << endl;
