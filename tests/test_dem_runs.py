@@ -38,7 +38,7 @@ def test_initial_column_settled_to_target(collapse_run):
 
 def test_deposit_at_rest_and_final_height_is_h0(collapse_run):
     s = collapse_run.summary
-    assert s["at_rest"], s["final_mean_speed_m_s"]
+    assert s["final_mean_speed_m_s"] < s["static_speed_m_s"]
     assert s["final_height_ratio"] == pytest.approx(1.0, abs=0.05)  # Lube 2005: H_inf = h0 for a < 1.15
 
 
@@ -83,7 +83,7 @@ def test_slide_runs_and_the_front_travels_down_the_incline(tmp_path):
     assert (np.diff(r["front_x"].values) > -8 * D).all()
     # the front passes the toe of the incline (x = 0.05) and spreads on the floor
     assert r["front_x"].iloc[-1] > scene.geometry.slope_toe
-    assert res.summary["at_rest"]
+    assert res.summary["final_mean_speed_m_s"] < res.summary["static_speed_m_s"]
 
 
 def test_interrupted_run_resumes_from_its_last_restart(tmp_path):

@@ -121,7 +121,6 @@ def report(scene: Scene, plan: Plan, out: Path, status: dict):
         "deposit_angle_deg": mass.deposit_angle(xc, top_final, base),
         "final_mean_speed_m_s": float(speed_final.mean()),
         "final_max_speed_m_s": float(speed_final.max()),
-        "at_rest": bool(speed_final.mean() < static),
         "static_speed_m_s": static,
         "rest": rest_summary(scene, plan, out),
         "regime": _regime(scene),
