@@ -38,6 +38,7 @@ bench: setup
 	@$(VENV)/bin/cfdemrun bench dambreak
 	@$(VENV)/bin/cfdemrun bench collapse_submerged
 	@$(VENV)/bin/cfdemrun bench static_bed
+	@$(VENV)/bin/cfdemrun bench dem_speed
 
 clean:
 	rm -rf runs .pytest_cache

@@ -261,7 +261,7 @@ def stress(scene, nranks, out, jobs):
 
 
 @main.command()
-@click.argument("scene", type=click.Choice(["collapse", "dambreak", "collapse_submerged", "static_bed"]))
+@click.argument("scene", type=click.Choice(["collapse", "dambreak", "collapse_submerged", "static_bed", "dem_speed"]))
 @click.option("--out", type=click.Path(file_okay=False, path_type=Path), default=None,
               help="directory of the points and tables [default: bench-results/bench-<scene>]")
 @click.option("--tolerance", type=click.FloatRange(0, 1, min_open=True), default=0.05, show_default=True,
@@ -272,8 +272,20 @@ def bench(scene, out, tolerance, jobs):
     """Accuracy against wall time: collapse over the DEM step and Young's modulus (recommends the
     cheapest setting); dambreak over the cell size 15/10/5 mm against Lobovsky's measurements;
     collapse_submerged over the CFD cell and the coupling interval; static_bed: a packed column
-    behind a shut gate, dry and under water, must stay at rest."""
+    behind a shut gate, dry and under water, must stay at rest; dem_speed: the dry release's
+    particle-steps per second per core beside LIGGGHTS alone on the same beads, 1 and 2 ranks."""
     out = out or Path("bench-results") / f"bench-{scene}"
+    if scene == "dem_speed":
+        from .bench_dem import bench_dem_speed
+
+        try:
+            table, _ = bench_dem_speed(out, echo=click.echo)
+        except (SceneError, RunError) as exc:
+            _fail(exc)
+        click.echo(f"results: {out / 'dem_speed.csv'}, {out / 'dem_speed.json'}")
+        click.echo(table[["run", "ranks", "grid", "loop_s", "particle_steps_per_s_per_core", "of_plain"]]
+                   .to_string(index=False))
+        return
     if scene == "static_bed":
         from .bench_static import bench_static_bed
 

@@ -104,35 +104,46 @@ def _mass_box(scene: Scene) -> tuple[tuple[float, float], tuple[float, float]]:
     return (0.0, g.column_length), (top - scene.slide_mass_height, top)
 
 
-def processor_grid(nranks: int, box: Box, mass_lo, mass_hi, cutoff: float):
-    """The uniform grid that spreads the initial mass best (LIGGGHTS 3.8 has no balancer).
+def processor_grid(nranks: int, box: Box, mass_lo, mass_hi, cutoff: float, shift_x: bool = False):
+    """The uniform grid that spreads the initial mass best (LIGGGHTS 3.8 has no balancer), and the
+    box it cuts.
 
-    Each axis is cut into equal slices; a grid's share is the largest fraction of the mass
-    extent inside one cell (uniform density assumed). Cells thinner than the neighbour
-    cutoff are not allowed. Ties go to the grid with the thickest cells.
+    Each axis is cut into equal slices. A rank's load is its largest share of the mass extent
+    (uniform density assumed) plus the ghosts it copies from its neighbours: within the cutoff of
+    each cut face, 2 cutoff / slice width of its own, at most all of them. A slab 1.2 mm wide
+    across the 2.4 mm periodic width is all ghosts: every rank then holds every particle. With
+    shift_x the box may reach below its low x end, so that two slices along x cut the mass in
+    the middle (the back half of a collapsing column stays where it is). Cells thinner than the
+    cutoff are not allowed; ties go to the grid with the thickest cells. Returns (grid, balance
+    = the largest rank's share of the particles x nranks, box).
     """
     best = None
     for grid in itertools.product(range(1, nranks + 1), repeat=3):
         if math.prod(grid) != nranks:
             continue
-        widths = [box.size(a) / grid[a] for a in range(3)]
+        cut = box
+        if shift_x and grid[0] == 2 and mass_lo[0] + mass_hi[0] < box.lo[0] + box.hi[0]:
+            cut = Box((mass_lo[0] + mass_hi[0] - box.hi[0], *box.lo[1:]), box.hi)
+        widths = [cut.size(a) / grid[a] for a in range(3)]
         if min(widths) < cutoff:
             continue
-        share = 1.0
+        share, ghosts = 1.0, 1.0
         for a in range(3):
             lo, hi = mass_lo[a], mass_hi[a]
             extent = max(hi - lo, 1e-300)
             slices = [
-                max(0.0, min(hi, box.lo[a] + (k + 1) * widths[a]) - max(lo, box.lo[a] + k * widths[a]))
+                max(0.0, min(hi, cut.lo[a] + (k + 1) * widths[a]) - max(lo, cut.lo[a] + k * widths[a]))
                 for k in range(grid[a])
             ]
             share *= max(slices) / extent
-        key = (round(share, 9), -min(w / cutoff for w in widths))
+            if grid[a] > 1:
+                ghosts *= 1.0 + min(1.0, 2.0 * cutoff / widths[a])
+        key = (round(share * ghosts, 9), -min(w / cutoff for w in widths))
         if best is None or key < best[0]:
-            best = (key, grid, share)
+            best = (key, grid, share, cut)
     if best is None:
-        return (1, 1, 1), 1.0
-    return best[1], best[2] * nranks
+        return (1, 1, 1), 1.0, box
+    return best[1], best[2] * nranks, best[3]
 
 
 def insertion(scene: Scene) -> tuple[int, int, float]:
@@ -175,8 +186,10 @@ def make_plan(scene: Scene, nranks: int = 1) -> Plan:
 
     settle_box = Box((0.0, 0.0, mz0 - d if g.kind == "slide" else 0.0), (mx1, g.width, fill_top + d))
     release_box = Box((0.0, 0.0, 0.0), (g.tank_length, g.width, release_top))
-    settle_grid, settle_bal = processor_grid(nranks, settle_box, (mx0, 0, mz0), (mx1, g.width, fill_top), cutoff)
-    release_grid, release_bal = processor_grid(nranks, release_box, (mx0, 0, mz0), (mx1, g.width, mz1), cutoff)
+    # the settling mass falls into the column it ends as: split what it ends as
+    settle_grid, settle_bal, settle_box = processor_grid(nranks, settle_box, (mx0, 0, mz0), (mx1, g.width, mz1), cutoff)
+    release_grid, release_bal, release_box = processor_grid(nranks, release_box, (mx0, 0, mz0), (mx1, g.width, mz1),
+                                                            cutoff, shift_x=True)
     settle_steps = int(math.ceil((num.settle_time + RELAX_TIME) / dt))
     # A submerged release is driven by the CFD: DEM events fall on coupling steps.
     quantum = scene.fluid.coupling_interval if scene.fluid else 1

@@ -104,16 +104,17 @@ def test_resume_with_a_later_end_continues_a_finished_run_and_nothing_else(tmp_p
     def scene(*sets):
         return build_scene(apply_sets(load_preset("collapse_submerged"), list(sets)))
 
+    cap = scene().rest.max_T
     out = tmp_path / "run"
     prepare_directory(scene(), out, force=False, resume=False)
     save_status(out, {"settle_done": True, "release_started": True, "release_done": True, "state": "done"})
     with pytest.raises(SceneError) as err:  # another physics is another run
-        prepare_directory(scene("material.friction_wall=0.2", "rest.max_T=40"), out, force=False, resume=True)
+        prepare_directory(scene("material.friction_wall=0.2", f"rest.max_T={cap + 10}"), out, force=False, resume=True)
     assert "only a later end_T or rest.max_T" in err.value.problems[0]
     with pytest.raises(SceneError):  # an earlier end is not a continuation
-        prepare_directory(scene("rest.max_T=20"), out, force=False, resume=True)
-    status = prepare_directory(scene("rest.max_T=40"), out, force=False, resume=True)
+        prepare_directory(scene(f"rest.max_T={cap - 10}"), out, force=False, resume=True)
+    status = prepare_directory(scene(f"rest.max_T={cap + 10}"), out, force=False, resume=True)
     assert status["release_done"] is False and status["settle_done"]
-    assert status["extended"] == [{"from_T": 30.0, "to_T": 40.0}]
-    assert "max_T: 40.0" in (out / "scene.yaml").read_text()
-    assert "max_T: 30.0" in (out / "scene.yaml.until_T30").read_text()
+    assert status["extended"] == [{"from_T": cap, "to_T": cap + 10}]
+    assert f"max_T: {cap + 10}" in (out / "scene.yaml").read_text()
+    assert f"max_T: {cap}" in (out / f"scene.yaml.until_T{cap:g}").read_text()

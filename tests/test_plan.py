@@ -42,13 +42,20 @@ def test_particle_count_follows_packing():
 
 
 def test_processor_grid_balances_the_mass():
-    plan = make_plan(collapse(), 2)
+    scene = collapse()
+    plan = make_plan(scene, 2)
     settle, release = plan.stages
     assert settle.grid == (2, 1, 1)  # the settling box is the column itself
-    assert release.grid == (1, 2, 1)  # a split along x would leave the column on one rank
-    assert release.balance == pytest.approx(1.0)
-    grid, balance = processor_grid(2, Box((0, 0, 0), (3, 0.6, 1)), (0, 0, 0), (1, 0.6, 1), cutoff=0.4)
+    # not across the 2.4 mm periodic width (every particle would be a ghost of the other rank):
+    # along x, the box reaching below the back wall so that the cut halves the column
+    assert release.grid == (2, 1, 1) and release.balance == pytest.approx(1.0)
+    assert release.box.hi[0] == scene.geometry.tank_length
+    assert (release.box.lo[0] + release.box.hi[0]) / 2 == pytest.approx(scene.geometry.column_length / 2)
+    grid, balance, box = processor_grid(2, Box((0, 0, 0), (3, 0.6, 1)), (0, 0, 0), (1, 0.6, 1), cutoff=0.4)
     assert grid == (1, 1, 2) and balance == pytest.approx(1.0)  # y too thin for two ranks
+    # slabs of 3 cutoffs: a third of each rank's particles are copies; the uncut x is better
+    grid, _, _ = processor_grid(2, Box((0, 0, 0), (1, 0.6, 2.4)), (0, 0, 0), (1, 0.6, 2.4), cutoff=0.1)
+    assert grid == (1, 1, 2)
 
 
 def test_events_are_ordered_and_gate_removed_after_it_clears_the_column():

@@ -47,3 +47,19 @@ def test_thermo_tail_reads_only_new_complete_lines(tmp_path):
     reason = tail.check()
     assert "diverged" in reason and "step 40" in reason and str(log) in reason
     tail.close()
+
+
+def test_dem_rate_sums_every_loop_of_a_log(tmp_path):
+    from cfdemrun.bench_dem import loop_rate
+
+    log = tmp_path / "log.liggghts"
+    log.write_text("Step Atoms KinEng CPU\n"
+                   "Loop time of 2 on 2 procs for 100 steps with 1000 atoms, finish time Wed Dec 16 2026\n"
+                   "Pair  time (%) = 1.2 (60)\n"
+                   "Loop time of 1 on 2 procs for 10 steps with 1000 atoms\n")
+    rate = loop_rate(log)
+    assert rate["particle_steps"] == 110_000 and rate["loop_s"] == 3
+    assert rate["particle_steps_per_s_per_core"] == pytest.approx(110_000 / 3 / 2)
+    log.write_text("ERROR: Lost atoms\n")
+    with pytest.raises(ValueError, match="no 'Loop time'"):
+        loop_rate(log)
