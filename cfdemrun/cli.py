@@ -20,6 +20,14 @@ def _fail(exc: Exception) -> None:
     sys.exit(exc.exit_code)
 
 
+def _or_fail(fn, *args, **kwargs):
+    """fn's result; a refused scene or a failed run ends the command with its message."""
+    try:
+        return fn(*args, **kwargs)
+    except (SceneError, RunError) as exc:
+        _fail(exc)
+
+
 def common_options(f):
     f = click.option("--np", "nranks", type=click.IntRange(1, 1024), default=1, show_default=True,
                      help="MPI ranks")(f)
@@ -278,10 +286,7 @@ def bench(scene, out, tolerance, jobs):
     if scene == "dem_speed":
         from .bench_dem import bench_dem_speed
 
-        try:
-            table, _ = bench_dem_speed(out, echo=click.echo)
-        except (SceneError, RunError) as exc:
-            _fail(exc)
+        table, _ = _or_fail(bench_dem_speed, out, echo=click.echo)
         click.echo(f"results: {out / 'dem_speed.csv'}, {out / 'dem_speed.json'}")
         click.echo(table[["run", "ranks", "grid", "loop_s", "particle_steps_per_s_per_core", "of_plain"]]
                    .to_string(index=False))
@@ -289,10 +294,7 @@ def bench(scene, out, tolerance, jobs):
     if scene == "static_bed":
         from .bench_static import bench_static_bed
 
-        try:
-            _, info = bench_static_bed(out, echo=click.echo)
-        except (SceneError, RunError) as exc:
-            _fail(exc)
+        _, info = _or_fail(bench_static_bed, out, echo=click.echo)
         click.echo(f"results: {out / 'static_bed.csv'}, {out / 'static_bed.png'}, {out / 'static_bed.json'}")
         for name, v in info.items():
             click.echo(f"  {name}: {'at rest' if v['passes'] else 'MOVES'} (mean {v['mean_speed_m_s']:.2g}, p99 "
@@ -301,10 +303,7 @@ def bench(scene, out, tolerance, jobs):
     if scene == "collapse_submerged":
         from .bench_coupled import bench_submerged
 
-        try:
-            table, info = bench_submerged(out, tolerance, echo=click.echo)
-        except (SceneError, RunError) as exc:
-            _fail(exc)
+        table, info = _or_fail(bench_submerged, out, tolerance, echo=click.echo)
         click.echo(f"results: {out / 'bench.csv'}, {out / 'pareto.png'}, {out / 'bench.json'}")
         cols = ["fluid.cell", "fluid.coupling_interval", "final_runout", "runout_error", "runout_curve_rmse",
                 "wall_time_s", "state"]
@@ -314,10 +313,7 @@ def bench(scene, out, tolerance, jobs):
     if scene == "dambreak":
         from .dambreak.bench import CELLS, mesh_study, recommend
 
-        try:
-            table = mesh_study(out, CELLS, "2d", np=1)
-        except (SceneError, RunError) as exc:
-            _fail(exc)
+        table = _or_fail(mesh_study, out, CELLS, "2d", np=1)
         click.echo(f"results: {out / 'dambreak_mesh_study.csv'} and .png")
         click.echo(table.to_string(index=False))
         rec = recommend(table)
@@ -327,10 +323,7 @@ def bench(scene, out, tolerance, jobs):
         return
     from .bench import bench_collapse
 
-    try:
-        table, info = bench_collapse(out, tolerance, jobs, echo=click.echo)
-    except (SceneError, RunError) as exc:
-        _fail(exc)
+    table, info = _or_fail(bench_collapse, out, tolerance, jobs, echo=click.echo)
     click.echo(f"results: {out / 'bench.csv'}, {out / 'pareto.png'}, {out / 'bench.json'}")
     cols = ["numerics.rayleigh_fraction", "material.youngs_modulus", "numerics.seed", "final_runout",
             "runout_error", "wall_time_s", "state"]

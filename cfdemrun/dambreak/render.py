@@ -71,6 +71,7 @@ def context(scene: DamBreakScene, plan: Plan) -> dict:
         "c_alpha": num.c_alpha,
         "n_correctors": num.n_correctors,
         "momentum_predictor": num.momentum_predictor,
+        "pressure_solver": num.pressure_solver,
         "ref_point": plan.ref_point,
         "end_time": plan.end_time,
         "delta_t0": plan.delta_t0,

@@ -52,6 +52,8 @@ class Numerics(Strict):
     n_alpha_subcycles: int = Field(1, ge=1, le=10)
     c_alpha: float = Field(1.0, ge=0, le=4, description="interface compression coefficient")
     momentum_predictor: bool = False
+    pressure_solver: Literal["GAMG", "PCG"] = Field(
+        "GAMG", description="p_rgh solver, to the same tolerances: GAMG (multigrid) or PCG with DIC")
 
 
 class Sensors(Strict):
