@@ -61,7 +61,7 @@ def _plain_script(scene, plan, run: Path) -> Path:
 
 
 def bench_dem_speed(out: Path, echo=print, sets: tuple[str, ...] = ()) -> tuple[pd.DataFrame, dict]:
-    """sets: extra --set lines on the dry collapse preset (a smaller column for a quick look)."""
+    """sets: extra --set lines on both presets (a smaller column for a quick look)."""
     from . import api
     from .plan import make_plan
     from .coupled.granular import CFD_DIR
