@@ -188,8 +188,11 @@ def make_plan(scene: Scene, nranks: int = 1) -> Plan:
     release_box = Box((0.0, 0.0, 0.0), (g.tank_length, g.width, release_top))
     # the settling mass falls into the column it ends as: split what it ends as
     settle_grid, settle_bal, settle_box = processor_grid(nranks, settle_box, (mx0, 0, mz0), (mx1, g.width, mz1), cutoff)
+    # A collapse's back half stays where it is: cut the column in the middle. A slide's whole mass
+    # moves down the incline onto the rank ahead (2 ranks, T = 0-4: 104 s against 78 s split
+    # across the width), so it keeps the split that shares every stretch of the mass.
     release_grid, release_bal, release_box = processor_grid(nranks, release_box, (mx0, 0, mz0), (mx1, g.width, mz1),
-                                                            cutoff, shift_x=True)
+                                                            cutoff, shift_x=g.kind == "collapse")
     settle_steps = int(math.ceil((num.settle_time + RELAX_TIME) / dt))
     # A submerged release is driven by the CFD: DEM events fall on coupling steps.
     quantum = scene.fluid.coupling_interval if scene.fluid else 1

@@ -51,6 +51,9 @@ def test_processor_grid_balances_the_mass():
     assert release.grid == (2, 1, 1) and release.balance == pytest.approx(1.0)
     assert release.box.hi[0] == scene.geometry.tank_length
     assert (release.box.lo[0] + release.box.hi[0]) / 2 == pytest.approx(scene.geometry.column_length / 2)
+    # a slide's whole mass moves down the incline: no cut along x for its release
+    slide = make_plan(build_scene(load_preset("slide")), 2).stages[1]
+    assert slide.grid == (1, 2, 1) and slide.box.lo[0] == 0.0
     grid, balance, box = processor_grid(2, Box((0, 0, 0), (3, 0.6, 1)), (0, 0, 0), (1, 0.6, 1), cutoff=0.4)
     assert grid == (1, 1, 2) and balance == pytest.approx(1.0)  # y too thin for two ranks
     # slabs of 3 cutoffs: a third of each rank's particles are copies; the uncut x is better
