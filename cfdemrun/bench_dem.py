@@ -40,6 +40,10 @@ def loop_rate(log: Path) -> dict:
             "particle_steps_per_s_per_core": work / seconds / ranks}
 
 
+def _release_grid(plan) -> str:
+    return "x".join(map(str, plan.stages[1].grid))
+
+
 def _plain_script(scene, plan, run: Path) -> Path:
     """LIGGGHTS alone on run's settled column: the release's set-up without its gate motion,
     rest check, front dump and events."""
@@ -80,7 +84,7 @@ def bench_dem_speed(out: Path, echo=print, sets: tuple[str, ...] = ()) -> tuple[
         echo(f"  dry collapse release to T = {RELEASE_T:g} on {n} rank(s)")
         api.run(scene, run, np=n, force=True, progress=False)
         plan = make_plan(scene, n)
-        rows.append({"run": "release", "grid": "x".join(map(str, plan.stages[1].grid))} | loop_rate(run / "log.release"))
+        rows.append({"run": "release", "grid": _release_grid(plan)} | loop_rate(run / "log.release"))
         echo(f"  LIGGGHTS alone, {PLAIN_STEPS} steps on the settled column, {n} rank(s)")
         script = _plain_script(scene, plan, run)
         run_engine(mpi_command(n, ["liggghts", "-in", script.name, "-log", "none", "-nocite"]), run,
@@ -89,8 +93,7 @@ def bench_dem_speed(out: Path, echo=print, sets: tuple[str, ...] = ()) -> tuple[
         echo(f"  submerged collapse to T = {COUPLED_T:g} on {n} rank(s)")
         wet = out / f"collapse_submerged_np{n}"
         api.run(wet_scene, wet, np=n, force=True, progress=False)
-        grid = "x".join(map(str, make_plan(wet_scene, n).stages[1].grid))
-        rows.append({"run": "coupled", "grid": grid} | loop_rate(wet / CFD_DIR / "log.liggghts"))
+        rows.append({"run": "coupled", "grid": _release_grid(make_plan(wet_scene, n))} | loop_rate(wet / CFD_DIR / "log.liggghts"))
     table = pd.DataFrame(rows)
     plain = table[table["run"] == "plain"].set_index("ranks")["particle_steps_per_s_per_core"]
     table["of_plain"] = table["particle_steps_per_s_per_core"] / table["ranks"].map(plain)
