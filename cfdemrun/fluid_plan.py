@@ -1,6 +1,7 @@
 """The fluid half of a submerged scene's plan: mesh, CFD step, coupling, gate, checks.
 
-cfdemSolverVOF runs the release stage: one CFD step per DEM coupling interval, on a uniform
+cfdemSolverVOF runs the release stage: a CFD step of one or more exchanges (each a DEM coupling
+interval), on a uniform
 mesh one cell thick in y (the DEM slab's width), so the periodic DEM slab and the 2D flow
 see the same cross-section. Everything here is decided before anything is launched; unstable
 or impossible settings become one-line SceneErrors naming the field.
@@ -49,6 +50,8 @@ class FluidPlan:
     cells: tuple[int, int, int]
     dt: float
     coupling_interval: int
+    exchanges_per_cfd_step: int
+    exchange_dt: float
     end_time: float
     write_interval: float
     velocity_scale: float
@@ -94,31 +97,39 @@ def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: f
         problems.append(f"fluid.tank_height: {f.tank_height:.4g} m must exceed the top of the granular mass by "
                         f"4 diameters (>= {mass_top + 4 * m.diameter:.4g} m): grains above the mesh feel no fluid")
 
-    dt = f.coupling_interval * dt_dem
+    exchange_dt = f.coupling_interval * dt_dem
+    k = f.exchanges_per_cfd_step
+    dt = k * exchange_dt
+    # which key makes the CFD step too long: the exchange's when there is one per step
+    step_key = "fluid.exchanges_per_cfd_step" if k > 1 else "fluid.coupling_interval"
+
+    def fewer(limit_ratio: float) -> str:
+        """The largest setting of step_key within a limit the CFD step exceeds by limit_ratio."""
+        now = k if k > 1 else f.coupling_interval
+        return f"{step_key} <= {max(1, int(now / limit_ratio))}"
+
     drop = scene.height_scale if g.kind == "collapse" else scene.slide_top
     gate_speed = 0.0 if scene.gate.held else scene.gate.speed
     u_scale = max(gate_speed if f.gate_in_fluid else 0.0, math.sqrt(2 * physics.G * drop))
     courant = u_scale * dt / f.cell
     if courant > f.max_courant:
         problems.append(
-            f"fluid.coupling_interval: {f.coupling_interval} DEM steps give a CFD step of {dt:.3g} s and a Courant "
-            f"number {courant:.2f} at {u_scale:.2f} m/s; allowed <= fluid.max_courant = {f.max_courant} "
-            f"(coupling_interval <= {int(f.max_courant * f.cell / (u_scale * dt_dem))})")
+            f"{step_key}: a CFD step of {dt:.3g} s gives a Courant number {courant:.2f} at {u_scale:.2f} m/s; "
+            f"allowed <= fluid.max_courant = {f.max_courant} ({fewer(courant / f.max_courant)})")
     rho_mean = 0.5 * (f.water_density + f.air_density)
     capillary = math.sqrt(rho_mean * f.cell**3 / (2 * math.pi * f.surface_tension)) if f.surface_tension > 0 else math.inf
     if dt > capillary:
-        problems.append(f"fluid.coupling_interval: the CFD step {dt:.3g} s exceeds the capillary limit "
-                        f"{capillary:.3g} s of {f.cell:.4g} m cells (Brackbill)")
+        problems.append(f"{step_key}: the CFD step {dt:.3g} s exceeds the capillary limit "
+                        f"{capillary:.3g} s of {f.cell:.4g} m cells (Brackbill; {fewer(dt / capillary)})")
     tau = m.density * m.diameter**2 / (18 * f.water_viscosity)
-    if dt > MAX_COUPLING_OVER_RELAXATION * tau:
-        problems.append(f"fluid.coupling_interval: the exchange interval {dt:.3g} s must stay below "
+    if exchange_dt > MAX_COUPLING_OVER_RELAXATION * tau:
+        problems.append(f"fluid.coupling_interval: the exchange interval {exchange_dt:.3g} s must stay below "
                         f"{MAX_COUPLING_OVER_RELAXATION} x the grains' relaxation time {tau:.3g} s")
     bed = bed_coupling_number(scene, dt)
     if bed > MAX_BED_COUPLING:
-        problems.append(f"fluid.coupling_interval: the bed coupling number {bed:.3g} of a {f.cell:.4g} m cell and a "
+        problems.append(f"{step_key}: the bed coupling number {bed:.3g} of a {f.cell:.4g} m cell and a "
                         f"CFD step of {dt:.3g} s exceeds {MAX_BED_COUPLING} (the pore pressure feedback of the packed "
-                        f"bed grows): coupling_interval <= {int(f.coupling_interval * MAX_BED_COUPLING / bed)} "
-                        "or a larger fluid.cell")
+                        f"bed grows): {fewer(bed / MAX_BED_COUPLING)} or a larger fluid.cell")
     relax = void_fraction_relaxation_time(scene)
     if relax > MAX_RELAXATION_OVER_T * t_unit:
         problems.append(f"fluid.void_fraction_relaxation_time: {relax:.3g} s exceeds {MAX_RELAXATION_OVER_T} x the "
@@ -148,6 +159,8 @@ def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: f
         cells=(nx, 1, nz),
         dt=dt,
         coupling_interval=f.coupling_interval,
+        exchanges_per_cfd_step=k,
+        exchange_dt=exchange_dt,
         end_time=release_steps * dt_dem,
         write_interval=f.write_every_T * t_unit,
         velocity_scale=u_scale,

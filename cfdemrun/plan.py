@@ -194,8 +194,8 @@ def make_plan(scene: Scene, nranks: int = 1) -> Plan:
     release_grid, release_bal, release_box = processor_grid(nranks, release_box, (mx0, 0, mz0), (mx1, g.width, mz1),
                                                             cutoff, shift_x=g.kind == "collapse")
     settle_steps = int(math.ceil((num.settle_time + RELAX_TIME) / dt))
-    # A submerged release is driven by the CFD: DEM events fall on coupling steps.
-    quantum = scene.fluid.coupling_interval if scene.fluid else 1
+    # A submerged release is driven by the CFD: DEM events fall on CFD steps.
+    quantum = scene.fluid.coupling_interval * scene.fluid.exchanges_per_cfd_step if scene.fluid else 1
     release_steps = int(math.ceil(release_time / dt / quantum)) * quantum
     fluid = make_fluid_plan(scene, dt, release_steps, mz1, t_unit, nranks) if scene.fluid else None
     stages = [

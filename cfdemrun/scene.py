@@ -132,7 +132,11 @@ class Fluid(Strict):
     air_viscosity: float = Field(1e-5, gt=0, description="dynamic viscosity [Pa s]")
     surface_tension: float = Field(0.07, ge=0, description="[N/m]")
     cell: float = Field(2.5e-3, gt=0, description="CFD cell size in x and z [m]")
-    coupling_interval: int = Field(20, ge=1, le=100000, description="DEM steps per CFD step and exchange")
+    coupling_interval: int = Field(20, ge=1, le=100000, description="DEM steps per exchange")
+    exchanges_per_cfd_step: int = Field(
+        1, ge=1, le=100,
+        description="exchanges per CFD step: the CFD step is this many coupling intervals (the fluid "
+                    "solved less often than the grains are exchanged)")
     max_courant: float = Field(0.5, gt=0, le=1, description="largest Courant number allowed at the gate speed "
                                                             "or the fastest expected flow")
     void_fraction_model: Literal["divided", "centre", "bigParticle"] = "divided"
@@ -144,7 +148,7 @@ class Fluid(Strict):
     smoothing_length: float = Field(
         0.0, ge=0, le=0.05,
         description="length of the implicit diffusion that smooths the void fraction and drag fields "
-                    "after each exchange [m] (0: off)")
+                    "once per CFD step [m] (0: off)")
     void_fraction_relaxation_time: float | None = Field(
         None, ge=0, le=1,
         description="time constant of the filter through which the fluid sees the grains' void fraction [s]; "

@@ -64,12 +64,24 @@ def _solver_failure(case_dir, nranks=1):
     return (case_dir / "logs" / "cfdemSolverVOF.log").read_text()
 
 
-def test_refuses_cfd_step_that_is_not_a_multiple_of_the_dem_step(tmp_path):
+def test_refuses_cfd_step_and_coupling_time_that_are_not_whole_multiples(tmp_path):
     case = render(SettleCase(end_time=0.001), tmp_path)
     props = case / "constant" / "couplingProperties"
     props.write_text(re.sub(r"couplingInterval\s+\d+;", "couplingInterval 15;", props.read_text()))
     log = _solver_failure(case)
-    assert "must be an integer multiple of the CFD time step" in log
+    assert "must be whole multiples of one another; their ratio is 1.5" in log
+
+
+def test_several_exchanges_per_cfd_step_keep_the_terminal_velocity(tmp_path, serial):
+    # the same CFD step of 1e-4 s holding two exchanges of 5 DEM steps: the fluid's drag is their
+    # mean, so the bead must settle as with one exchange of 10 steps
+    case = SettleCase(end_time=0.05, write_interval=0.025, coupling_interval=5, exchanges_per_cfd_step=2)
+    two = settle(tmp_path / "run", 1, case)
+    log = (tmp_path / "run" / "logs" / "cfdemSolverVOF.log").read_text()
+    assert "Coupling: 2 exchange(s) of 5e-05 s per 1 CFD step(s) of 0.0001 s" in log
+    assert abs(two["terminal_velocity_rel_error"]) < 0.03, two
+    v1 = serial["terminal_velocity_measured_m_s"]
+    assert two["terminal_velocity_measured_m_s"] == pytest.approx(v1, rel=0.01)
 
 
 def test_refuses_centre_model_for_a_bead_this_large(tmp_path):

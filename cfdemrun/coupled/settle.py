@@ -44,6 +44,7 @@ class SettleCase:
     dt_dem: float = 1e-5
     coupling_interval: int = 10        # DEM steps per exchange: 10 x 1e-5 s = 1e-4 s
     cfd_steps_per_coupling: int = 1    # CFD step = 1e-4 s (capillary limit on 0.25 mm: ~1.3e-4 s)
+    exchanges_per_cfd_step: int = 1    # or a CFD step of several exchanges
     end_time: float = 0.2
     write_interval: float = 0.02
     void_fraction_model: str = "bigParticle"
@@ -61,7 +62,7 @@ class SettleCase:
 
     @property
     def dt_cfd(self) -> float:
-        return self.coupling_interval * self.dt_dem / self.cfd_steps_per_coupling
+        return self.coupling_interval * self.dt_dem * self.exchanges_per_cfd_step / self.cfd_steps_per_coupling
 
     @property
     def release_height(self) -> float:
@@ -78,8 +79,10 @@ class SettleCase:
             problems.append(f"void_fraction_model '{self.void_fraction_model}': centre, divided or bigParticle")
         if self.drag_model not in ("DiFelice", "SchillerNaumann"):
             problems.append(f"drag_model '{self.drag_model}': DiFelice or SchillerNaumann")
-        if self.cfd_steps_per_coupling < 1 or self.coupling_interval < 1:
-            problems.append("coupling_interval and cfd_steps_per_coupling must be at least 1")
+        if min(self.cfd_steps_per_coupling, self.coupling_interval, self.exchanges_per_cfd_step) < 1:
+            problems.append("coupling_interval, cfd_steps_per_coupling and exchanges_per_cfd_step must be at least 1")
+        if self.cfd_steps_per_coupling > 1 and self.exchanges_per_cfd_step > 1:
+            problems.append("cfd_steps_per_coupling and exchanges_per_cfd_step: one of the two must be 1")
         if self.end_time < self.dt_cfd:
             problems.append("end_time is shorter than one CFD step")
         if problems:

@@ -68,6 +68,8 @@ def context(scene: DamBreakScene, plan: Plan) -> dict:
         "np": plan.np,
         "decomposition": plan.decomposition["n"],
         "n_alpha_subcycles": num.n_alpha_subcycles,
+        "n_alpha_corrections": num.n_alpha_corrections,
+        "pressure_tolerance": num.pressure_tolerance,
         "c_alpha": num.c_alpha,
         "n_correctors": num.n_correctors,
         "momentum_predictor": num.momentum_predictor,

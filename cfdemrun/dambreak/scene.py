@@ -50,6 +50,9 @@ class Numerics(Strict):
     max_alpha_courant: float = Field(0.2, gt=0, le=1, description="maxAlphaCo, interface Courant number")
     n_correctors: int = Field(3, ge=1, le=10, description="PISO pressure correctors")
     n_alpha_subcycles: int = Field(1, ge=1, le=10)
+    n_alpha_corrections: int = Field(2, ge=1, le=5, description="MULES corrections of alpha per step (nAlphaCorr)")
+    pressure_tolerance: float = Field(
+        1e-7, gt=0, le=1e-3, description="absolute residual of the last p_rgh solve of each step (p_rghFinal)")
     c_alpha: float = Field(1.0, ge=0, le=4, description="interface compression coefficient")
     momentum_predictor: bool = False
     pressure_solver: Literal["GAMG", "PCG"] = Field(

@@ -115,6 +115,7 @@ def report_fluid(scene, plan, out: Path, summary: dict, profiles: pd.DataFrame) 
         "cells": int(len(frames.centres)),
         "cfd_timestep_s": plan.fluid.dt,
         "coupling_interval": plan.fluid.coupling_interval,
+        "exchanges_per_cfd_step": plan.fluid.exchanges_per_cfd_step,
         "courant_estimate": plan.fluid.courant,
         "water_depth_m": scene.fluid.water_depth,
         "water_volume": water_volume_change(out),

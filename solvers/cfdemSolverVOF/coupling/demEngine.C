@@ -85,7 +85,7 @@ double demEngine::timeStep() const
 }
 
 
-void demEngine::readEvents(const std::string& file, long couplingInterval)
+void demEngine::readEvents(const std::string& file, long quantum)
 {
     std::ifstream in(file);
     if (!in)
@@ -122,14 +122,14 @@ void demEngine::readEvents(const std::string& file, long couplingInterval)
                 << " 'STEP command', got '" << text.c_str() << "'"
                 << exit(FatalError);
         }
-        // The DEM only stops at multiples of couplingInterval
-        if (step < 0 || step % couplingInterval != 0)
+        // Where the DEM stops and the fluid is at the same time
+        if (step < 0 || step % quantum != 0)
         {
             FatalErrorInFunction
                 << file.c_str() << " line " << lineNo << ": event step "
-                << step << " is not a non-negative multiple of"
-                << " couplingInterval (" << couplingInterval << "); the DEM"
-                << " stops only there"
+                << step << " is not a non-negative multiple of the DEM"
+                << " steps per CFD step (" << quantum << "), where the DEM"
+                << " and the fluid meet"
                 << exit(FatalError);
         }
         events_.push_back({step, text.substr(c), lineNo, false});

@@ -68,8 +68,9 @@ public:
     double timeStep() const;
 
     //- Read "STEP command" lines (# comments, blank lines skipped); every
-    //  STEP must be a multiple of couplingInterval (the steps we stop at)
-    void readEvents(const std::string& file, long couplingInterval);
+    //  STEP must be a multiple of quantum (the DEM steps per CFD step, where
+    //  the DEM stops with the fluid at the same time)
+    void readEvents(const std::string& file, long quantum);
 
     //- Advance the DEM by nSteps steps, then run the events now due
     void run(int nSteps);

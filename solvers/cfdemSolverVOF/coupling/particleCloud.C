@@ -33,6 +33,7 @@ particleCloud::particleCloud
     ),
     couplingInterval_(dict_.get<label>("couplingInterval")),
     cfdStepsPerCoupling_(1),
+    exchangesPerCfdStep_(1),
     epsMin_(dict_.getOrDefault<scalar>("voidFractionMin", 0.3)),
     twoWay_(dict_.getOrDefault<bool>("twoWayCoupling", true)),
     particleDensity_(dict_.getOrDefault<scalar>("particleDensity", 0)),
@@ -52,9 +53,9 @@ particleCloud::particleCloud
     eps_(eps),
     Ksl_(Ksl),
     KslUs_(KslUs),
-    clippedTotal_(0),
     stencilsBuilt_(0),
     stencilsKept_(0),
+    clippedTotal_(0),
     span_(boundBox(mesh.points(), true).span()),
     workDrag_(0),
     workPressure_(0)
@@ -64,14 +65,6 @@ particleCloud::particleCloud
         FatalIOErrorInFunction(dict_)
             << "couplingInterval must be a positive number of DEM steps, got "
             << couplingInterval_ << exit(FatalIOError);
-    }
-    if (dict_.found("demEvents"))
-    {
-        dem_.readEvents
-        (
-            caseFile(mesh, dict_.get<fileName>("demEvents")),
-            couplingInterval_
-        );
     }
     Info<< "Coupling: " << voidFraction_->name() << " void fraction, "
         << drag_->name() << " drag, " << couplingInterval_
@@ -130,22 +123,39 @@ void particleCloud::checkTimeStep()
             << exit(FatalError);
     }
 
+    // Either several CFD steps per exchange or several exchanges per CFD
+    // step: one of the two intervals a whole multiple of the other
     const scalar ratio = couplingTime/dtCfd;
-    const label n = label(std::round(ratio));
-    if (dtDem <= 0 || n < 1 || mag(ratio - n) > 1e-6*n)
+    const bool longerFluidStep = ratio < 1;
+    const scalar whole = longerFluidStep ? 1/ratio : ratio;
+    const label n = label(std::round(whole));
+    if (dtDem <= 0 || n < 1 || mag(whole - n) > 1e-6*n)
     {
         FatalErrorInFunction
             << "The coupling time, couplingInterval (" << couplingInterval_
             << ") x DEM timestep (" << dtDem << " s in the LIGGGHTS script)"
-            << " = " << couplingTime << " s, must be an integer multiple of"
-            << " the CFD time step (deltaT " << dtCfd << " s in"
-            << " system/controlDict); it is " << ratio << " CFD steps."
+            << " = " << couplingTime << " s, and the CFD time step (deltaT "
+            << dtCfd << " s in system/controlDict) must be whole multiples"
+            << " of one another; their ratio is " << ratio << "."
             << " Change deltaT, couplingInterval or the DEM timestep."
             << exit(FatalError);
     }
-    cfdStepsPerCoupling_ = n;
-    Info<< "Coupling: particles exchanged every " << n << " CFD step(s) of "
-        << dtCfd << " s" << endl;
+    cfdStepsPerCoupling_ = longerFluidStep ? 1 : n;
+    exchangesPerCfdStep_ = longerFluidStep ? n : 1;
+    Info<< "Coupling: " << exchangesPerCfdStep_ << " exchange(s) of "
+        << couplingTime << " s per " << cfdStepsPerCoupling_
+        << " CFD step(s) of " << dtCfd << " s" << endl;
+
+    // The DEM stops only at exchanges, and its events (outputs, restarts,
+    // the rest check) must fall where the fluid is at the same time
+    if (dict_.found("demEvents"))
+    {
+        dem_.readEvents
+        (
+            caseFile(mesh_, dict_.get<fileName>("demEvents")),
+            couplingInterval_*exchangesPerCfdStep_
+        );
+    }
 }
 
 
@@ -161,10 +171,6 @@ void particleCloud::advanceParticles(const label demSteps)
 
     timer_.start(phaseTimer::LOCATE);
     locate();
-    timer_.stop();
-
-    timer_.start(phaseTimer::VOIDFRACTION);
-    buildVoidFraction();
     timer_.stop();
 }
 
@@ -184,6 +190,7 @@ void particleCloud::initialise()
     const scalar tau = relaxationTime_;
     relaxationTime_ = 0;
     advanceParticles(0);
+    buildVoidFraction(1);
     relaxationTime_ = tau;
     if (resumed)
     {
@@ -217,18 +224,46 @@ void particleCloud::evolve
     const volScalarField& mu
 )
 {
-    advanceParticles(couplingInterval_);
+    // The fluid is that of the last CFD step for all of this step's
+    // exchanges: its pressure gradient once
+    timer_.start(phaseTimer::FORCES);
+    const volVectorField gradp(fvc::grad(p));
+    Ksl_.primitiveFieldRef() = 0;
+    KslUs_.primitiveFieldRef() = Zero;
+    timer_.stop();
+
+    const label k = exchangesPerCfdStep_;
+    for (label j = 0; j < k; ++j)
+    {
+        advanceParticles(couplingInterval_);
+        // The fluid needs the void fraction only where it steps: after the
+        // last exchange, before its forces (which read eps there)
+        if (j == k - 1)
+        {
+            timer_.start(phaseTimer::VOIDFRACTION);
+            buildVoidFraction(k);
+            timer_.stop();
+        }
+        accumulateWork();
+        computeForces(U, gradp, rho, mu, 1.0/k);
+
+        timer_.start(phaseTimer::EXCHANGE);
+        dem_.push();
+        timer_.stop();
+    }
     if (!stopWhen_.empty() && dem_.eventsRan() && dem_.variable(stopWhen_) != 0)
     {
         stopRequested_ = true;
         Info<< "Coupling: the DEM asks to stop (" << stopWhen_ << ") at DEM step "
             << dem_.step() << endl;
     }
-    accumulateWork();
-    computeForces(U, p, rho, mu);
 
-    timer_.start(phaseTimer::EXCHANGE);
-    dem_.push();
+    // The fluid's drag over its step is the mean of the exchanges'
+    timer_.start(phaseTimer::FORCES);
+    Ksl_.correctBoundaryConditions();
+    KslUs_.correctBoundaryConditions();
+    smooth(Ksl_);
+    smooth(KslUs_);
     timer_.stop();
 }
 
@@ -318,7 +353,7 @@ void particleCloud::locate()
 }
 
 
-void particleCloud::buildVoidFraction()
+void particleCloud::buildVoidFraction(const label exchanges)
 {
     // The void fraction the fluid saw over the last interval
     const scalarField seen(eps_.primitiveField());
@@ -348,7 +383,11 @@ void particleCloud::buildVoidFraction()
     if (relaxationTime_ > 0)
     {
         const scalar w =
-            1 - std::exp(-couplingInterval_*dem_.timeStep()/relaxationTime_);
+            1
+          - std::exp
+            (
+               -exchanges*couplingInterval_*dem_.timeStep()/relaxationTime_
+            );
         scalarField& es = eps_.primitiveFieldRef();
         es = seen + w*(es - seen);
         eps_.correctBoundaryConditions();
@@ -380,13 +419,13 @@ void particleCloud::buildVoidFraction()
 void particleCloud::computeForces
 (
     const volVectorField& U,
-    const volScalarField& p,
+    const volVectorField& gradp,
     const volScalarField& rho,
-    const volScalarField& mu
+    const volScalarField& mu,
+    const scalar share
 )
 {
     timer_.start(phaseTimer::FORCES);
-    const volVectorField gradp(fvc::grad(p));
 
     // Fluid seen by each particle: stencil-weighted U and eps; rho, mu and
     // grad p of the centre cell (falls back on the stencil off the mesh)
@@ -432,8 +471,6 @@ void particleCloud::computeForces
     timer_.start(phaseTimer::FORCES);
     scalarField& K = Ksl_.primitiveFieldRef();
     vectorField& KU = KslUs_.primitiveFieldRef();
-    K = 0;
-    KU = Zero;
     const scalarField& V = mesh_.V();
 
     const scalar couplingTime = couplingInterval_*dem_.timeStep();
@@ -491,16 +528,12 @@ void particleCloud::computeForces
             for (label k = start_[i]; k < start_[i + 1]; ++k)
             {
                 const label c = cells_[k];
-                const scalar b = beta*weights_[k]/V[c];
+                const scalar b = share*beta*weights_[k]/V[c];
                 K[c] += b;
                 KU[c] += b*Up;
             }
         }
     }
-    Ksl_.correctBoundaryConditions();
-    KslUs_.correctBoundaryConditions();
-    smooth(Ksl_);
-    smooth(KslUs_);
     timer_.stop();
 }
 

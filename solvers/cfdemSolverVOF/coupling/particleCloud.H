@@ -1,12 +1,15 @@
 /*---------------------------------------------------------------------------*\
     cfdemSolverVOF - the particle side of one CFD time step.
 
-    evolve() advances the DEM by couplingInterval steps, pulls the particles,
-    locates them, rebuilds the void fraction, samples the fluid with each
-    particle's stencil, computes drag (implicit on the fluid side through
-    Ksl) plus the pressure-gradient force -V_p grad(p) (which holds the
-    buoyancy with the local mixture density, since p includes rho g h),
-    and pushes the forces back to LIGGGHTS.
+    evolve() runs the exchanges of one CFD step: each advances the DEM by
+    couplingInterval steps, pulls the particles, locates them, samples the
+    fluid with each particle's stencil, computes drag (implicit on the fluid
+    side through Ksl) plus the pressure-gradient force -V_p grad(p) (which
+    holds the buoyancy with the local mixture density, since p includes
+    rho g h), and pushes the forces back to LIGGGHTS. The void fraction is
+    rebuilt once, for the fluid, at the step's last exchange; the fluid's
+    Ksl is the mean of the step's exchanges. The CFD step may be a whole
+    number of exchanges, or an exchange a whole number of CFD steps.
 
     The slip velocity and eps come from the stencil average (a large stencil
     keeps a lone particle from seeing its own wake); density, viscosity and
@@ -49,6 +52,7 @@ class particleCloud
     IOdictionary dict_;
     label couplingInterval_;
     label cfdStepsPerCoupling_;
+    label exchangesPerCfdStep_;
     scalar epsMin_;
     bool twoWay_;
     //- Particle density for the semi-implicit drag (0: explicit drag)
@@ -107,16 +111,20 @@ class particleCloud
     void locate();
     //- Add the last interval's work, the particles having moved
     void accumulateWork();
-    void buildVoidFraction();
+    //- The void fraction the fluid sees, the filter spanning this many
+    //  exchanges
+    void buildVoidFraction(label exchanges);
     //- Solve (1 - L^2 laplacian) f_smooth = f: conserves the field's volume
     //  integral (zero-gradient walls) and damps cell-to-cell noise, a
     //  checkerboard by 1/(1 + pi^2 L^2/dx^2)
     template<class Type>
     void smooth(GeometricField<Type, fvPatchField, volMesh>& f) const;
-    //- DEM steps, then fetch, locate and rebuild the void fraction (timed by phase)
+    //- DEM steps, then fetch and locate the particles (timed by phase)
     void advanceParticles(label demSteps);
-    void computeForces(const volVectorField& U, const volScalarField& p,
-        const volScalarField& rho, const volScalarField& mu);
+    //- Forces of one exchange onto the particles; share x their drag
+    //  coefficients added to the fluid's Ksl and KslUs
+    void computeForces(const volVectorField& U, const volVectorField& gradp,
+        const volScalarField& rho, const volScalarField& mu, scalar share);
 
 public:
 
@@ -129,8 +137,9 @@ public:
         phaseTimer& timer
     );
 
-    //- Stop unless couplingInterval x DEM step is a whole number of
-    //  (fixed) CFD steps
+    //- Stop unless the coupling time (couplingInterval x DEM step) and the
+    //  (fixed) CFD step are whole multiples of one another; then read the
+    //  DEM events, which must fall on CFD steps
     void checkTimeStep();
 
     //- Whether this CFD step starts a coupling interval
@@ -158,7 +167,8 @@ public:
     //- constant/couplingProperties (also read by the fluid gate)
     const dictionary& dict() const { return dict_; }
 
-    //- One coupling step; fluid fields are those of the last CFD step
+    //- The exchanges of one CFD step; fluid fields are those of the last
+    //  CFD step
     void evolve(const volVectorField& U, const volScalarField& p,
         const volScalarField& rho, const volScalarField& mu);
 };
