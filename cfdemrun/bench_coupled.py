@@ -27,11 +27,23 @@ SMALL_SUBMERGED = {
     "outputs": {"profiles_T": [0.0, 4.0], "velocity_T": [2.0], "forces_T": [2.0], "vtk": False, "plots": False},
 }
 CELLS = (0.0025, 0.005)           # m: cell / particle 3.1 and 6.3
-INTERVALS = (5, 10, 20, 40)       # DEM steps per CFD step: 5e-5 .. 4e-4 s
+INTERVALS = (5, 10, 20, 40)       # DEM steps per exchange, one exchange per CFD step: 5e-5 .. 4e-4 s
+EXCHANGES = (2, 4, 8)             # exchanges of 10 DEM steps per CFD step on 2.5 mm cells: 2e-4 .. 8e-4 s
+KEYS = ["fluid.cell", "fluid.coupling_interval", "fluid.exchanges_per_cfd_step"]
+COMPARED_T = (4.0, 8.0)           # runout compared with the finest point at these T, and at the end
 
 
 def ladder() -> list[dict]:
-    return [{"fluid.cell": c, "fluid.coupling_interval": k} for c in CELLS for k in INTERVALS]
+    points = [{"fluid.cell": c, "fluid.coupling_interval": k, "fluid.exchanges_per_cfd_step": 1}
+              for c in CELLS for k in INTERVALS]
+    return points + [{"fluid.cell": CELLS[0], "fluid.coupling_interval": 10, "fluid.exchanges_per_cfd_step": e}
+                     for e in EXCHANGES]
+
+
+def _label(row) -> str:
+    """DEM steps per exchange, x exchanges per CFD step when more than one."""
+    k = int(row["fluid.exchanges_per_cfd_step"])
+    return f"{int(row['fluid.coupling_interval'])}" + (f"x{k}" if k > 1 else "")
 
 
 def curve_error(runout: pd.DataFrame, ref: pd.DataFrame) -> float:
@@ -53,13 +65,20 @@ def bench_submerged(out: Path, tolerance: float = 0.05, echo=print) -> tuple[pd.
     done = table[table["state"] == "done"]
     if done.empty:
         raise SceneError([f"bench: no point finished; see {out}"])
-    finest = done.sort_values(["fluid.cell", "fluid.coupling_interval"]).iloc[0]
+    finest = done.sort_values(KEYS).iloc[0]
     ref_curve = pd.read_csv(out / finest["point"] / RUN / "runout.csv")
-    errors = []
+    errors, at_T = [], {T: [] for T in COMPARED_T}
     for _, row in table.iterrows():
         path = out / row["point"] / RUN / "runout.csv"
-        errors.append(curve_error(pd.read_csv(path), ref_curve) if path.exists() else np.nan)
+        curve = pd.read_csv(path) if path.exists() else None
+        errors.append(curve_error(curve, ref_curve) if curve is not None else np.nan)
+        for T in COMPARED_T:
+            ref = float(np.interp(T, ref_curve["T"], ref_curve["runout"]))
+            at_T[T].append(abs(float(np.interp(T, curve["T"], curve["runout"])) - ref) / ref
+                           if curve is not None else np.nan)
     table["runout_curve_rmse"] = errors
+    for T in COMPARED_T:
+        table[f"runout_error_T{T:g}"] = at_T[T]
     table["runout_error"] = (table["final_runout"] - finest["final_runout"]).abs() / finest["final_runout"]
     table.to_csv(out / "bench.csv", index=False)
     front = pareto(table)
@@ -67,11 +86,13 @@ def bench_submerged(out: Path, tolerance: float = 0.05, echo=print) -> tuple[pd.
     ok = table[(table["runout_error"] <= tolerance) & (table["state"] == "done")].sort_values("wall_time_s")
     info = {"reference": {"point": finest["point"], "cell": float(finest["fluid.cell"]),
                           "coupling_interval": int(finest["fluid.coupling_interval"]),
+                          "exchanges_per_cfd_step": int(finest["fluid.exchanges_per_cfd_step"]),
                           "final_runout": float(finest["final_runout"])},
             "tolerance": tolerance,
             "recommended": None if ok.empty else {
                 "point": ok.iloc[0]["point"], "cell": float(ok.iloc[0]["fluid.cell"]),
                 "coupling_interval": int(ok.iloc[0]["fluid.coupling_interval"]),
+                "exchanges_per_cfd_step": int(ok.iloc[0]["fluid.exchanges_per_cfd_step"]),
                 "runout_error": float(ok.iloc[0]["runout_error"]), "wall_time_s": float(ok.iloc[0]["wall_time_s"])}}
     (out / "bench.json").write_text(json.dumps(info, indent=2))
     _plot(table, front, out / "pareto.png")
@@ -88,7 +109,7 @@ def _plot(table: pd.DataFrame, front: pd.DataFrame, path: Path) -> None:
     for cell, sub in table.groupby("fluid.cell"):
         ax.scatter(sub["wall_time_s"], sub["runout_error"] * 100, label=f"cell {cell * 1e3:g} mm")
         for _, r in sub.iterrows():
-            ax.annotate(f"{int(r['fluid.coupling_interval'])}", (r["wall_time_s"], r["runout_error"] * 100),
+            ax.annotate(_label(r), (r["wall_time_s"], r["runout_error"] * 100),
                         xytext=(3, 3), textcoords="offset points", fontsize=7)
     ax.plot(front["wall_time_s"], front["runout_error"] * 100, "k--", lw=0.8, label="Pareto front")
-    finish_pareto_plot(fig, ax, "small submerged collapse: labels are DEM steps per CFD step", path)
+    finish_pareto_plot(fig, ax, "small submerged collapse: labels are DEM steps per exchange (x exchanges per CFD step)", path)

@@ -305,8 +305,8 @@ def bench(scene, out, tolerance, jobs):
 
         table, info = _or_fail(bench_submerged, out, tolerance, echo=click.echo)
         click.echo(f"results: {out / 'bench.csv'}, {out / 'pareto.png'}, {out / 'bench.json'}")
-        cols = ["fluid.cell", "fluid.coupling_interval", "final_runout", "runout_error", "runout_curve_rmse",
-                "wall_time_s", "state"]
+        cols = ["fluid.cell", "fluid.coupling_interval", "fluid.exchanges_per_cfd_step", "final_runout",
+                "runout_error", "runout_error_T4", "runout_error_T8", "wall_time_s", "state"]
         click.echo(table[cols].to_string(index=False))
         click.echo(f"  recommended: {info['recommended']}")
         return

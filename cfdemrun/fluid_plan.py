@@ -24,10 +24,13 @@ MAX_DIAMETER_TO_CELL = {"centre": 0.2, "divided": 1.0, "bigParticle": 2.0}
 MAX_COUPLING_OVER_RELAXATION = 0.1
 # Bed coupling number: the Ergun (viscous) drag of the packed bed over one CFD step per unit
 # grain mass, times (d / cell)^2 - how hard the pore pressure that one step's grain motion
-# builds in a cell pushes back on the grains in the next step. The stress map of the small
-# submerged collapse packed to 0.61 (`cfdemrun stress collapse_submerged`) ran stable up to
-# 0.011 and diverged within T = 1.5 from 0.022 up (coupling interval, cell and viscosity alike);
-# the full-size slide packed to 0.61 diverged within 600 DEM steps at 0.011. So 0.008.
+# builds in a cell pushes back on the grains in the next step. Without the void fraction filter
+# the stress map of the small submerged collapse packed to 0.61 (`cfdemrun stress
+# collapse_submerged`) ran stable up to 0.011 and diverged within T = 1.5 from 0.022 up (coupling
+# interval, cell and viscosity alike); the full-size slide packed to 0.61 diverged within 600 DEM
+# steps at 0.011. So 0.008, checked only with the filter off: with it, every one of those points
+# ran stable (coupling interval 40 and 80, cells of 1 and 1.25 mm, viscosity 0.01 Pa s, 8
+# exchanges per CFD step: numbers up to 0.06), the filter having removed that feedback.
 MAX_BED_COUPLING = 0.008
 # The densest a bed of monodisperse spheres packs (random close packing): a void fraction
 # floor above 1 - this clips every cell of a settled bed.
@@ -40,6 +43,13 @@ RELAXATION_PER_PORE_TIME = 2.0
 # ... and no longer than this fraction of the time unit sqrt(h0 / g), or the fluid sees the grains
 # late: 0.16 T moved the small collapse's runout by 2 %.
 MAX_RELAXATION_OVER_T = 0.2
+# 'auto' exchanges per CFD step: the CFD step's Courant number at the velocity scale at most this,
+# and at most this many exchanges. Measured (docs/physics.md): the full-size submerged collapse on
+# 2 ranks, T = 0-4, with 1 / 2 / 4 exchanges of 10 DEM steps per CFD step (Courant 0.04 / 0.08 /
+# 0.16): runout at T = 4 0.267 / 0.270 / 0.275, the solver's time outside the DEM 56 / 42 / 32 s;
+# the small collapse to T = 8: final runout within 1 % of the finest point up to 4, 2.8 % at 8.
+AUTO_COURANT = 0.2
+AUTO_MAX_EXCHANGES = 4
 # Above the water, the fluid gate keeps rising this far before it is gone [cells].
 GATE_EXIT_CELLS = 2
 
@@ -98,7 +108,7 @@ def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: f
                         f"4 diameters (>= {mass_top + 4 * m.diameter:.4g} m): grains above the mesh feel no fluid")
 
     exchange_dt = f.coupling_interval * dt_dem
-    k = f.exchanges_per_cfd_step
+    k = exchanges_per_cfd_step(scene, dt_dem)
     dt = k * exchange_dt
     # which key makes the CFD step too long: the exchange's when there is one per step
     step_key = "fluid.exchanges_per_cfd_step" if k > 1 else "fluid.coupling_interval"
@@ -108,16 +118,13 @@ def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: f
         now = k if k > 1 else f.coupling_interval
         return f"{step_key} <= {max(1, int(now / limit_ratio))}"
 
-    drop = scene.height_scale if g.kind == "collapse" else scene.slide_top
-    gate_speed = 0.0 if scene.gate.held else scene.gate.speed
-    u_scale = max(gate_speed if f.gate_in_fluid else 0.0, math.sqrt(2 * physics.G * drop))
+    u_scale = velocity_scale(scene)
     courant = u_scale * dt / f.cell
     if courant > f.max_courant:
         problems.append(
             f"{step_key}: a CFD step of {dt:.3g} s gives a Courant number {courant:.2f} at {u_scale:.2f} m/s; "
             f"allowed <= fluid.max_courant = {f.max_courant} ({fewer(courant / f.max_courant)})")
-    rho_mean = 0.5 * (f.water_density + f.air_density)
-    capillary = math.sqrt(rho_mean * f.cell**3 / (2 * math.pi * f.surface_tension)) if f.surface_tension > 0 else math.inf
+    capillary = capillary_dt(scene)
     if dt > capillary:
         problems.append(f"{step_key}: the CFD step {dt:.3g} s exceeds the capillary limit "
                         f"{capillary:.3g} s of {f.cell:.4g} m cells (Brackbill; {fewer(dt / capillary)})")
@@ -125,12 +132,13 @@ def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: f
     if exchange_dt > MAX_COUPLING_OVER_RELAXATION * tau:
         problems.append(f"fluid.coupling_interval: the exchange interval {exchange_dt:.3g} s must stay below "
                         f"{MAX_COUPLING_OVER_RELAXATION} x the grains' relaxation time {tau:.3g} s")
-    bed = bed_coupling_number(scene, dt)
-    if bed > MAX_BED_COUPLING:
-        problems.append(f"{step_key}: the bed coupling number {bed:.3g} of a {f.cell:.4g} m cell and a "
-                        f"CFD step of {dt:.3g} s exceeds {MAX_BED_COUPLING} (the pore pressure feedback of the packed "
-                        f"bed grows): {fewer(bed / MAX_BED_COUPLING)} or a larger fluid.cell")
     relax = void_fraction_relaxation_time(scene)
+    bed = bed_coupling_number(scene, dt)
+    if relax == 0 and bed > MAX_BED_COUPLING:
+        problems.append(f"{step_key}: the bed coupling number {bed:.3g} of a {f.cell:.4g} m cell and a "
+                        f"CFD step of {dt:.3g} s exceeds {MAX_BED_COUPLING} with the void fraction filter off (the "
+                        f"pore pressure feedback of the packed bed grows): {fewer(bed / MAX_BED_COUPLING)}, a larger "
+                        "fluid.cell or fluid.void_fraction_relaxation_time unset")
     if relax > MAX_RELAXATION_OVER_T * t_unit:
         problems.append(f"fluid.void_fraction_relaxation_time: {relax:.3g} s exceeds {MAX_RELAXATION_OVER_T} x the "
                         f"time unit sqrt(h0 / g) = {t_unit:.3g} s: the fluid would see the grains too late "
@@ -147,6 +155,7 @@ def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: f
         from .geometry import gate_span
 
         z_bottom, _ = gate_span(scene)
+        gate_speed = 0.0 if scene.gate.held else scene.gate.speed
         gate = {"x": g.column_length, "z_bottom": z_bottom, "z_top": f.tank_height, "velocity": gate_speed,
                 "gone_after_s": (f.water_depth + GATE_EXIT_CELLS * f.cell - z_bottom) / gate_speed
                 if gate_speed else None}
@@ -175,6 +184,38 @@ def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: f
                 "free_surface": "VOF (MULES)", "gate_in_fluid": f.gate_in_fluid},
         regime=physics.regime_numbers(m.diameter, m.density, f.water_density, f.water_viscosity, sin_theta),
     )
+
+
+def velocity_scale(scene: Scene) -> float:
+    """The fastest flow expected [m/s]: free fall from the top of the mass, or the gate lifted
+    through the fluid."""
+    drop = scene.height_scale if scene.geometry.kind == "collapse" else scene.slide_top
+    gate_speed = 0.0 if scene.gate.held else scene.gate.speed
+    return max(gate_speed if scene.fluid.gate_in_fluid else 0.0, math.sqrt(2 * physics.G * drop))
+
+
+def capillary_dt(scene: Scene) -> float:
+    """Brackbill's limit on the CFD step for capillary waves on the scene's cells [s]."""
+    f = scene.fluid
+    if f.surface_tension <= 0:
+        return math.inf
+    return math.sqrt(0.5 * (f.water_density + f.air_density) * f.cell**3 / (2 * math.pi * f.surface_tension))
+
+
+def exchanges_per_cfd_step(scene: Scene, dt_dem: float) -> int:
+    """The scene's exchanges per CFD step, or for 'auto' the most that keep the CFD step within
+    AUTO_COURANT (or fluid.max_courant if lower) at the velocity scale, the capillary limit and,
+    with the void fraction filter off, the bed coupling limit; at most AUTO_MAX_EXCHANGES."""
+    f = scene.fluid
+    if f.exchanges_per_cfd_step != "auto":
+        return f.exchanges_per_cfd_step
+    exchange_dt = f.coupling_interval * dt_dem
+    by_courant = min(AUTO_COURANT, f.max_courant) * f.cell / (velocity_scale(scene) * exchange_dt)
+    by_capillary = capillary_dt(scene) / exchange_dt
+    k = max(1, min(AUTO_MAX_EXCHANGES, int(by_courant), int(by_capillary)))
+    if void_fraction_relaxation_time(scene) == 0:  # the bed coupling limit holds without the filter
+        k = max(1, min(k, int(MAX_BED_COUPLING / bed_coupling_number(scene, exchange_dt))))
+    return k
 
 
 def bed_coupling_number(scene: Scene, dt: float) -> float:

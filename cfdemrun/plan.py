@@ -12,7 +12,7 @@ from dataclasses import asdict, dataclass, field
 
 from . import physics
 from .errors import SceneError
-from .fluid_plan import FluidPlan, make_fluid_plan
+from .fluid_plan import FluidPlan, exchanges_per_cfd_step, make_fluid_plan
 from .scene import Scene
 
 # Memory of one LIGGGHTS particle with its neighbour list and contact history, measured on
@@ -195,7 +195,7 @@ def make_plan(scene: Scene, nranks: int = 1) -> Plan:
                                                             cutoff, shift_x=g.kind == "collapse")
     settle_steps = int(math.ceil((num.settle_time + RELAX_TIME) / dt))
     # A submerged release is driven by the CFD: DEM events fall on CFD steps.
-    quantum = scene.fluid.coupling_interval * scene.fluid.exchanges_per_cfd_step if scene.fluid else 1
+    quantum = scene.fluid.coupling_interval * exchanges_per_cfd_step(scene, dt) if scene.fluid else 1
     release_steps = int(math.ceil(release_time / dt / quantum)) * quantum
     fluid = make_fluid_plan(scene, dt, release_steps, mz1, t_unit, nranks) if scene.fluid else None
     stages = [

@@ -133,10 +133,11 @@ class Fluid(Strict):
     surface_tension: float = Field(0.07, ge=0, description="[N/m]")
     cell: float = Field(2.5e-3, gt=0, description="CFD cell size in x and z [m]")
     coupling_interval: int = Field(20, ge=1, le=100000, description="DEM steps per exchange")
-    exchanges_per_cfd_step: int = Field(
-        1, ge=1, le=100,
-        description="exchanges per CFD step: the CFD step is this many coupling intervals (the fluid "
-                    "solved less often than the grains are exchanged)")
+    exchanges_per_cfd_step: int | Literal["auto"] = Field(
+        "auto",
+        description="exchanges per CFD step: the CFD step is this many coupling intervals, the fluid solved "
+                    "less often than the grains are exchanged; 'auto': as many as the fluid's own limits allow "
+                    "(fluid_plan.auto_exchanges)")
     max_courant: float = Field(0.5, gt=0, le=1, description="largest Courant number allowed at the gate speed "
                                                             "or the fastest expected flow")
     void_fraction_model: Literal["divided", "centre", "bigParticle"] = "divided"
@@ -158,6 +159,15 @@ class Fluid(Strict):
                                                   "(false: the thesis's set-up, gate in the DEM only)")
     turbulence: Literal["laminar", "kEpsilon"] = "laminar"
     write_every_T: float = Field(1.0, gt=0, description="interval of the fluid fields written [T]")
+
+    @field_validator("exchanges_per_cfd_step", mode="before")
+    @classmethod
+    def _exchanges(cls, value):
+        if value == "auto":
+            return value
+        if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= 100:
+            raise ValueError("must be 'auto' or a whole number in [1, 100]")
+        return value
 
 
 class Scene(Strict):

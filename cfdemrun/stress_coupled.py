@@ -1,7 +1,8 @@
 """Stress map of the coupled solver: the small submerged collapse at the settings that break an
 unresolved CFD-DEM run - coupling interval (Courant number, exchange against the grains'
-relaxation time), cell against grain size, void fraction floor, fluid viscosity, void fraction
-model - with the preflight's verdict checked against what each accepted run did."""
+relaxation time), exchanges per CFD step, cell against grain size, void fraction floor, fluid
+viscosity, void fraction model - with the preflight's verdict checked against what each accepted
+run did."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -26,7 +27,11 @@ def coupled_stress_points() -> list[tuple[str, str, float, dict]]:
     """(family, label, value, params), one setting at a time around the preset."""
     pts = []
     for k in (5, 20, 40, 80, 120, 160, 400):
-        pts.append(("coupling_interval", f"coupling_interval={k}", k, {"fluid.coupling_interval": k}))
+        pts.append(("coupling_interval", f"coupling_interval={k}", k,
+                    {"fluid.coupling_interval": k, "fluid.exchanges_per_cfd_step": 1}))
+    for k in (2, 4, 8, 12, 16):
+        pts.append(("exchanges_per_cfd_step", f"exchanges_per_cfd_step={k}", k,
+                    {"fluid.coupling_interval": 10, "fluid.exchanges_per_cfd_step": k}))
     for c in (0.625, 1.0, 1.25, 5.0):
         pts.append(("cell [mm]", f"cell={c:g} mm", c, {"fluid.cell": c * 1e-3}))
     for f in (0.05, 0.3, 0.4, 0.5):

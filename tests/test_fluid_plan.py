@@ -28,8 +28,10 @@ def test_submerged_collapse_runs_both_engines_on_the_thesis_mesh():
     f = plan.fluid
     assert f.cells == (117, 1, 40)  # 2.5 mm cells: cell / particle = 3.125
     assert f.models["void_fraction"] == "divided" and f.models["turbulence"] == "laminar"
-    assert f.dt == pytest.approx(f.coupling_interval * plan.timestep)
-    assert f.courant <= 0.5
+    # 'auto': 4 exchanges of 10 DEM steps per CFD step, the fluid's Courant number 0.16 at the gate speed
+    assert (f.coupling_interval, f.exchanges_per_cfd_step) == (10, 4)
+    assert f.exchange_dt == pytest.approx(10 * plan.timestep) and f.dt == pytest.approx(4 * f.exchange_dt)
+    assert f.courant == pytest.approx(0.161, abs=1e-3)
     assert f.gate == pytest.approx({"x": 0.0975, "z_bottom": 1e-6, "z_top": 0.1, "velocity": 1.0,
                                     "gone_after_s": 0.075 - 1e-6})
 
@@ -39,9 +41,9 @@ def test_dry_scenes_plan_no_cfd():
     assert plan.engines == ["dem"] and plan.fluid is None
 
 
-def test_coupled_events_fall_on_coupling_steps_and_restarts_on_cfd_writes():
+def test_coupled_events_fall_on_cfd_steps_and_restarts_on_cfd_writes():
     plan = make_plan(submerged(), 2)
-    k = plan.fluid.coupling_interval
+    k = plan.fluid.coupling_interval * plan.fluid.exchanges_per_cfd_step  # DEM steps per CFD step
     assert plan.stages[1].steps % k == 0
     assert all(ev.step % k == 0 for ev in plan.events)
     restarts = [ev.step for ev in plan.events if "restart" in ev.actions]
@@ -91,21 +93,48 @@ def test_cells_smaller_than_grains_are_refused():
                      "model (diameter / cell 0.32 must be <= 0.2; cell >= 0.004 m)"]
 
 
-def test_bed_coupling_number_and_void_fraction_floor_are_checked():
+def test_bed_coupling_number_is_checked_with_the_filter_off_and_void_fraction_floor_always():
     from cfdemrun.fluid_plan import MAX_BED_COUPLING, bed_coupling_number
 
     scene = submerged("collapse")
     plan = make_plan(scene, 1)
-    # 150 (0.6)^2 / 0.4^3 x 1e-3 Pa s / 2500 kg/m3 x 1e-4 s / (2.5 mm)^2
+    # 150 (0.6)^2 / 0.4^3 x 1e-3 Pa s / 2500 kg/m3 x dt / (2.5 mm)^2
     assert bed_coupling_number(scene, plan.fluid.dt) == pytest.approx(843.75 * 4e-7 * plan.fluid.dt / 2.5e-3**2)
-    assert bed_coupling_number(scene, plan.fluid.dt) < MAX_BED_COUPLING
-    (line,) = refused("fluid.coupling_interval=20")  # 0.011: the full-size dense slide diverged
+    # with the void fraction filter the preset's 4 exchanges per CFD step (0.022) run: the stress map
+    # found no bed coupling divergence with it up to 0.06
+    assert bed_coupling_number(scene, plan.fluid.dt) > 2 * MAX_BED_COUPLING
+    off = "fluid.void_fraction_relaxation_time=0"
+    (line,) = refused("fluid.coupling_interval=20", "fluid.exchanges_per_cfd_step=1", off)  # 0.011
     assert line.startswith("fluid.coupling_interval: the bed coupling number 0.0109") and "<= 14" in line
-    (line,) = refused("fluid.water_viscosity=0.01")
+    (line,) = refused("fluid.exchanges_per_cfd_step=4", off)
+    assert line.startswith("fluid.exchanges_per_cfd_step: the bed coupling number 0.0218") and "<= 1," in line
+    # 'auto' without the filter stays within the limit: one exchange per CFD step
+    assert make_plan(submerged("collapse", off), 1).fluid.exchanges_per_cfd_step == 1
+    (line,) = refused("fluid.water_viscosity=0.01", off)
     assert "bed coupling number" in line
     (line,) = refused("fluid.void_fraction_min=0.4")
     assert line == ("fluid.void_fraction_min: 0.4 clips every cell of a settled bed (void fraction down to 0.36); "
                     "allowed (0, 0.36]")
+
+
+def test_auto_exchanges_per_cfd_step_follow_the_fluids_limits():
+    from cfdemrun.fluid_plan import AUTO_COURANT, AUTO_MAX_EXCHANGES
+
+    slide = make_plan(submerged("slide"), 1).fluid
+    assert slide.exchanges_per_cfd_step == 2 and slide.courant <= AUTO_COURANT  # sqrt(2 g h) = 1.98 m/s
+    assert make_plan(submerged("collapse", "fluid.max_courant=0.1"), 1).fluid.exchanges_per_cfd_step == 2
+    assert make_plan(submerged("collapse", "fluid.coupling_interval=5"), 1).fluid.exchanges_per_cfd_step == \
+        AUTO_MAX_EXCHANGES
+    fixed = make_plan(submerged("collapse", "fluid.exchanges_per_cfd_step=3"), 1).fluid
+    assert fixed.exchanges_per_cfd_step == 3 and fixed.dt == pytest.approx(3 * fixed.exchange_dt)
+
+
+@pytest.mark.parametrize("value", ["0", "101", "2.5", "true", "many"])
+def test_bad_exchanges_per_cfd_step_is_one_line_naming_the_field(value):
+    with pytest.raises(SceneError) as err:
+        submerged("collapse", f"fluid.exchanges_per_cfd_step={value}")
+    (line,) = err.value.problems
+    assert line.startswith("fluid.exchanges_per_cfd_step:") and "'auto' or a whole number in [1, 100]" in line
 
 
 def test_courant_and_tank_multiples_are_refused():

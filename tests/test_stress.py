@@ -65,7 +65,8 @@ def test_coupled_stress_grid_spans_both_sides_of_the_preflight():
     points = resolve(tiny_submerged(), [p[3] for p in spec], 1)
     refused = {label for (_, label, _, _), p in zip(spec, points) if p.problems}
     # Courant over the limit, cells finer than the grain, exchange over the relaxation time
-    assert {"coupling_interval=400", "cell=0.625 mm", "water_viscosity=0.1", "centre, cell 1.25 mm"} <= refused
+    assert {"coupling_interval=400", "exchanges_per_cfd_step=16", "cell=0.625 mm", "water_viscosity=0.1",
+            "centre, cell 1.25 mm"} <= refused
     assert len(spec) - len(refused) >= 5  # and enough accepted ones to test the verdict
 
 

@@ -22,7 +22,8 @@ fluid:
   tank_height: 0.1
   smoothing_length: 0.0025 # one cell: without it the packed bed is fluidised by cell-scale flow noise
   cell: 0.0025             # cell / particle = 3.125, 'divided' void fraction
-  coupling_interval: 10    # CFD step 1e-4 s: `cfdemrun bench collapse_submerged` puts it within 4 % of 5
+  coupling_interval: 10    # an exchange every 1e-4 s: `cfdemrun bench collapse_submerged` puts it within 1.2 % of 5
+  exchanges_per_cfd_step: auto  # 4 here: a CFD step of 4e-4 s, Courant 0.16 at the gate speed
 end_T: auto                # until the mass is at rest (rest), at most T = rest.max_T
 rest:
   max_T: 50.0              # with the wall friction 0.1 the block on the floor stops at T = 40.6

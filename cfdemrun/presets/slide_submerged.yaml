@@ -23,7 +23,8 @@ fluid:
   tank_height: 0.3
   smoothing_length: 0.0025 # one cell: without it the packed bed is fluidised by cell-scale flow noise
   cell: 0.0025
-  coupling_interval: 10    # bed coupling number 0.0054 (the preflight allows <= 0.008)
+  coupling_interval: 10    # an exchange every 1e-4 s
+  exchanges_per_cfd_step: auto  # 2 here: a CFD step of 2e-4 s, Courant 0.16 at sqrt(2 g h)
 end_T: auto                # until the mass is at rest (rest), at most T = rest.max_T
 rest:
   max_T: 30.0
