@@ -39,6 +39,7 @@ bench: setup
 	@$(VENV)/bin/cfdemrun bench collapse_submerged
 	@$(VENV)/bin/cfdemrun bench static_bed
 	@$(VENV)/bin/cfdemrun bench dem_speed
+	@$(VENV)/bin/cfdemrun bench scaling
 
 clean:
 	rm -rf runs .pytest_cache

@@ -269,7 +269,8 @@ def stress(scene, nranks, out, jobs):
 
 
 @main.command()
-@click.argument("scene", type=click.Choice(["collapse", "dambreak", "collapse_submerged", "static_bed", "dem_speed"]))
+@click.argument("scene", type=click.Choice(["collapse", "dambreak", "collapse_submerged", "static_bed", "dem_speed",
+                                            "scaling"]))
 @click.option("--out", type=click.Path(file_okay=False, path_type=Path), default=None,
               help="directory of the points and tables [default: bench-results/bench-<scene>]")
 @click.option("--tolerance", type=click.FloatRange(0, 1, min_open=True), default=0.05, show_default=True,
@@ -279,10 +280,23 @@ def stress(scene, nranks, out, jobs):
 def bench(scene, out, tolerance, jobs):
     """Accuracy against wall time: collapse over the DEM step and Young's modulus (recommends the
     cheapest setting); dambreak over the cell size 15/10/5 mm against Lobovsky's measurements;
-    collapse_submerged over the CFD cell and the coupling interval; static_bed: a packed column
-    behind a shut gate, dry and under water, must stay at rest; dem_speed: the dry release's
-    particle-steps per second per core beside LIGGGHTS alone on the same beads, 1 and 2 ranks."""
+    collapse_submerged over the CFD cell, the coupling interval and the exchanges per CFD step;
+    static_bed: a packed column behind a shut gate, dry and under water, must stay at rest;
+    dem_speed: the dry release's particle-steps per second per core beside LIGGGHTS alone on the
+    same beads, 1 and 2 ranks;
+    scaling: the coupled step's wall time by phase for 3 particle counts (2.5e3 to 1.1e5) on 1 and
+    2 ranks."""
     out = out or Path("bench-results") / f"bench-{scene}"
+    if scene == "scaling":
+        from .bench_scaling import bench_scaling
+
+        table, info = _or_fail(bench_scaling, out, echo=click.echo)
+        click.echo(f"results: {out / 'scaling.csv'}, {out / 'scaling.png'}, {out / 'scaling.json'}")
+        click.echo(table[["size", "ranks", "particles", "exchanges", "total_ms", "DEM_ms", "coupling_pct"]]
+                   .to_string(index=False))
+        click.echo(f"  growth exponent (time per exchange ~ N^a, between sizes): {info['growth_exponent']}")
+        click.echo(f"  2-rank speed-up: {info['speedup_2_ranks']}")
+        return
     if scene == "dem_speed":
         from .bench_dem import bench_dem_speed
 

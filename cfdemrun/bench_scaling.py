@@ -1,0 +1,108 @@
+"""What a coupled step costs against the particle count: the submerged collapse at three sizes -
+the bench's small column, the preset, and the preset four times as wide (about 2.5e3, 2.6e4 and
+1.1e5 beads) - on 1 and 2 ranks, one run after the other, each released to T = SCALING_T.
+
+A row is one run: the solver's seconds per phase (postProcessing/timing.dat) divided by the
+exchanges it made, so the DEM's share is per exchange of couplingInterval DEM steps too. The cost
+growth is the slope of log(time per exchange) against log(particles) between the sizes.
+Results: scaling.csv, scaling.json, scaling.png.
+"""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import pandas as pd
+
+from .bench_coupled import SMALL_SUBMERGED
+from .scene import apply_sets, build_scene, deep_merge, load_preset
+
+SCALING_T = 0.5
+RANKS = (1, 2)
+PHASES = ["DEM", "locate", "voidFraction", "forces", "exchange", "alpha", "U", "p"]
+OUTPUTS = {"outputs": {"vtk": False, "plots": False, "profiles_T": [0.0], "velocity_T": [], "forces_T": []}}
+# the preset's slab is 3 grains wide (periodic); 12 grains give four times the beads on the same mesh
+SIZES = {
+    "small": deep_merge(SMALL_SUBMERGED, OUTPUTS),
+    "default": OUTPUTS,
+    "wide": deep_merge(OUTPUTS, {"geometry": {"width": 0.0096}}),
+}
+
+
+def scaling_scenes() -> dict:
+    """name -> Scene, released to SCALING_T."""
+    base = load_preset("collapse_submerged")
+    return {name: build_scene(apply_sets(deep_merge(base, over), [f"end_T={SCALING_T:g}"]))
+            for name, over in SIZES.items()}
+
+
+def per_exchange(timing: dict, exchanges: int) -> dict:
+    """Milliseconds per exchange of each solver phase and of the whole step."""
+    row = {f"{p}_ms": 1e3 * timing[f"{p}_s"] / exchanges for p in PHASES}
+    row["total_ms"] = 1e3 * timing["total_s"] / exchanges
+    row["coupling_pct"] = sum(timing[f"{p}_pct"] for p in ("locate", "voidFraction", "forces", "exchange"))
+    return row
+
+
+def growth(table: pd.DataFrame) -> dict:
+    """Slope of log(total per exchange) over log(particles), between each pair of sizes, per rank count."""
+    out = {}
+    for n, sub in table.groupby("ranks"):
+        sub = sub.sort_values("particles")
+        slopes = [math.log(b.total_ms / a.total_ms) / math.log(b.particles / a.particles)
+                  for a, b in zip(sub.itertuples(), sub.iloc[1:].itertuples())]
+        out[int(n)] = slopes
+    return out
+
+
+def bench_scaling(out: Path, echo=print) -> tuple[pd.DataFrame, dict]:
+    from . import api
+    from .coupled.granular import CFD_DIR
+    from .coupled.settle import read_timing
+    from .plan import make_plan
+
+    out.mkdir(parents=True, exist_ok=True)
+    rows = []
+    for name, scene in scaling_scenes().items():
+        for n in RANKS:
+            run = out / f"{name}_np{n}"
+            plan = make_plan(scene, n)
+            exchanges = plan.stages[1].steps // plan.fluid.coupling_interval
+            echo(f"  {name}: submerged collapse to T = {SCALING_T:g} on {n} rank(s), {exchanges} exchanges")
+            result = api.run(scene, run, np=n, force=True, progress=False)
+            rows.append({"size": name, "ranks": n, "particles": result.summary["particles"]["final"],
+                         "cells": int(math.prod(plan.fluid.cells)), "exchanges": exchanges,
+                         "exchanges_per_cfd_step": plan.fluid.exchanges_per_cfd_step}
+                        | per_exchange(read_timing(run / CFD_DIR), exchanges))
+    table = pd.DataFrame(rows)
+    table.to_csv(out / "scaling.csv", index=False)
+    info = {"T": SCALING_T, "growth_exponent": growth(table),
+            "speedup_2_ranks": {s: float(g.set_index("ranks").total_ms[1] / g.set_index("ranks").total_ms[2])
+                                for s, g in table.groupby("size")},
+            "rows": table.to_dict(orient="records")}
+    (out / "scaling.json").write_text(json.dumps(info, indent=2))
+    _plot(table, out / "scaling.png")
+    return table, info
+
+
+def _plot(table: pd.DataFrame, path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(RANKS), figsize=(5 * len(RANKS), 4), sharey=True)
+    for ax, (n, sub) in zip(axes, table.groupby("ranks")):
+        sub = sub.sort_values("particles")
+        for col in ["total"] + PHASES:
+            ax.plot(sub["particles"], sub[f"{col}_ms"], "k-o" if col == "total" else "-o", label=col,
+                    lw=2 if col == "total" else 1, ms=3)
+        ax.set(xscale="log", yscale="log", xlabel="particles", title=f"{n} rank(s)")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].set_ylabel("wall time per exchange [ms]")
+    axes[-1].legend(fontsize=7)
+    fig.suptitle(f"submerged collapse, T = 0-{SCALING_T:g}: cost of a coupled step by phase")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)

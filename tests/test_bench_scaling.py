@@ -1,0 +1,28 @@
+"""The scaling bench's arithmetic and its three sizes (the runs themselves are `make bench`)."""
+import pandas as pd
+import pytest
+
+from cfdemrun.bench_scaling import PHASES, growth, per_exchange, scaling_scenes
+from cfdemrun.plan import make_plan
+
+
+def test_sizes_share_the_mesh_step_and_grow_the_beads():
+    scenes = scaling_scenes()
+    plans = {k: make_plan(s, 2) for k, s in scenes.items()}
+    assert plans["wide"].fluid.cells == plans["default"].fluid.cells  # one cell across any slab width
+    assert scenes["wide"].geometry.width == pytest.approx(4 * scenes["default"].geometry.width)
+    assert plans["small"].fluid.cells[0] < plans["default"].fluid.cells[0]
+    steps = {k: p.stages[1].steps for k, p in plans.items()}
+    assert steps["wide"] == steps["default"]
+
+
+def test_time_per_exchange_and_growth_exponent():
+    timing = {f"{p}_s": 1.0 for p in PHASES} | {f"{p}_pct": 12.5 for p in PHASES} | {"total_s": 8.0}
+    row = per_exchange(timing, 400)
+    assert row["DEM_ms"] == pytest.approx(2.5) and row["total_ms"] == pytest.approx(20.0)
+    assert row["coupling_pct"] == pytest.approx(50.0)
+    # linear in N on 1 rank, N^0.5 on 2
+    t = pd.DataFrame({"ranks": [1, 1, 1, 2, 2], "particles": [1e3, 1e4, 1e5, 1e4, 1e6],
+                      "total_ms": [1.0, 10.0, 100.0, 2.0, 20.0]})
+    g = growth(t)
+    assert g[1] == pytest.approx([1.0, 1.0]) and g[2] == pytest.approx([0.5])
