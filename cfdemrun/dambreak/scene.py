@@ -48,11 +48,18 @@ class Numerics(Strict):
         description="maxCo (explicit MULES needs <= 1). The sensor-1 impact peak depends on it: at 10 mm, "
                     "p* 1.49 / 2.06 / 2.29 for 0.5 / 0.2 / 0.1; 0.2 at 5 mm gives 2.66, inside Lobovsky's band")
     max_alpha_courant: float = Field(0.2, gt=0, le=1, description="maxAlphaCo, interface Courant number")
-    n_correctors: int = Field(3, ge=1, le=10, description="PISO pressure correctors")
+    n_correctors: int = Field(
+        2, ge=1, le=10,
+        description="PISO pressure correctors; 2 and 3 give the same sensor peaks at 5 mm (S1 2.68 / 2.66)")
     n_alpha_subcycles: int = Field(1, ge=1, le=10)
-    n_alpha_corrections: int = Field(2, ge=1, le=5, description="MULES corrections of alpha per step (nAlphaCorr)")
+    n_alpha_corrections: int = Field(
+        2, ge=1, le=5,
+        description="MULES corrections of alpha per step (nAlphaCorr); 1 lowers the 5 mm sensor-1 peak to 2.49, "
+                    "out of Lobovsky's band")
     pressure_tolerance: float = Field(
-        1e-7, gt=0, le=1e-3, description="absolute residual of the last p_rgh solve of each step (p_rghFinal)")
+        1e-6, gt=0, le=1e-3,
+        description="absolute residual of the last p_rgh solve of each step (p_rghFinal): 1e-6 and 1e-7 give the "
+                    "same peaks at 5 mm (S1-S4 within 0.02), 1e-6 in 23 % less time")
     c_alpha: float = Field(1.0, ge=0, le=4, description="interface compression coefficient")
     momentum_predictor: bool = False
     pressure_solver: Literal["GAMG", "PCG"] = Field(
