@@ -1,10 +1,9 @@
 """The fluid half of a submerged scene's plan: mesh, CFD step, coupling, gate, checks.
 
 cfdemSolverVOF runs the release stage: a CFD step of one or more exchanges (each a DEM coupling
-interval), on a uniform
-mesh one cell thick in y (the DEM slab's width), so the periodic DEM slab and the 2D flow
-see the same cross-section. Everything here is decided before anything is launched; unstable
-or impossible settings become one-line SceneErrors naming the field.
+interval), on a uniform mesh one cell thick in y (the DEM slab's width), so the periodic DEM slab
+and the 2D flow see the same cross-section. Everything here is decided before anything is
+launched; unstable or impossible settings become one-line SceneErrors naming the field.
 """
 from __future__ import annotations
 

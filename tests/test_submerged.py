@@ -140,10 +140,18 @@ def test_interrupted_coupled_run_resumes_from_its_last_restart(tmp_path):
     assert np.diff(r["T"]).max() < 0.2
 
 
-def test_submerged_slide_with_k_epsilon(tmp_path):
+def test_submerged_slide_with_k_epsilon_writes_its_end_off_the_write_interval(tmp_path):
+    # T = 2.5 with fluid fields every unit of T: the end is written all the same, with the DEM's
     scene = build_scene(apply_sets(load_preset("slide_submerged"),
-                                   SMALL_SUBMERGED_SLIDE + ["end_T=3", "fluid.turbulence=kEpsilon"]))
-    res = api.run(scene, tmp_path / "slide", np=1, progress=False)
+                                   SMALL_SUBMERGED_SLIDE + ["end_T=2.5", "outputs.profiles_T=[1,2]",
+                                                            "fluid.turbulence=kEpsilon"]))
+    res = api.run(scene, tmp_path / "slide", np=2, progress=False)
+    from cfdemrun.dambreak.foamio import time_dirs
+    from cfdemrun.plan import make_plan
+
+    plan = make_plan(scene, 2)
+    last = max(time_dirs(res.path / "cfd", "alpha.water"))
+    assert last == pytest.approx(plan.stages[1].steps * plan.timestep, rel=1e-6)
     s = res.summary
     assert s["particles"]["conserved"]
     assert abs(s["fluid"]["water_volume"]["relative_change"]) < 1e-6

@@ -100,9 +100,13 @@ int main(int argc, char *argv[])
             }
         }
 
-        // The DEM asked to end here (e.g. the grains are at rest): write this
-        // time, which the DEM's own final output matches, and stop
-        if (cloud.stopRequested())
+        // The DEM asked to end here (e.g. the grains are at rest), or this is
+        // the last step: write this time, which the DEM's own final output
+        // matches, and stop (OpenFOAM writes the end time only when it falls
+        // on the write interval)
+        const bool lastStep =
+            runTime.value() > runTime.endTime().value() - 0.5*runTime.deltaTValue();
+        if (cloud.stopRequested() || lastStep)
         {
             runTime.writeAndEnd();
         }
