@@ -112,4 +112,5 @@ def _plot(table: pd.DataFrame, front: pd.DataFrame, path: Path) -> None:
             ax.annotate(_label(r), (r["wall_time_s"], r["runout_error"] * 100),
                         xytext=(3, 3), textcoords="offset points", fontsize=7)
     ax.plot(front["wall_time_s"], front["runout_error"] * 100, "k--", lw=0.8, label="Pareto front")
-    finish_pareto_plot(fig, ax, "small submerged collapse: labels are DEM steps per exchange (x exchanges per CFD step)", path)
+    finish_pareto_plot(fig, ax, "small submerged collapse: labels are DEM steps per exchange "
+                                "(x exchanges per CFD step)", path)

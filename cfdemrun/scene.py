@@ -137,7 +137,7 @@ class Fluid(Strict):
         "auto",
         description="exchanges per CFD step: the CFD step is this many coupling intervals, the fluid solved "
                     "less often than the grains are exchanged; 'auto': as many as the fluid's own limits allow "
-                    "(fluid_plan.auto_exchanges)")
+                    "(fluid_plan.exchanges_per_cfd_step)")
     max_courant: float = Field(0.5, gt=0, le=1, description="largest Courant number allowed at the gate speed "
                                                             "or the fastest expected flow")
     void_fraction_model: Literal["divided", "centre", "bigParticle"] = "divided"
