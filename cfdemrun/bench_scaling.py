@@ -20,7 +20,8 @@ from .scene import apply_sets, build_scene, deep_merge, load_preset
 
 SCALING_T = 0.5
 RANKS = (1, 2)
-PHASES = ["DEM", "locate", "voidFraction", "forces", "exchange", "alpha", "U", "p"]
+COUPLING_PHASES = ["locate", "voidFraction", "forces", "exchange"]
+PHASES = ["DEM", *COUPLING_PHASES, "alpha", "U", "p"]
 OUTPUTS = {"outputs": {"vtk": False, "plots": False, "profiles_T": [0.0], "velocity_T": [], "forces_T": []}}
 # the preset's slab is 3 grains wide (periodic); 12 grains give four times the beads on the same mesh
 SIZES = {
@@ -41,7 +42,7 @@ def per_exchange(timing: dict, exchanges: int) -> dict:
     """Milliseconds per exchange of each solver phase and of the whole step."""
     row = {f"{p}_ms": 1e3 * timing[f"{p}_s"] / exchanges for p in PHASES}
     row["total_ms"] = 1e3 * timing["total_s"] / exchanges
-    row["coupling_pct"] = sum(timing[f"{p}_pct"] for p in ("locate", "voidFraction", "forces", "exchange"))
+    row["coupling_pct"] = sum(timing[f"{p}_pct"] for p in COUPLING_PHASES)
     return row
 
 

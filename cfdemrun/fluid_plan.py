@@ -154,7 +154,7 @@ def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: f
         from .geometry import gate_span
 
         z_bottom, _ = gate_span(scene)
-        gate_speed = 0.0 if scene.gate.held else scene.gate.speed
+        gate_speed = _gate_speed(scene)
         gate = {"x": g.column_length, "z_bottom": z_bottom, "z_top": f.tank_height, "velocity": gate_speed,
                 "gone_after_s": (f.water_depth + GATE_EXIT_CELLS * f.cell - z_bottom) / gate_speed
                 if gate_speed else None}
@@ -185,12 +185,15 @@ def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: f
     )
 
 
+def _gate_speed(scene: Scene) -> float:
+    return 0.0 if scene.gate.held else scene.gate.speed
+
+
 def velocity_scale(scene: Scene) -> float:
     """The fastest flow expected [m/s]: free fall from the top of the mass, or the gate lifted
     through the fluid."""
     drop = scene.height_scale if scene.geometry.kind == "collapse" else scene.slide_top
-    gate_speed = 0.0 if scene.gate.held else scene.gate.speed
-    return max(gate_speed if scene.fluid.gate_in_fluid else 0.0, math.sqrt(2 * physics.G * drop))
+    return max(_gate_speed(scene) if scene.fluid.gate_in_fluid else 0.0, math.sqrt(2 * physics.G * drop))
 
 
 def capillary_dt(scene: Scene) -> float:
@@ -209,12 +212,12 @@ def exchanges_per_cfd_step(scene: Scene, dt_dem: float) -> int:
     if f.exchanges_per_cfd_step != "auto":
         return f.exchanges_per_cfd_step
     exchange_dt = f.coupling_interval * dt_dem
-    by_courant = min(AUTO_COURANT, f.max_courant) * f.cell / (velocity_scale(scene) * exchange_dt)
-    by_capillary = capillary_dt(scene) / exchange_dt
-    k = max(1, min(AUTO_MAX_EXCHANGES, int(by_courant), int(by_capillary)))
+    limits = [AUTO_MAX_EXCHANGES,
+              min(AUTO_COURANT, f.max_courant) * f.cell / (velocity_scale(scene) * exchange_dt),
+              capillary_dt(scene) / exchange_dt]
     if void_fraction_relaxation_time(scene) == 0:  # the bed coupling limit holds without the filter
-        k = max(1, min(k, int(MAX_BED_COUPLING / bed_coupling_number(scene, exchange_dt))))
-    return k
+        limits.append(MAX_BED_COUPLING / bed_coupling_number(scene, exchange_dt))
+    return max(1, int(min(limits)))
 
 
 def bed_coupling_number(scene: Scene, dt: float) -> float:
