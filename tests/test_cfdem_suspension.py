@@ -47,7 +47,13 @@ def test_suspension_settled_to_a_bed(run):
     assert s["particle_z_mean_start_m"] > 1.5e-3
     # 200 beads on 2 x 2 mm make about two layers
     assert s["bed_top_m"] < 0.8e-3, s
-    assert s["particle_speed_max_end_m_s"] < 0.01 * s["terminal_velocity_m_s"], s
+    # The bed as a whole at rest: its mean height still (a settling suspension sinks at
+    # ~0.5 v_t). A lone bead may still slide over the top layer: where, is chaotic (round-off
+    # in the sums sends it elsewhere); in 16 runs, 7 insertion seeds, it was at most 0.18 v_t
+    # at 0.3 s, and the mean height moved by at most 2.4e-4 v_t over the last 0.02 s.
+    v_t = s["terminal_velocity_m_s"]
+    assert abs(s["particle_z_mean_rate_end_m_s"]) < 1e-3 * v_t, s
+    assert s["particle_speed_max_end_m_s"] < 0.25 * v_t, s
 
 
 def test_fluid_at_rest_over_the_settled_bed(run):

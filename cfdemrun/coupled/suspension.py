@@ -115,6 +115,16 @@ def run(case_dir: Path, nranks: int = 1) -> dict:
     return walls
 
 
+# The bed's mean height is judged over this last stretch of the run [s]
+SETTLED_WINDOW_S = 0.02
+
+
+def _end_rate(t, z, window: float) -> float:
+    """Mean rate of change of z over the last `window` seconds of t."""
+    start = min(int(np.searchsorted(t, t[-1] - window - 1e-12)), len(t) - 2)
+    return float((z[-1] - z[start]) / (t[-1] - t[start]))
+
+
 def read_stats(case_dir: Path) -> np.ndarray:
     """Columns t, n, z_mean, z_max, v_max of the LIGGGHTS fix print file."""
     path = case_dir / STATS
@@ -201,6 +211,7 @@ def suspension(out: Path, nranks: int = 1, case: SuspensionCase | None = None, f
         "particle_speed_max_end_m_s": float(stats[-1, 4]),
         "particle_z_mean_start_m": float(stats[0, 2]),
         "particle_z_mean_end_m": float(stats[-1, 2]),
+        "particle_z_mean_rate_end_m_s": _end_rate(stats[:, 0], stats[:, 2], SETTLED_WINDOW_S),
         "bed_top_m": bed_top,
         **{f"fluid_{k}": v for k, v in rest.items()},
         "fluid_max_U_above_bed_over_v_t": rest["max_U_water_above_bed_m_s"] / v_t,

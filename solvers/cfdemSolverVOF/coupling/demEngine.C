@@ -2,7 +2,12 @@
 #include "error.H"
 
 #include "library.h"
-#include "library_cfd_coupling.h"
+
+// LIGGGHTS' own classes: the owned atoms' arrays, read and written in place
+#include "lammps.h"
+#include "atom.h"
+#include "modify.h"
+#include "fix.h"
 
 #include <cctype>
 #include <cstdint>
@@ -13,24 +18,19 @@
 namespace Foam
 {
 
-void demEngine::table::resize(int n, int k)
-{
-    data.assign(std::size_t(n > 0 ? n : 1)*k, 0.0);
-    rows.resize(n > 0 ? n : 1);
-    for (std::size_t i = 0; i < rows.size(); ++i)
-    {
-        rows[i] = &data[i*k];
-    }
-}
-
-
 demEngine::demEngine(const std::string& script, const std::string& logFile)
 :
     lmp_(nullptr),
     ownsMPI_(false),
     setupDone_(false),
     eventsRan_(0),
-    nParticles_(0),
+    nLocal_(0),
+    x_(nullptr),
+    v_(nullptr),
+    radius_(nullptr),
+    tag_(nullptr),
+    force_(nullptr),
+    memo_(nullptr),
     step_(0)
 {
     // A serial OpenFOAM run does not start MPI, but LIGGGHTS needs it
@@ -55,6 +55,7 @@ demEngine::demEngine(const std::string& script, const std::string& logFile)
     }
     lammps_file(lmp_, script.c_str());
 
+
     // A script resumed from a restart keeps the restart's step (no
     // reset_timestep): count from there, so the events keep their steps
     void* ntimestep = lammps_extract_global(lmp_, const_cast<char*>("ntimestep"));
@@ -62,6 +63,7 @@ demEngine::demEngine(const std::string& script, const std::string& logFile)
     {
         step_ = long(*static_cast<int64_t*>(ntimestep));
     }
+
 }
 
 
@@ -153,6 +155,7 @@ void demEngine::run(int nSteps)
     setupDone_ = true;
     step_ += nSteps;
     eventsRan_ = runEvents();
+    refresh();
 }
 
 
@@ -250,38 +253,51 @@ int demEngine::nEventsRun() const
 }
 
 
-void demEngine::pull()
+double** demEngine::propertyArray(const char* name, bool required) const
 {
-    const int n = liggghts_get_maxtag(lmp_);
-    if (n != nParticles_)
+    LAMMPS_NS::LAMMPS* lmp = static_cast<LAMMPS_NS::LAMMPS*>(lmp_);
+    LAMMPS_NS::Fix* fix = lmp->modify->find_fix_property
+    (
+        name, "property/atom", "vector", 0, 0, "cfdemSolverVOF", false
+    );
+    if (!fix && !required)
     {
-        nParticles_ = n;
-        x_.resize(n, 3);
-        v_.resize(n, 3);
-        r_.resize(n, 1);
-        f_.resize(n, 3);
+        return nullptr;
     }
-    if (n == 0)
+    if (!fix)
     {
-        return;
+        FatalErrorInFunction
+            << "The DEM has no per-atom property '" << name << "': the DEM"
+            << " script needs fix couple/cfd ... mpi and fix couple/cfd/force"
+            << exit(FatalError);
     }
-    void* p = x_.rows.data();
-    data_liggghts_to_of("x", "vector-atom", lmp_, p, "double");
-    p = v_.rows.data();
-    data_liggghts_to_of("v", "vector-atom", lmp_, p, "double");
-    p = r_.rows.data();
-    data_liggghts_to_of("radius", "scalar-atom", lmp_, p, "double");
-    std::fill(f_.data.begin(), f_.data.end(), 0.0);
+    return fix->array_atom;
 }
 
 
-void demEngine::push()
+void demEngine::refresh()
 {
-    if (nParticles_ == 0)
+    LAMMPS_NS::LAMMPS* lmp = static_cast<LAMMPS_NS::LAMMPS*>(lmp_);
+    LAMMPS_NS::Atom* atom = lmp->atom;
+    nLocal_ = atom->nlocal;
+    x_ = atom->x;
+    v_ = atom->v;
+    radius_ = atom->radius;
+    tag_ = atom->tag;
+    force_ = propertyArray("dragforce", true);
+    memo_ = propertyArray("cfdemSolverVOFmemo", false);
+    if (nLocal_ && !radius_)
     {
-        return;
+        FatalErrorInFunction
+            << "The DEM atoms have no radius: use atom_style granular"
+            << exit(FatalError);
     }
-    data_of_to_liggghts("dragforce", "vector-atom", lmp_, f_.rows.data(), "double");
+}
+
+
+long demEngine::nGlobal() const
+{
+    return long(static_cast<LAMMPS_NS::LAMMPS*>(lmp_)->atom->natoms);
 }
 
 } // End namespace Foam

@@ -1,10 +1,21 @@
 /*---------------------------------------------------------------------------*\
     cfdemSolverVOF - LIGGGHTS opened as a library inside the CFD's MPI job.
 
-    Owns the LIGGGHTS instance and the flat per-particle buffers exchanged
-    with it through the CFD-coupling interface (fix couple/cfd ... mpi and
-    fix couple/cfd/force in the DEM script). Buffers are indexed by atom tag
-    and hold every particle on every rank (the library Allreduces them).
+    Owns the LIGGGHTS instance and reads and writes the particles this rank
+    owns in place: positions, velocities, radii and tags from LIGGGHTS' own
+    atom arrays, the fluid force into the per-atom property that fix
+    couple/cfd/force adds each DEM step (fix couple/cfd ... mpi and fix
+    couple/cfd/force in the DEM script). No rank holds another's particles:
+    the library's own exchange would Allreduce every particle to every rank.
+    The arrays move when LIGGGHTS reallocates or re-sorts them, so the
+    pointers are taken again after every run().
+
+    Where the DEM script defines it, each atom also carries a memo that
+    migrates with it: where it was at the last exchange and the fluid forces
+    it got there (the cloud's work balance). It must come before a
+    reset_timestep after read_restart, so the script defines it, not this
+    class:
+        fix memo all property/atom cfdemSolverVOFmemo vector no no no 0 0 0 0 0 0 0 0 0 0
 
     Counts the DEM steps (from the script's step: 0, or a restart's) and runs
     the commands of an events file at their steps ("STEP command" per line),
@@ -28,7 +39,15 @@ class demEngine
     bool setupDone_;
     //- Events run after the last run()
     int eventsRan_;
-    int nParticles_;
+
+    // The owned atoms, as of the last run()
+    int nLocal_;
+    double** x_;
+    double** v_;
+    double* radius_;
+    int* tag_;
+    double** force_;
+    double** memo_;
 
     //- DEM step: the script's after it is read (0, or a restart's), plus the steps run
     long step_;
@@ -43,15 +62,12 @@ class demEngine
     std::vector<event> events_;
     std::string eventsFile_;
 
-    // Contiguous [n][k] storage with row pointers, as the library expects
-    struct table
-    {
-        std::vector<double> data;
-        std::vector<double*> rows;
-        void resize(int n, int k);
-    };
+    //- Per-atom array of a fix property/atom; if there is none, stop or
+    //  return nullptr
+    double** propertyArray(const char* name, bool required) const;
 
-    table x_, v_, r_, f_;
+    //- Take the owned atoms' arrays again (after a run may have moved them)
+    void refresh();
 
     //- Whether a command leaves LIGGGHTS' set-up valid (output only)
     static bool leavesSetup(const std::string& command);
@@ -89,19 +105,27 @@ public:
     int nEvents() const { return int(events_.size()); }
     int nEventsRun() const;
 
-    //- Pull positions, velocities, radii of all particles (after run)
-    void pull();
+    //- Particles in the whole DEM (collective)
+    long nGlobal() const;
 
-    int size() const { return nParticles_; }
-    const double* x(int i) const { return x_.rows[i]; }
-    const double* v(int i) const { return v_.rows[i]; }
-    double radius(int i) const { return r_.rows[i][0]; }
+    //- The particles this rank owns, i < nLocal()
+    int nLocal() const { return nLocal_; }
+    const double* x(int i) const { return x_[i]; }
+    const double* v(int i) const { return v_[i]; }
+    double radius(int i) const { return radius_[i]; }
+    int tag(int i) const { return tag_[i]; }
 
-    //- Force buffer; only one rank may fill it (the library sums ranks)
-    double* force(int i) { return f_.rows[i]; }
+    //- Fluid force on owned atom i, added by fix couple/cfd/force each DEM
+    //  step until it is set again
+    double* force(int i) { return force_[i]; }
 
-    //- Send the force buffer; fix couple/cfd/force adds it each DEM step
-    void push();
+    //- Whether the script gave the atoms a memo
+    bool hasMemo() const { return memo_ != nullptr; }
+
+    //- Atom i's memo: [0] 1 once set, [1-3] position, [4-6] drag,
+    //  [7-9] pressure force less buoyancy (0 for atoms new since)
+    double* memo(int i) { return memo_[i]; }
+    static const int memoSize = 10;
 };
 
 } // End namespace Foam

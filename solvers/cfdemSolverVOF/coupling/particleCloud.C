@@ -13,6 +13,16 @@ static fileName caseFile(const fvMesh& mesh, const fileName& f)
 }
 
 
+// This rank's particleMap: its own cells' box (lo > hi without cells)
+static particleMap rankMap(const fvMesh& mesh)
+{
+    const boundBox box(mesh.points(), false);
+    const double lo[3] = {box.min().x(), box.min().y(), box.min().z()};
+    const double hi[3] = {box.max().x(), box.max().y(), box.max().z()};
+    return particleMap(MPI_COMM_WORLD, lo, hi);
+}
+
+
 particleCloud::particleCloud
 (
     const fvMesh& mesh,
@@ -53,6 +63,7 @@ particleCloud::particleCloud
     eps_(eps),
     Ksl_(Ksl),
     KslUs_(KslUs),
+    map_(rankMap(mesh)),
     stencilsBuilt_(0),
     stencilsKept_(0),
     clippedTotal_(0),
@@ -166,7 +177,24 @@ void particleCloud::advanceParticles(const label demSteps)
     timer_.stop();
 
     timer_.start(phaseTimer::EXCHANGE);
-    dem_.pull();
+    const label n = dem_.nLocal();
+    std::vector<double> values(n*heldValues);
+    std::vector<const double*> x(n);
+    std::vector<double> reach(n);
+    for (label i = 0; i < n; ++i)
+    {
+        double* row = &values[i*heldValues];
+        for (direction d = 0; d < 3; ++d)
+        {
+            row[d] = dem_.x(i)[d];
+            row[3 + d] = dem_.v(i)[d];
+        }
+        row[6] = dem_.radius(i);
+        row[7] = dem_.tag(i);
+        x[i] = dem_.x(i);
+        reach[i] = voidFraction_->reach(dem_.radius(i));
+    }
+    map_.distribute(n, x.data(), reach.data(), values, heldValues, held_);
     timer_.stop();
 
     timer_.start(phaseTimer::LOCATE);
@@ -200,7 +228,8 @@ void particleCloud::initialise()
     }
     eps_.oldTime() == eps_;
 
-    Info<< "Coupling: " << dem_.size() << " particle(s) at the start" << endl;
+    Info<< "Coupling: " << dem_.nGlobal() << " particle(s) at the start"
+        << endl;
 }
 
 
@@ -246,10 +275,6 @@ void particleCloud::evolve
         }
         accumulateWork();
         computeForces(U, gradp, rho, mu, 1.0/k);
-
-        timer_.start(phaseTimer::EXCHANGE);
-        dem_.push();
-        timer_.stop();
     }
     if (!stopWhen_.empty() && dem_.eventsRan() && dem_.variable(stopWhen_) != 0)
     {
@@ -270,85 +295,93 @@ void particleCloud::evolve
 
 void particleCloud::locate()
 {
-    const label n = dem_.size();
-    const bool keep = stencilX_.size() == n;
+    const label n = map_.nHeld();
     DynamicList<label> cells(cells_.capacity());
     DynamicList<scalar> raw(raw_.capacity());
     labelList start(n + 1);
     start[0] = 0;
-    centreCell_.setSize(n, -1);
-    stencilX_.setSize(n);
-    stencilR_.setSize(n, -1);
-    margin_.setSize(n, 0);
+    labelList centreCell(n, label(-1));
+    List<vector> stencilX(n);
+    scalarList stencilR(n, scalar(-1));
+    scalarList margin(n, Zero);
+    std::unordered_map<int, label> heldAt(2*n);
 
-    for (label i = 0; i < n; ++i)
+    for (label j = 0; j < n; ++j)
     {
-        const point x(dem_.x(i)[0], dem_.x(i)[1], dem_.x(i)[2]);
-        const scalar r = dem_.radius(i);
-        const vector dx(x - stencilX_[i]);
+        const double* row = heldRow(j);
+        const point x(row[0], row[1], row[2]);
+        const scalar r = row[6];
+        const int tag = int(row[7]);
+        heldAt[tag] = j;
+        const auto last = heldAt_.find(tag);
+        const label o = (last == heldAt_.end() ? -1 : last->second);
+        const vector dx(o < 0 ? vector(GREAT, 0, 0) : x - stencilX_[o]);
         if
         (
-            keep && r == stencilR_[i]
-         && max(mag(dx.x()), max(mag(dx.y()), mag(dx.z()))) < margin_[i]
+            o >= 0 && r == stencilR_[o]
+         && max(mag(dx.x()), max(mag(dx.y()), mag(dx.z()))) < margin_[o]
         )
         {
-            for (label k = start_[i]; k < start_[i + 1]; ++k)
+            for (label k = start_[o]; k < start_[o + 1]; ++k)
             {
                 cells.append(cells_[k]);
                 raw.append(raw_[k]);
             }
+            centreCell[j] = centreCell_[o];
+            stencilX[j] = stencilX_[o];
+            stencilR[j] = r;
+            margin[j] = margin_[o];
             ++stencilsKept_;
         }
         else
         {
             const label c = (r > 0 ? locator_.findCell(x) : -1);
-            centreCell_[i] = c;
-            stencilX_[i] = x;
-            stencilR_[i] = r;
-            margin_[i] = 0;
+            centreCell[j] = c;
+            stencilX[j] = x;
+            stencilR[j] = r;
             if (r > 0)
             {
                 voidFraction_->checkSize(2*r, c);
-                margin_[i] = voidFraction_->stencil(x, r, c, cells, raw);
+                margin[j] = voidFraction_->stencil(x, r, c, cells, raw);
             }
             ++stencilsBuilt_;
         }
-        start[i + 1] = cells.size();
+        start[j + 1] = cells.size();
     }
     cells_.transfer(cells);
     raw_.transfer(raw);
     start_.transfer(start);
+    centreCell_.transfer(centreCell);
+    stencilX_.transfer(stencilX);
+    stencilR_.transfer(stencilR);
+    margin_.transfer(margin);
+    heldAt_.swap(heldAt);
 
-    // Normalise each stencil over all ranks
-    weights_ = raw_;
-    scalarList sums(n, Zero);
-    for (label i = 0; i < n; ++i)
+    // Normalise each stencil over all ranks: a particle held here alone has
+    // its whole stencil here; a shared one's sum comes back from its owner
+    std::vector<double> sums(n, 0.0);
+    for (label j = 0; j < n; ++j)
     {
-        for (label k = start_[i]; k < start_[i + 1]; ++k)
+        for (label k = start_[j]; k < start_[j + 1]; ++k)
         {
-            sums[i] += weights_[k];
+            sums[j] += raw_[k];
         }
     }
-    Pstream::listCombineGather(sums, plusEqOp<scalar>());
-    Pstream::listCombineScatter(sums);
+    std::vector<double> owned(dem_.nLocal(), 0.0);
+    map_.reverse(map_.shared(), sums.data(), 1, owned.data());
+    map_.forward(map_.shared(), owned.data(), 1, sums.data());
 
-    label outside = 0;
-    for (label i = 0; i < n; ++i)
+    weights_ = raw_;
+    for (label j = 0; j < n; ++j)
     {
-        if (sums[i] <= 0)
+        if (sums[j] <= 0)
         {
-            if (dem_.radius(i) > 0) ++outside;
             continue;
         }
-        for (label k = start_[i]; k < start_[i + 1]; ++k)
+        for (label k = start_[j]; k < start_[j + 1]; ++k)
         {
-            weights_[k] /= sums[i];
+            weights_[k] /= sums[j];
         }
-    }
-    if (outside)
-    {
-        Info<< "Coupling: " << outside << " particle(s) outside the CFD mesh"
-            << " feel no fluid force" << endl;
     }
 }
 
@@ -361,12 +394,12 @@ void particleCloud::buildVoidFraction(const label exchanges)
     const scalarField& V = mesh_.V();
     e = 1;
 
-    const label n = dem_.size();
-    for (label i = 0; i < n; ++i)
+    const label n = map_.nHeld();
+    for (label j = 0; j < n; ++j)
     {
         const scalar Vp =
-            4.0/3.0*constant::mathematical::pi*pow3(dem_.radius(i));
-        for (label k = start_[i]; k < start_[i + 1]; ++k)
+            4.0/3.0*constant::mathematical::pi*pow3(heldRow(j)[6]);
+        for (label k = start_[j]; k < start_[j + 1]; ++k)
         {
             e[cells_[k]] -= Vp*weights_[k]/V[cells_[k]];
         }
@@ -428,14 +461,15 @@ void particleCloud::computeForces
     timer_.start(phaseTimer::FORCES);
 
     // Fluid seen by each particle: stencil-weighted U and eps; rho, mu and
-    // grad p of the centre cell (falls back on the stencil off the mesh)
-    const label n = dem_.size();
+    // grad p of the centre cell (falls back on the stencil off the mesh).
+    // Each rank samples its own cells; the owner sums the copies.
+    const label nHeld = map_.nHeld();
     const label nq = 16;
-    scalarList s(n*nq, Zero);
-    for (label i = 0; i < n; ++i)
+    heldSums_.assign(nHeld*nq, 0.0);
+    for (label j = 0; j < nHeld; ++j)
     {
-        scalar* q = &s[i*nq];
-        for (label k = start_[i]; k < start_[i + 1]; ++k)
+        scalar* q = &heldSums_[j*nq];
+        for (label k = start_[j]; k < start_[j + 1]; ++k)
         {
             const label c = cells_[k];
             const scalar w = weights_[k];
@@ -449,7 +483,7 @@ void particleCloud::computeForces
             q[8] += w*mu[c];
             q[9] += w;
         }
-        const label c = centreCell_[i];
+        const label c = centreCell_[j];
         if (c >= 0)
         {
             for (direction d = 0; d < 3; ++d)
@@ -463,28 +497,31 @@ void particleCloud::computeForces
     }
     timer_.stop();
 
+    const label n = dem_.nLocal();
     timer_.start(phaseTimer::EXCHANGE);
-    Pstream::listCombineGather(s, plusEqOp<scalar>());
-    Pstream::listCombineScatter(s);
+    ownedSums_.assign(n*nq, 0.0);
+    map_.reverse(map_.all(), heldSums_.data(), nq, ownedSums_.data());
     timer_.stop();
 
     timer_.start(phaseTimer::FORCES);
-    scalarField& K = Ksl_.primitiveFieldRef();
-    vectorField& KU = KslUs_.primitiveFieldRef();
-    const scalarField& V = mesh_.V();
-
     const scalar couplingTime = couplingInterval_*dem_.timeStep();
     const vector g =
         mesh_.time().lookupObject<uniformDimensionedVectorField>("g").value();
-    lastDrag_.setSize(n);
-    lastPressure_.setSize(n);
+    ownedBeta_.assign(n, 0.0);
+    label outside = 0;
     for (label i = 0; i < n; ++i)
     {
-        lastDrag_[i] = Zero;
-        lastPressure_[i] = Zero;
-        const scalar* q = &s[i*nq];
+        double* f = dem_.force(i);
+        double* memo = dem_.hasMemo() ? dem_.memo(i) : nullptr;
+        const scalar* q = &ownedSums_[i*nq];
+        f[0] = f[1] = f[2] = 0;
+        for (label m = 4; memo && m < demEngine::memoSize; ++m)
+        {
+            memo[m] = 0;
+        }
         if (q[9] < 0.5)
         {
+            if (dem_.radius(i) > 0) ++outside;
             continue;   // outside the mesh
         }
         // A centre on a processor face may be found by two ranks: average
@@ -510,44 +547,72 @@ void particleCloud::computeForces
             // the same coefficient, so momentum stays conserved.
             beta /= 1 + beta*couplingTime/(particleDensity_*Vp);
         }
-        const vector F = beta*(Uf - Up) - Vp*gp;
-        lastDrag_[i] = beta*(Uf - Up);
-        lastPressure_[i] = -Vp*(gp - rhoP*g);
-
-        // Every rank knows F; one writes it, as the library sums ranks
-        if (Pstream::master())
+        ownedBeta_[i] = beta;
+        const vector drag(beta*(Uf - Up));
+        const vector F(drag - Vp*gp);
+        const vector pressure(-Vp*(gp - rhoP*g));
+        for (direction c = 0; c < 3; ++c)
         {
-            double* f = dem_.force(i);
-            f[0] = F.x();
-            f[1] = F.y();
-            f[2] = F.z();
-        }
-
-        if (twoWay_)
-        {
-            for (label k = start_[i]; k < start_[i + 1]; ++k)
+            f[c] = F[c];
+            if (memo)
             {
-                const label c = cells_[k];
-                const scalar b = share*beta*weights_[k]/V[c];
-                K[c] += b;
-                KU[c] += b*Up;
+                memo[4 + c] = drag[c];
+                memo[7 + c] = pressure[c];
             }
+        }
+    }
+    reduce(outside, sumOp<label>());
+    if (outside)
+    {
+        Info<< "Coupling: " << outside << " particle(s) outside the CFD mesh"
+            << " feel no fluid force" << endl;
+    }
+    timer_.stop();
+
+    if (!twoWay_)
+    {
+        return;
+    }
+    timer_.start(phaseTimer::EXCHANGE);
+    heldBeta_.assign(nHeld, 0.0);
+    map_.forward(map_.all(), ownedBeta_.data(), 1, heldBeta_.data());
+    timer_.stop();
+
+    timer_.start(phaseTimer::FORCES);
+    scalarField& K = Ksl_.primitiveFieldRef();
+    vectorField& KU = KslUs_.primitiveFieldRef();
+    const scalarField& V = mesh_.V();
+    for (label j = 0; j < nHeld; ++j)
+    {
+        const double* row = heldRow(j);
+        const vector Up(row[3], row[4], row[5]);
+        for (label k = start_[j]; k < start_[j + 1]; ++k)
+        {
+            const label c = cells_[k];
+            const scalar b = share*heldBeta_[j]*weights_[k]/V[c];
+            K[c] += b;
+            KU[c] += b*Up;
         }
     }
     timer_.stop();
 }
 
+
 void particleCloud::accumulateWork()
 {
-    const label n = dem_.size();
-    if (lastX_.size() == n && lastDrag_.size() == n)
+    if (!dem_.hasMemo())
     {
-        // Displacements across the periodic direction wrap
-        const vector& span = span_;
-        for (label i = 0; i < n; ++i)
+        return;
+    }
+    // Displacements across the periodic direction wrap
+    const vector& span = span_;
+    for (label i = 0; i < dem_.nLocal(); ++i)
+    {
+        double* memo = dem_.memo(i);
+        const vector x(dem_.x(i)[0], dem_.x(i)[1], dem_.x(i)[2]);
+        if (memo[0] > 0.5)
         {
-            vector dx(dem_.x(i)[0], dem_.x(i)[1], dem_.x(i)[2]);
-            dx -= lastX_[i];
+            vector dx(x - vector(memo[1], memo[2], memo[3]));
             for (direction d = 0; d < 3; ++d)
             {
                 if (mag(dx[d]) > 0.5*span[d])
@@ -555,24 +620,40 @@ void particleCloud::accumulateWork()
                     dx[d] -= sign(dx[d])*span[d];
                 }
             }
-            workDrag_ += lastDrag_[i] & dx;
-            workPressure_ += lastPressure_[i] & dx;
+            workDrag_ += vector(memo[4], memo[5], memo[6]) & dx;
+            workPressure_ += vector(memo[7], memo[8], memo[9]) & dx;
         }
-    }
-    lastX_.setSize(n);
-    for (label i = 0; i < n; ++i)
-    {
-        lastX_[i] = vector(dem_.x(i)[0], dem_.x(i)[1], dem_.x(i)[2]);
+        memo[0] = 1;
+        for (direction d = 0; d < 3; ++d)
+        {
+            memo[1 + d] = x[d];
+        }
     }
 }
 
 
 void particleCloud::reportWork() const
 {
-    Info<< "Coupling: work on the particles since the start: drag "
-        << workDrag_ << " J, pressure less buoyancy " << workPressure_
-        << " J; stencils kept " << stencilsKept_ << ", rebuilt "
-        << stencilsBuilt_ << endl;
+    scalar drag = workDrag_;
+    scalar pressure = workPressure_;
+    label kept = stencilsKept_;
+    label built = stencilsBuilt_;
+    reduce(drag, sumOp<scalar>());
+    reduce(pressure, sumOp<scalar>());
+    reduce(kept, sumOp<label>());
+    reduce(built, sumOp<label>());
+    if (dem_.hasMemo())
+    {
+        Info<< "Coupling: work on the particles since the start: drag "
+            << drag << " J, pressure less buoyancy " << pressure << " J"
+            << endl;
+    }
+    else
+    {
+        Info<< "Coupling: no work balance (the DEM script gives the atoms no"
+            << " property/atom cfdemSolverVOFmemo)" << endl;
+    }
+    Info<< "Coupling: stencils kept " << kept << ", rebuilt " << built << endl;
 }
 
 } // End namespace Foam

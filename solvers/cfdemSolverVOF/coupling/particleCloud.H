@@ -2,11 +2,13 @@
     cfdemSolverVOF - the particle side of one CFD time step.
 
     evolve() runs the exchanges of one CFD step: each advances the DEM by
-    couplingInterval steps, pulls the particles, locates them, samples the
-    fluid with each particle's stencil, computes drag (implicit on the fluid
-    side through Ksl) plus the pressure-gradient force -V_p grad(p) (which
-    holds the buoyancy with the local mixture density, since p includes
-    rho g h), and pushes the forces back to LIGGGHTS. The void fraction is
+    couplingInterval steps, sends each particle from the rank that owns it
+    in the DEM to the ranks whose cells its stencil reaches (particleMap),
+    locates it there, samples the fluid with its stencil, sums the samples
+    on the owner, which computes drag (implicit on the fluid side through
+    Ksl, its coefficient sent back to the copies) plus the pressure-gradient
+    force -V_p grad(p) (which holds the buoyancy with the local mixture
+    density, since p includes rho g h), and sets the force in LIGGGHTS. The void fraction is
     rebuilt once, for the fluid, at the step's last exchange; the fluid's
     Ksl is the mean of the step's exchanges. The CFD step may be a whole
     number of exchanges, or an exchange a whole number of CFD steps.
@@ -42,6 +44,10 @@
 #include "voidFractionModel.H"
 #include "dragModel.H"
 #include "phaseTimer.H"
+#include "particleMap.H"
+
+#include <unordered_map>
+#include <vector>
 
 namespace Foam
 {
@@ -76,8 +82,17 @@ class particleCloud
     volScalarField& Ksl_;
     volVectorField& KslUs_;
 
-    // Stencils of all particles, compressed rows: particle i owns
-    // cells_[start_[i] .. start_[i+1]); weights_ are normalised over all
+    //- The copies of particles this rank holds for its cells (its own and
+    //  a halo of its neighbours'), rows of heldColumns: position, velocity,
+    //  radius, tag, and how many ranks hold one
+    particleMap map_;
+    std::vector<double> held_;
+    static const int heldValues = 8;
+    static const int heldColumns = heldValues + 1;
+    const double* heldRow(label j) const { return &held_[j*heldColumns]; }
+
+    // Stencils of the held particles, compressed rows: particle j owns
+    // cells_[start_[j] .. start_[j+1]); weights_ are normalised over all
     // ranks, raw_ as the void fraction model gave them
     DynamicList<label> cells_;
     DynamicList<scalar> weights_;
@@ -86,25 +101,33 @@ class particleCloud
 
     // A particle keeps its stencil while it has moved less than its margin
     // along every axis since the stencil was built: then none of the points
-    // the model looked at has crossed a cell face (lattice meshes only)
+    // the model looked at has crossed a cell face (lattice meshes only).
+    // Found by tag: the held rows come in a new order at every exchange.
+    std::unordered_map<int, label> heldAt_;
     List<vector> stencilX_;
     scalarList stencilR_;
     scalarList margin_;
     label stencilsBuilt_;
     label stencilsKept_;
 
-    // Cell holding each particle centre on this rank, -1 elsewhere
+    // Cell holding each held particle's centre on this rank, -1 elsewhere
     labelList centreCell_;
+
+    // Per-particle sums of the held copies, on the owner, and the drag
+    // coefficient the owner sends back
+    std::vector<double> heldSums_;
+    std::vector<double> ownedSums_;
+    std::vector<double> ownedBeta_;
+    std::vector<double> heldBeta_;
 
     scalar clippedTotal_;
 
-    // Work of the fluid forces on the particles, summed from the start: each
-    // force is held over a coupling interval, so force . displacement is
-    // exact. The pressure part is counted without the hydrostatic buoyancy.
+    // Work of the fluid forces on this rank's particles, summed from the
+    // start: each force is held over a coupling interval, so force .
+    // displacement is exact (the atoms carry their last position and forces
+    // in the DEM's memo). The pressure part is counted without the
+    // hydrostatic buoyancy.
     vector span_;
-    List<vector> lastX_;
-    List<vector> lastDrag_;
-    List<vector> lastPressure_;
     scalar workDrag_;
     scalar workPressure_;
 
@@ -119,7 +142,8 @@ class particleCloud
     //  checkerboard by 1/(1 + pi^2 L^2/dx^2)
     template<class Type>
     void smooth(GeometricField<Type, fvPatchField, volMesh>& f) const;
-    //- DEM steps, then fetch and locate the particles (timed by phase)
+    //- DEM steps, then hand the particles to the ranks that hold them and
+    //  locate them (timed by phase)
     void advanceParticles(label demSteps);
     //- Forces of one exchange onto the particles; share x their drag
     //  coefficients added to the fluid's Ksl and KslUs

@@ -2,7 +2,9 @@
     cfdemSolverVOF - how a particle's volume is shared among the cells.
 
     Every model returns, for one particle, the local cells it touches and a
-    raw weight per cell. The cloud normalises the weights over all ranks, so
+    raw weight per cell, and how far from the centre it looks (the ranks
+    within that reach hold a copy of the particle). The cloud normalises the
+    weights over all ranks, so
     the same stencil spreads the particle volume (void fraction), samples the
     fluid at the particle and returns the drag to the fluid: what the fluid
     loses, the particle gains.
@@ -79,6 +81,9 @@ public:
     //- Stop with a plain-language message when a particle is too big for
     //  the cell holding its centre
     virtual void checkSize(scalar diameter, label centreCell) const;
+
+    //- How far from the centre the stencil looks for cells
+    virtual scalar reach(scalar radius) const = 0;
 };
 
 
@@ -95,6 +100,8 @@ public:
 
     scalar stencil(const point&, scalar, label, DynamicList<label>&,
         DynamicList<scalar>&) const override;
+
+    scalar reach(scalar) const override { return 0; }
 };
 
 
@@ -114,6 +121,8 @@ public:
 
     scalar stencil(const point&, scalar, label, DynamicList<label>&,
         DynamicList<scalar>&) const override;
+
+    scalar reach(scalar radius) const override { return radius; }
 };
 
 
@@ -144,6 +153,8 @@ public:
         DynamicList<scalar>&) const override;
 
     void checkSize(scalar diameter, label centreCell) const override;
+
+    scalar reach(scalar) const override { return smoothingRadius_; }
 };
 
 } // End namespace Foam

@@ -1,0 +1,93 @@
+/*---------------------------------------------------------------------------*\
+    cfdemSolverVOF - which rank's cells each particle touches, and the
+    messages between the rank that owns a particle in the DEM and the ranks
+    that hold a copy of it for their cells.
+
+    The DEM and the CFD split the domain each their own way. Every rank knows
+    the bounding box of every rank's cells; an owned particle is sent to each
+    rank whose box lies within its stencil's reach (its centre's rank only,
+    for a point stencil), and to no other. A rank thus holds its own
+    particles plus a halo along its faces, ~N/P of them, never all N; where
+    the two splits agree, nearly every particle stays on its rank.
+
+    forward() copies per-particle values from the owners to the copies,
+    reverse() sums the copies' values into the owners. The same two run over
+    the shared subset alone (particles held by more than one rank), the only
+    ones whose stencil sums need the other ranks.
+\*---------------------------------------------------------------------------*/
+
+#ifndef particleMap_H
+#define particleMap_H
+
+#include <mpi.h>
+#include <vector>
+
+namespace Foam
+{
+
+class particleMap
+{
+public:
+
+    //- Who sends what to whom: own[p] lists owned particles that rank p
+    //  holds, held[p] the particles held here that rank p owns, in the same
+    //  order on both sides
+    struct links
+    {
+        std::vector<std::vector<int>> own;
+        std::vector<std::vector<int>> held;
+    };
+
+private:
+
+    MPI_Comm comm_;
+    int nProcs_;
+    int myRank_;
+
+    //- Every rank's cell box, lo x y z, hi x y z (lo > hi: no cells)
+    std::vector<double> boxes_;
+    double tolerance_;
+
+    links all_;
+    links shared_;
+    int nHeld_;
+
+    mutable std::vector<std::vector<double>> sendBuf_;
+    mutable std::vector<std::vector<double>> recvBuf_;
+    mutable std::vector<MPI_Request> requests_;
+
+    //- Post the receives of recvBuf_ and the sends of sendBuf_, wait for all
+    void transfer(const std::vector<std::vector<int>>& from,
+        const std::vector<std::vector<int>>& to, int k) const;
+
+public:
+
+    //- This rank's cell box; lo > hi for none. Collective.
+    particleMap(MPI_Comm comm, const double lo[3], const double hi[3]);
+
+    //- Whether a point lies within reach of rank p's cells
+    bool reaches(int p, const double x[3], double reach) const;
+
+    //- Decide where the n owned particles go (reach[i] around x[i]), then
+    //  send each, once to every rank that holds it, its nv values from
+    //  ownerValues (row i), followed by the number of ranks holding it. The
+    //  copies' rows arrive in heldValues (nv + 1 columns). Collective.
+    void distribute(int n, const double* const* x, const double* reach,
+        const std::vector<double>& ownerValues, int nv,
+        std::vector<double>& heldValues);
+
+    int nHeld() const { return nHeld_; }
+
+    //- Owners' rows (k columns) to their copies' rows
+    void forward(const links& l, const double* owner, int k, double* held) const;
+
+    //- Copies' rows (k columns) added onto their owners' rows
+    void reverse(const links& l, const double* held, int k, double* owner) const;
+
+    const links& all() const { return all_; }
+    const links& shared() const { return shared_; }
+};
+
+} // End namespace Foam
+
+#endif
