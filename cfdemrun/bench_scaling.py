@@ -3,9 +3,10 @@ the bench's small column, the preset, and the preset four times as wide (about 2
 1.1e5 beads) - on 1 and 2 ranks, one run after the other, each released to T = SCALING_T.
 
 A row is one run: the solver's seconds per phase (postProcessing/timing.dat) divided by the
-exchanges it made, so the DEM's share is per exchange of couplingInterval DEM steps too. The cost
-growth is the slope of log(time per exchange) against log(particles) between the sizes.
-Results: scaling.csv, scaling.json, scaling.png.
+exchanges it made, so the DEM's share is per exchange of couplingInterval DEM steps too, and the
+ranks' peak resident memory (the solver's last lines). The cost growth is the slope of log(time
+per exchange) against log(particles) between the sizes. Results: scaling.csv, scaling.json,
+scaling.png. The solver is the one CFDEMRUN_SOLVER names, if set (to set builds side by side).
 """
 from __future__ import annotations
 
@@ -60,7 +61,7 @@ def growth(table: pd.DataFrame) -> dict:
 def bench_scaling(out: Path, echo=print) -> tuple[pd.DataFrame, dict]:
     from . import api
     from .coupled.granular import CFD_DIR
-    from .coupled.settle import read_timing
+    from .coupled.settle import peak_memory, read_timing, solver_path
     from .plan import make_plan
 
     out.mkdir(parents=True, exist_ok=True)
@@ -75,10 +76,11 @@ def bench_scaling(out: Path, echo=print) -> tuple[pd.DataFrame, dict]:
             rows.append({"size": name, "ranks": n, "particles": result.summary["particles"]["final"],
                          "cells": int(math.prod(plan.fluid.cells)), "exchanges": exchanges,
                          "exchanges_per_cfd_step": plan.fluid.exchanges_per_cfd_step}
-                        | per_exchange(read_timing(run / CFD_DIR), exchanges))
+                        | per_exchange(read_timing(run / CFD_DIR), exchanges)
+                        | peak_memory(run / "log.release"))
     table = pd.DataFrame(rows)
     table.to_csv(out / "scaling.csv", index=False)
-    info = {"T": SCALING_T, "growth_exponent": growth(table),
+    info = {"T": SCALING_T, "solver": str(solver_path()), "growth_exponent": growth(table),
             "speedup_2_ranks": {s: float(g.set_index("ranks").total_ms[1] / g.set_index("ranks").total_ms[2])
                                 for s, g in table.groupby("size")},
             "rows": table.to_dict(orient="records")}

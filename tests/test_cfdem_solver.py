@@ -58,6 +58,14 @@ def test_timing_breakdown_covers_every_phase(serial):
     assert t["total_s"] > 0
 
 
+def test_every_rank_reports_its_peak_memory(serial, parallel):
+    # A rank holds its own particles and its stencils' halo; the solver's last lines say
+    # what that cost (the bead case: OpenFOAM, LIGGGHTS and one particle, ~100 MB a rank)
+    for s in (serial, parallel):
+        m = s["memory"]
+        assert 20 < m["rss_mean_MB"] <= m["rss_max_MB"] < 2000, m
+
+
 def _solver_failure(case_dir, nranks=1):
     with pytest.raises(RunError):
         run(case_dir, nranks)

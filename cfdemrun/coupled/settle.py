@@ -236,6 +236,15 @@ def read_trajectory(case_dir: Path) -> np.ndarray:
     return data[np.sort(keep)]
 
 
+_MEMORY = re.compile(r"^Memory: peak resident memory per rank ([0-9.]+) MB max, ([0-9.]+) MB mean", re.M)
+
+
+def peak_memory(solver_log: Path) -> dict:
+    """The ranks' peak resident memory [MB], from the solver log's last lines (NaN if absent)."""
+    m = _MEMORY.search(solver_log.read_text(errors="replace")) if solver_log.exists() else None
+    return {"rss_max_MB": float(m[1]) if m else math.nan, "rss_mean_MB": float(m[2]) if m else math.nan}
+
+
 def read_timing(case_dir: Path) -> dict:
     """Last line of postProcessing/timing.dat: seconds and share per solver phase."""
     path = case_dir / "postProcessing" / "timing.dat"
@@ -302,6 +311,7 @@ def settle(out: Path, nranks: int = 1, case: SettleCase | None = None, force: bo
     summary = {"scene": "settle", "nranks": nranks, "case": _jsonable(case), "wall_s": walls}
     summary |= compare(case, traj)
     summary["timing"] = read_timing(out)
+    summary["memory"] = peak_memory(out / "logs" / "cfdemSolverVOF.log")
     z_ref, w_ref = analytic.fall(case.drag_model, case.diameter, case.density, case.release_height,
                                  case.water_depth, case.water, case.air, traj[:, 0])
     table = np.column_stack([traj, z_ref, w_ref])

@@ -126,7 +126,9 @@ int main(int argc, char *argv[])
 
     cloud.finish();
     timer.write(runTime.value());
-    Info<< "Timing: " << timer.summary().c_str() << nl << "End\n" << endl;
+    Info<< "Timing: " << timer.summary().c_str() << nl
+        << "Memory: " << phaseTimer::peakMemory().c_str() << nl
+        << "End\n" << endl;
 
     return 0;
 }

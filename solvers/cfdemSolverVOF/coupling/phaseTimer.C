@@ -5,6 +5,8 @@
 #include <sstream>
 #include <iomanip>
 
+#include <sys/resource.h>
+
 namespace Foam
 {
 
@@ -99,6 +101,22 @@ string phaseTimer::summary() const
            << "% ";
     }
     os << "(of " << total << " s)";
+    return os.str();
+}
+
+
+string phaseTimer::peakMemory()
+{
+    rusage usage;
+    getrusage(RUSAGE_SELF, &usage);
+    const scalar mb = usage.ru_maxrss/1024.0;   // Linux: kilobytes
+    scalar most = mb;
+    scalar sum = mb;
+    reduce(most, maxOp<scalar>());
+    reduce(sum, sumOp<scalar>());
+    std::ostringstream os;
+    os << std::fixed << std::setprecision(1) << "peak resident memory per rank "
+       << most << " MB max, " << sum/Pstream::nProcs() << " MB mean";
     return os.str();
 }
 

@@ -1,7 +1,8 @@
 /*---------------------------------------------------------------------------*\
     cfdemSolverVOF - wall time per solver phase, so a slow run says where
     the time goes. Written by the master to postProcessing/timing.dat at
-    every write time (cumulative seconds per phase, then each share).
+    every write time (cumulative seconds per phase, then each share). At
+    the end, the ranks' peak memory.
 \*---------------------------------------------------------------------------*/
 
 #ifndef phaseTimer_H
@@ -41,6 +42,10 @@ public:
 
     //- Shares in percent, one line, for the log
     string summary() const;
+
+    //- Peak resident memory of the ranks so far, max and mean, one line
+    //  for the log (collective)
+    static string peakMemory();
 };
 
 } // End namespace Foam
