@@ -321,15 +321,25 @@ def load_preset(name: str) -> dict:
     return coerce_numbers(yaml.safe_load(path.read_text()) or {})
 
 
-def load_yaml(path: str | Path) -> dict:
-    """A scene file: either a full scene or 'preset: NAME' plus overrides."""
+def read_yaml_file(path: str | Path, what: str):
+    """The YAML document of a user's file; one-line SceneError if it is missing, unreadable,
+    not UTF-8 text or not YAML."""
     path = Path(path)
     if not path.exists():
-        raise SceneError([f"scene file: {path} does not exist"])
+        raise SceneError([f"{what}: {path} does not exist"])
     try:
-        data = yaml.safe_load(path.read_text()) or {}
+        return yaml.safe_load(path.read_text(encoding="utf-8"))
+    except UnicodeDecodeError:
+        raise SceneError([f"{what}: {path} is not UTF-8 text"]) from None
+    except OSError as exc:
+        raise SceneError([f"{what}: {path} cannot be read ({exc.strerror or exc.__class__.__name__})"]) from None
     except yaml.YAMLError as exc:
-        raise SceneError([f"scene file: {path} is not valid YAML ({exc.__class__.__name__})"]) from None
+        raise SceneError([f"{what}: {path} is not valid YAML ({exc.__class__.__name__})"]) from None
+
+
+def load_yaml(path: str | Path) -> dict:
+    """A scene file: either a full scene or 'preset: NAME' plus overrides."""
+    data = read_yaml_file(path, "scene file") or {}
     if not isinstance(data, dict):
         raise SceneError([f"scene file: {path} must hold a mapping of fields"])
     data = coerce_numbers(data)

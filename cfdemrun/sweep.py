@@ -21,12 +21,11 @@ from multiprocessing import get_context
 from pathlib import Path
 
 import pandas as pd
-import yaml
 
 from .api import save_status
 from .errors import RunError, SceneError
 from .plan import make_plan
-from .scene import Scene, build_scene, coerce_numbers, deep_merge, load_preset
+from .scene import Scene, build_scene, coerce_numbers, deep_merge, load_preset, read_yaml_file
 
 STATUS = "status.json"
 PARAMS = "params.yaml"
@@ -92,12 +91,7 @@ def expand(grid: dict | None = None, zipped: dict | list | None = None) -> list[
 
 def load_sweep(path: str | Path) -> Sweep:
     path = Path(path)
-    if not path.exists():
-        raise SceneError([f"sweep file: {path} does not exist"])
-    try:
-        data = yaml.safe_load(path.read_text()) or {}
-    except yaml.YAMLError as exc:
-        raise SceneError([f"sweep file: {path} is not valid YAML ({exc.__class__.__name__})"]) from None
+    data = read_yaml_file(path, "sweep file") or {}
     if not isinstance(data, dict):
         raise SceneError([f"sweep file: {path} must hold a mapping with base: and grid:/zip:"])
     return sweep_from_dict(coerce_numbers(data), default_name=path.stem)

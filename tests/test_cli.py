@@ -58,6 +58,13 @@ def test_scene_file_errors(tmp_path):
     assert res.exit_code == 2 and "geometry.column_length" in res.output
     res = invoke("run", str(tmp_path / "missing.yaml"))
     assert res.exit_code == 2 and "does not exist" in res.output
+    f.write_bytes(bytes(range(256)) * 4)
+    res = invoke("run", str(f))
+    assert res.exit_code == 2 and "not UTF-8" in res.output and "Traceback" not in res.output
+    res = invoke("run", str(tmp_path))
+    assert res.exit_code == 2 and "directory" in res.output, res.output
+    res = invoke("sweep", str(f))
+    assert res.exit_code == 2 and "sweep file" in res.output and "not UTF-8" in res.output
 
 
 def test_doctor_names_the_fix_when_engines_are_missing(tmp_path):
@@ -118,3 +125,20 @@ def test_resume_with_a_later_end_continues_a_finished_run_and_nothing_else(tmp_p
     assert status["extended"] == [{"from_T": cap, "to_T": cap + 10}]
     assert f"max_T: {cap + 10}" in (out / "scene.yaml").read_text()
     assert f"max_T: {cap}" in (out / f"scene.yaml.until_T{cap:g}").read_text()
+
+
+@pytest.mark.parametrize("sets, field", [
+    (["diameter=-1"], "diameter"), (["density=0"], "density"), (["dt_dem=0"], "dt_dem"),
+    (["cell=-0.001"], "cell"), (["cell=1e-6"], "cell"), (["end_time=nan"], "end_time"),
+    (["coupling_interval=0"], "coupling_interval"), (["smoothing_radius=1e-4"], "smoothing_radius"),
+    (["restitution=1.5"], "restitution"), (["bogus=1"], "bogus"),
+])
+def test_bead_case_refuses_bad_values_before_launch_and_keeps_the_old_run(tmp_path, sets, field):
+    out = tmp_path / "r"
+    (out / "system").mkdir(parents=True)
+    (out / "system" / "controlDict").write_text("a finished bead run")
+    res = invoke("settle", "--out", str(out), "--force", *[a for s in sets for a in ("--set", s)])
+    assert res.exit_code == 2, res.output
+    lines = [l for l in res.output.splitlines() if l.startswith("error:")]
+    assert len(lines) == 1 and field in lines[0], res.output
+    assert (out / "system" / "controlDict").read_text() == "a finished bead run"

@@ -28,6 +28,45 @@ TEMPLATE_DIR = "cfdem/settle"
 TRAJECTORY = "particle_trajectory.dat"
 
 
+# Allowed (low, high] of the bead cases' scalar fields, SI units; a third item True makes the
+# low end allowed too. Wide on purpose: they catch signs, zeros and unit slips, not physics
+FIELD_RANGES = {
+    "water_depth": (0.0, 1.0), "cell": (0.0, 0.1), "diameter": (0.0, 0.01), "density": (1.0, 2e4),
+    "drop_height": (0.0, 1.0), "sigma": (0.0, 1.0, True), "dt_dem": (0.0, 1e-3),
+    "end_time": (0.0, 100.0), "write_interval": (0.0, 100.0), "smoothing_radius": (0.0, 0.1),
+    "void_fraction_min": (0.0, 1.0), "youngs": (1e3, 1e12), "poisson": (0.0, 0.5),
+    "restitution": (0.0, 1.0), "friction": (0.0, 10.0, True),
+    "coupling_interval": (1, 10_000, True), "cfd_steps_per_coupling": (1, 1000, True),
+    "exchanges_per_cfd_step": (1, 100, True), "n_correctors": (1, 10, True), "n_outer": (1, 10, True),
+    "n_particles": (1, 100_000, True),
+}
+# Cells a bead case may have: ~1 kB each for the solver, a few GB on this kind of machine
+MAX_CELLS = 2_000_000
+
+
+def field_problems(case) -> list[str]:
+    """One line per field of a bead case outside its range, then the mesh's size; empty if fine."""
+    problems = []
+    for name, (lo, hi, *closed) in FIELD_RANGES.items():
+        if not hasattr(case, name):
+            continue
+        x = getattr(case, name)
+        inside = (lo <= x <= hi) if closed else (lo < x <= hi)
+        if not inside:
+            problems.append(f"{name}: {x!r} is outside {lo:g} {'<=' if closed else '<'} {name} <= {hi:g}")
+    if any(not 0 < b <= 1.0 for b in case.box):
+        problems.append(f"box: {case.box} must be three lengths in 0 < x <= 1 m")
+    if not problems:
+        cells = math.prod(round(b / case.cell) for b in case.box)
+        if cells > MAX_CELLS:
+            problems.append(f"cell: {case.cell:g} m gives {cells:.3g} cells; at most {MAX_CELLS:.0e} fit "
+                            f"(cell >= {max(case.box) / round(MAX_CELLS ** (1 / 3)):.2g} m for this box)")
+        if case.void_fraction_model == "bigParticle" and case.smoothing_radius < max(case.cell, case.diameter):
+            problems.append(f"smoothing_radius: {case.smoothing_radius:g} m must be at least the cell "
+                            f"({case.cell:g} m) and the diameter ({case.diameter:g} m)")
+    return problems
+
+
 @dataclass(frozen=True)
 class SettleCase:
     """Every number of the case; the templates only receive these (SI units)."""
@@ -69,7 +108,9 @@ class SettleCase:
         return self.water_depth + self.drop_height
 
     def check(self) -> None:
-        problems = []
+        problems = field_problems(self)
+        if problems:
+            raise SceneError(problems)
         cells = [b / self.cell for b in self.box]
         if any(abs(n - round(n)) > 1e-6 for n in cells):
             problems.append(f"box {self.box} is not a whole number of cells of {self.cell} m")
@@ -304,6 +345,7 @@ def claim_case_dir(out: Path, force: bool) -> Path:
 def settle(out: Path, nranks: int = 1, case: SettleCase | None = None, force: bool = False) -> dict:
     """Render, run and compare scene 4; writes trajectory.csv and summary.json into out."""
     case = case or SettleCase()
+    case.check()    # before the directory is claimed: a refused case removes nothing
     out = claim_case_dir(out, force)
     render(case, out, nranks)
     walls = run(out, nranks)

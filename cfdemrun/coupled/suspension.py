@@ -23,7 +23,7 @@ from ..runner import run_engine
 from . import analytic
 from .analytic import Fluid
 from .settle import TEMPLATE_DIR as SETTLE_TEMPLATES
-from .settle import claim_case_dir, read_timing, render_templates, shared_context
+from .settle import claim_case_dir, field_problems, read_timing, render_templates, shared_context
 from .settle import run as run_settle_case
 
 TEMPLATE_DIR = "cfdem/suspension"
@@ -68,7 +68,9 @@ class SuspensionCase:
         return self.coupling_interval * self.dt_dem / self.cfd_steps_per_coupling
 
     def check(self) -> None:
-        problems = []
+        problems = field_problems(self)
+        if problems:
+            raise SceneError(problems)
         cells = [b / self.cell for b in self.box]
         if any(abs(n - round(n)) > 1e-6 for n in cells):
             problems.append(f"box {self.box} is not a whole number of cells of {self.cell} m")
@@ -181,6 +183,7 @@ def fluid_at_rest(case: SuspensionCase, case_dir: Path, bed_top: float) -> dict:
 def suspension(out: Path, nranks: int = 1, case: SuspensionCase | None = None, force: bool = False) -> dict:
     """Render, run and measure; writes summary.json into out."""
     case = case or SuspensionCase()
+    case.check()    # before the directory is claimed: a refused case removes nothing
     out = claim_case_dir(out, force)
     render(case, out, nranks)
     walls = run(out, nranks)
