@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import math
+import shutil
 from pathlib import Path
 
 import pandas as pd
@@ -58,7 +59,24 @@ def growth(table: pd.DataFrame) -> dict:
     return out
 
 
-def bench_scaling(out: Path, echo=print) -> tuple[pd.DataFrame, dict]:
+def share_settled_column(settled: Path, run: Path) -> None:
+    """Start `run` from the column `settled` settled, run with the same scene and rank count (the
+    settle restart holds the release box, which the rank count shifts to balance the ranks)."""
+    from .api import load_status, save_status
+
+    if run.exists():
+        shutil.rmtree(run)
+    (run / "restart").mkdir(parents=True)
+    shutil.copy2(settled / "scene.yaml", run / "scene.yaml")
+    shutil.copy2(settled / "restart" / "settle.restart", run / "restart" / "settle.restart")
+    wall = load_status(settled)["wall_time_s"]["settle"]
+    save_status(run, {"wall_time_s": {"settle": wall}, "settle_done": True, "settled_in": str(settled)})
+
+
+def bench_scaling(out: Path, echo=print, settled_from: Path | None = None) -> tuple[pd.DataFrame, dict]:
+    """The runs and their table; with settled_from (an earlier bench's directory, e.g. of
+    another solver build), every run starts from that bench's settled column of the same size
+    and rank count (the wide column takes ~10 min to settle on one core)."""
     from . import api
     from .coupled.granular import CFD_DIR
     from .coupled.settle import peak_memory, read_timing, solver_path
@@ -72,7 +90,10 @@ def bench_scaling(out: Path, echo=print) -> tuple[pd.DataFrame, dict]:
             plan = make_plan(scene, n)
             exchanges = plan.stages[1].steps // plan.fluid.coupling_interval
             echo(f"  {name}: submerged collapse to T = {SCALING_T:g} on {n} rank(s), {exchanges} exchanges")
-            result = api.run(scene, run, np=n, force=True, progress=False)
+            if settled_from:
+                share_settled_column(settled_from / run.name, run)
+            result = api.run(scene, run, np=n, force=not settled_from, resume=bool(settled_from),
+                             progress=False)
             rows.append({"size": name, "ranks": n, "particles": result.summary["particles"]["final"],
                          "cells": int(math.prod(plan.fluid.cells)), "exchanges": exchanges,
                          "exchanges_per_cfd_step": plan.fluid.exchanges_per_cfd_step}

@@ -4,6 +4,7 @@ from __future__ import annotations
 import os
 import shutil
 import subprocess
+import tempfile
 from pathlib import Path
 
 from .runner import engine_env
@@ -12,8 +13,10 @@ FIX = "make setup   (or: apt-get install {pkg})"
 
 
 def _version(argv: list[str], pick) -> str | None:
+    # In a scratch directory: `liggghts -h` writes a log.liggghts where it runs
     try:
-        out = subprocess.run(argv, capture_output=True, text=True, timeout=30, env=engine_env())
+        with tempfile.TemporaryDirectory(prefix="cfdemrun-doctor-") as scratch:
+            out = subprocess.run(argv, capture_output=True, text=True, timeout=30, env=engine_env(), cwd=scratch)
     except (OSError, subprocess.TimeoutExpired):
         return None
     return pick(out.stdout + out.stderr)

@@ -2,7 +2,9 @@
 import pandas as pd
 import pytest
 
-from cfdemrun.bench_scaling import PHASES, growth, per_exchange, scaling_scenes
+import json
+
+from cfdemrun.bench_scaling import PHASES, growth, per_exchange, scaling_scenes, share_settled_column
 from cfdemrun.plan import make_plan
 
 
@@ -26,3 +28,18 @@ def test_time_per_exchange_and_growth_exponent():
                       "total_ms": [1.0, 10.0, 100.0, 2.0, 20.0]})
     g = growth(t)
     assert g[1] == pytest.approx([1.0, 1.0]) and g[2] == pytest.approx([0.5])
+
+
+def test_a_run_can_start_from_an_earlier_benchs_settled_column(tmp_path):
+    first, second = tmp_path / "default_np1", tmp_path / "default_np2"
+    (first / "restart").mkdir(parents=True)
+    (first / "scene.yaml").write_text("scene")
+    (first / "restart" / "settle.restart").write_bytes(b"grains")
+    (first / "restart" / "release_348.restart").write_bytes(b"not this one")
+    (first / "status.json").write_text(json.dumps({"wall_time_s": {"settle": 12.5}, "settle_done": True}))
+    (second / "old").mkdir(parents=True)
+    share_settled_column(first, second)
+    assert sorted(p.name for p in second.rglob("*")) == ["restart", "scene.yaml", "settle.restart", "status.json"]
+    status = json.loads((second / "status.json").read_text())
+    assert status["settle_done"] and status["wall_time_s"]["settle"] == 12.5
+    assert not status.get("release_started")

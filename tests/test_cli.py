@@ -67,6 +67,12 @@ def test_scene_file_errors(tmp_path):
     assert res.exit_code == 2 and "sweep file" in res.output and "not UTF-8" in res.output
 
 
+def test_doctor_probes_versions_without_leaving_files_behind(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    invoke("doctor")
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_doctor_names_the_fix_when_engines_are_missing(tmp_path):
     res = invoke("doctor", env={"PATH": str(tmp_path), "WM_PROJECT_DIR": str(tmp_path)})
     assert res.exit_code == 1

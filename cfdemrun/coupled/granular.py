@@ -107,8 +107,44 @@ def mesh_case(scene: Scene, plan: Plan, case: Path) -> dict:
     shutil.copytree(case / "0.orig", case / "0")
     _tool(case, "setFields", ["setFields"], walls)
     if plan.np > 1:
+        _align_decomposition(scene, plan, case)
         _tool(case, "decomposePar", ["decomposePar", "-force"], walls)
     return walls
+
+
+def slab_ranks(plan: Plan, centres):
+    """The DEM rank whose slab holds each cell centre, or None unless the release's DEM grid is
+    slabs along one axis and every slab holds cells. LIGGGHTS numbers slabs from the low end,
+    as decomposePar numbers processors, so CFD rank p then has the cells of DEM rank p."""
+    import numpy as np
+
+    release = plan.stages[1]
+    axes = [a for a in range(3) if release.grid[a] > 1]
+    if len(axes) != 1:
+        return None
+    a, n = axes[0], release.grid[axes[0]]
+    lo, hi = release.box.lo[a], release.box.hi[a]
+    ranks = np.clip(np.floor((centres[:, a] - lo) / ((hi - lo) / n)).astype(int), 0, n - 1)
+    return ranks if len(np.unique(ranks)) == n else None
+
+
+def _align_decomposition(scene: Scene, plan: Plan, case: Path) -> None:
+    """Give each CFD rank the cells of its DEM slab (constant/cellDecomposition): a particle is
+    then located and sampled on the rank that owns it, and the coupling's work is split as the
+    DEM's is (by mass). Otherwise (the template's simple slabs of equal cell counts) the rank
+    whose cells hold the grains would do all of it. The fluid's cells are split less evenly."""
+    from ..post.fluid import cell_centres
+
+    ranks = slab_ranks(plan, cell_centres(case))
+    if ranks is None:
+        return
+    body = "\n".join(str(r) for r in ranks)
+    (case / "constant" / "cellDecomposition").write_text(
+        'FoamFile { version 2.0; format ascii; class labelList; object cellDecomposition; }\n'
+        f"{len(ranks)}\n(\n{body}\n)\n")
+    template = render.environment().get_template("cfdem/granular/system/decomposeParDict.j2")
+    (case / "system" / "decomposeParDict").write_text(
+        template.render(context(scene, plan) | {"cell_decomposition": "cellDecomposition"}))
 
 
 def run_release(scene: Scene, plan: Plan, out: Path, progress: bool, dem_watch: Watch,

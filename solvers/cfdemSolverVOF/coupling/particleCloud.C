@@ -178,12 +178,11 @@ void particleCloud::advanceParticles(const label demSteps)
 
     timer_.start(phaseTimer::EXCHANGE);
     const label n = dem_.nLocal();
-    std::vector<double> values(n*heldValues);
-    std::vector<const double*> x(n);
-    std::vector<double> reach(n);
+    owned_.resize(n*heldColumns);
+    reach_.resize(n);
     for (label i = 0; i < n; ++i)
     {
-        double* row = &values[i*heldValues];
+        double* row = &owned_[i*heldColumns];
         for (direction d = 0; d < 3; ++d)
         {
             row[d] = dem_.x(i)[d];
@@ -191,10 +190,9 @@ void particleCloud::advanceParticles(const label demSteps)
         }
         row[6] = dem_.radius(i);
         row[7] = dem_.tag(i);
-        x[i] = dem_.x(i);
-        reach[i] = voidFraction_->reach(dem_.radius(i));
+        reach_[i] = voidFraction_->reach(row[6]);
     }
-    map_.distribute(n, x.data(), reach.data(), values, heldValues, held_);
+    map_.distribute(n, owned_, heldColumns, reach_, held_);
     timer_.stop();
 
     timer_.start(phaseTimer::LOCATE);
@@ -293,94 +291,117 @@ void particleCloud::evolve
 }
 
 
+void particleCloud::stencils::clear()
+{
+    cells.clear();
+    raw.clear();
+    start.assign(1, 0);
+    centreCell.clear();
+    x.clear();
+    r.clear();
+    margin.clear();
+    tag.clear();
+}
+
+
+void particleCloud::stencils::swap(stencils& other)
+{
+    cells.swap(other.cells);
+    raw.swap(other.raw);
+    start.swap(other.start);
+    centreCell.swap(other.centreCell);
+    x.swap(other.x);
+    r.swap(other.r);
+    margin.swap(other.margin);
+    tag.swap(other.tag);
+}
+
+
 void particleCloud::locate()
 {
-    const label n = map_.nHeld();
-    DynamicList<label> cells(cells_.capacity());
-    DynamicList<scalar> raw(raw_.capacity());
-    labelList start(n + 1);
-    start[0] = 0;
-    labelList centreCell(n, label(-1));
-    List<vector> stencilX(n);
-    scalarList stencilR(n, scalar(-1));
-    scalarList margin(n, Zero);
-    std::unordered_map<int, label> heldAt(2*n);
+    stencil_.swap(lastStencil_);
+    const stencils& last = lastStencil_;
+    stencils& now = stencil_;
+    now.clear();
 
+    const label n = map_.nHeld();
     for (label j = 0; j < n; ++j)
     {
         const double* row = heldRow(j);
         const point x(row[0], row[1], row[2]);
         const scalar r = row[6];
         const int tag = int(row[7]);
-        heldAt[tag] = j;
-        const auto last = heldAt_.find(tag);
-        const label o = (last == heldAt_.end() ? -1 : last->second);
-        const vector dx(o < 0 ? vector(GREAT, 0, 0) : x - stencilX_[o]);
+
+        // This particle's row at the last exchange, if it was held here
+        if (tag >= label(slotOfTag_.size()))
+        {
+            slotOfTag_.resize(2*tag + 1, -1);
+        }
+        label o = slotOfTag_[tag];
+        if (o >= label(last.tag.size()) || (o >= 0 && last.tag[o] != tag))
+        {
+            o = -1;
+        }
+        slotOfTag_[tag] = j;
+
+        const vector dx(o < 0 ? vector(GREAT, 0, 0) : x - last.x[o]);
         if
         (
-            o >= 0 && r == stencilR_[o]
-         && max(mag(dx.x()), max(mag(dx.y()), mag(dx.z()))) < margin_[o]
+            o >= 0 && r == last.r[o]
+         && max(mag(dx.x()), max(mag(dx.y()), mag(dx.z()))) < last.margin[o]
         )
         {
-            for (label k = start_[o]; k < start_[o + 1]; ++k)
+            for (label k = last.start[o]; k < last.start[o + 1]; ++k)
             {
-                cells.append(cells_[k]);
-                raw.append(raw_[k]);
+                now.cells.append(last.cells[k]);
+                now.raw.append(last.raw[k]);
             }
-            centreCell[j] = centreCell_[o];
-            stencilX[j] = stencilX_[o];
-            stencilR[j] = r;
-            margin[j] = margin_[o];
+            now.centreCell.push_back(last.centreCell[o]);
+            now.x.push_back(last.x[o]);
+            now.margin.push_back(last.margin[o]);
             ++stencilsKept_;
         }
         else
         {
             const label c = (r > 0 ? locator_.findCell(x) : -1);
-            centreCell[j] = c;
-            stencilX[j] = x;
-            stencilR[j] = r;
+            scalar margin = 0;
             if (r > 0)
             {
                 voidFraction_->checkSize(2*r, c);
-                margin[j] = voidFraction_->stencil(x, r, c, cells, raw);
+                margin = voidFraction_->stencil(x, r, c, now.cells, now.raw);
             }
+            now.centreCell.push_back(c);
+            now.x.push_back(x);
+            now.margin.push_back(margin);
             ++stencilsBuilt_;
         }
-        start[j + 1] = cells.size();
+        now.r.push_back(r);
+        now.tag.push_back(tag);
+        now.start.push_back(now.cells.size());
     }
-    cells_.transfer(cells);
-    raw_.transfer(raw);
-    start_.transfer(start);
-    centreCell_.transfer(centreCell);
-    stencilX_.transfer(stencilX);
-    stencilR_.transfer(stencilR);
-    margin_.transfer(margin);
-    heldAt_.swap(heldAt);
 
     // Normalise each stencil over all ranks: a particle held here alone has
     // its whole stencil here; a shared one's sum comes back from its owner
-    std::vector<double> sums(n, 0.0);
+    std::vector<double>& sums = heldWeightSums_;
+    sums.assign(n, 0.0);
     for (label j = 0; j < n; ++j)
     {
-        for (label k = start_[j]; k < start_[j + 1]; ++k)
+        for (label k = now.start[j]; k < now.start[j + 1]; ++k)
         {
-            sums[j] += raw_[k];
+            sums[j] += now.raw[k];
         }
     }
-    std::vector<double> owned(dem_.nLocal(), 0.0);
-    map_.reverse(map_.shared(), sums.data(), 1, owned.data());
-    map_.forward(map_.shared(), owned.data(), 1, sums.data());
+    ownedWeightSums_.assign(dem_.nLocal(), 0.0);
+    map_.reverse(map_.shared(), sums.data(), 1, ownedWeightSums_.data());
+    map_.forward(map_.shared(), ownedWeightSums_.data(), 1, sums.data());
 
-    weights_ = raw_;
+    weights_.resize(now.raw.size());
     for (label j = 0; j < n; ++j)
     {
-        if (sums[j] <= 0)
+        const scalar w = sums[j] > 0 ? 1/sums[j] : 0;
+        for (label k = now.start[j]; k < now.start[j + 1]; ++k)
         {
-            continue;
-        }
-        for (label k = start_[j]; k < start_[j + 1]; ++k)
-        {
-            weights_[k] /= sums[j];
+            weights_[k] = w*now.raw[k];
         }
     }
 }
@@ -399,9 +420,10 @@ void particleCloud::buildVoidFraction(const label exchanges)
     {
         const scalar Vp =
             4.0/3.0*constant::mathematical::pi*pow3(heldRow(j)[6]);
-        for (label k = start_[j]; k < start_[j + 1]; ++k)
+        for (label k = stencil_.start[j]; k < stencil_.start[j + 1]; ++k)
         {
-            e[cells_[k]] -= Vp*weights_[k]/V[cells_[k]];
+            const label c = stencil_.cells[k];
+            e[c] -= Vp*weights_[k]/V[c];
         }
     }
     eps_.correctBoundaryConditions();
@@ -462,16 +484,25 @@ void particleCloud::computeForces
 
     // Fluid seen by each particle: stencil-weighted U and eps; rho, mu and
     // grad p of the centre cell (falls back on the stencil off the mesh).
-    // Each rank samples its own cells; the owner sums the copies.
+    // Each rank samples its own cells into the owner's row, directly for
+    // its own particles, through the map for the others'.
+    const label n = dem_.nLocal();
     const label nHeld = map_.nHeld();
+    const std::vector<int>& ownRow = map_.ownRow();
     const label nq = 16;
-    heldSums_.assign(nHeld*nq, 0.0);
+    ownedSums_.assign(n*nq, 0.0);
+    heldSums_.resize(nHeld*nq);
     for (label j = 0; j < nHeld; ++j)
     {
-        scalar* q = &heldSums_[j*nq];
-        for (label k = start_[j]; k < start_[j + 1]; ++k)
+        scalar* q =
+            ownRow[j] >= 0 ? &ownedSums_[ownRow[j]*nq] : &heldSums_[j*nq];
+        if (ownRow[j] < 0)
         {
-            const label c = cells_[k];
+            std::fill_n(q, nq, 0.0);
+        }
+        for (label k = stencil_.start[j]; k < stencil_.start[j + 1]; ++k)
+        {
+            const label c = stencil_.cells[k];
             const scalar w = weights_[k];
             for (direction d = 0; d < 3; ++d)
             {
@@ -483,24 +514,22 @@ void particleCloud::computeForces
             q[8] += w*mu[c];
             q[9] += w;
         }
-        const label c = centreCell_[j];
+        const label c = stencil_.centreCell[j];
         if (c >= 0)
         {
             for (direction d = 0; d < 3; ++d)
             {
-                q[10 + d] = gradp[c][d];
+                q[10 + d] += gradp[c][d];
             }
-            q[13] = rho[c];
-            q[14] = mu[c];
-            q[15] = 1;
+            q[13] += rho[c];
+            q[14] += mu[c];
+            q[15] += 1;
         }
     }
     timer_.stop();
 
-    const label n = dem_.nLocal();
     timer_.start(phaseTimer::EXCHANGE);
-    ownedSums_.assign(n*nq, 0.0);
-    map_.reverse(map_.all(), heldSums_.data(), nq, ownedSums_.data());
+    map_.reverse(map_.all(), heldSums_.data(), nq, ownedSums_.data(), false);
     timer_.stop();
 
     timer_.start(phaseTimer::FORCES);
@@ -574,8 +603,8 @@ void particleCloud::computeForces
         return;
     }
     timer_.start(phaseTimer::EXCHANGE);
-    heldBeta_.assign(nHeld, 0.0);
-    map_.forward(map_.all(), ownedBeta_.data(), 1, heldBeta_.data());
+    heldBeta_.resize(nHeld);
+    map_.forward(map_.all(), ownedBeta_.data(), 1, heldBeta_.data(), false);
     timer_.stop();
 
     timer_.start(phaseTimer::FORCES);
@@ -586,10 +615,11 @@ void particleCloud::computeForces
     {
         const double* row = heldRow(j);
         const vector Up(row[3], row[4], row[5]);
-        for (label k = start_[j]; k < start_[j + 1]; ++k)
+        const scalar beta = ownRow[j] >= 0 ? ownedBeta_[ownRow[j]] : heldBeta_[j];
+        for (label k = stencil_.start[j]; k < stencil_.start[j + 1]; ++k)
         {
-            const label c = cells_[k];
-            const scalar b = share*heldBeta_[j]*weights_[k]/V[c];
+            const label c = stencil_.cells[k];
+            const scalar b = share*beta*weights_[k]/V[c];
             K[c] += b;
             KU[c] += b*Up;
         }

@@ -8,10 +8,11 @@
     on the owner, which computes drag (implicit on the fluid side through
     Ksl, its coefficient sent back to the copies) plus the pressure-gradient
     force -V_p grad(p) (which holds the buoyancy with the local mixture
-    density, since p includes rho g h), and sets the force in LIGGGHTS. The void fraction is
-    rebuilt once, for the fluid, at the step's last exchange; the fluid's
-    Ksl is the mean of the step's exchanges. The CFD step may be a whole
-    number of exchanges, or an exchange a whole number of CFD steps.
+    density, since p includes rho g h), and sets the force in LIGGGHTS.
+    The void fraction is rebuilt once, for the fluid, at the step's last
+    exchange; the fluid's Ksl is the mean of the step's exchanges. The CFD
+    step may be a whole number of exchanges, or an exchange a whole number
+    of CFD steps.
 
     The slip velocity and eps come from the stencil average (a large stencil
     keeps a lone particle from seeing its own wake); density, viscosity and
@@ -46,7 +47,6 @@
 #include "phaseTimer.H"
 #include "particleMap.H"
 
-#include <unordered_map>
 #include <vector>
 
 namespace Foam
@@ -82,39 +82,60 @@ class particleCloud
     volScalarField& Ksl_;
     volVectorField& KslUs_;
 
+    //- The particles this rank owns, rows of heldColumns (below), and how
+    //  far their stencils reach
+    particleMap map_;
+    std::vector<double> owned_;
+    std::vector<double> reach_;
+
     //- The copies of particles this rank holds for its cells (its own and
     //  a halo of its neighbours'), rows of heldColumns: position, velocity,
     //  radius, tag, and how many ranks hold one
-    particleMap map_;
     std::vector<double> held_;
-    static const int heldValues = 8;
-    static const int heldColumns = heldValues + 1;
+    static const int heldColumns = 9;
     const double* heldRow(label j) const { return &held_[j*heldColumns]; }
 
-    // Stencils of the held particles, compressed rows: particle j owns
-    // cells_[start_[j] .. start_[j+1]); weights_ are normalised over all
-    // ranks, raw_ as the void fraction model gave them
-    DynamicList<label> cells_;
-    DynamicList<scalar> weights_;
-    DynamicList<scalar> raw_;
-    labelList start_;
+    //- The stencils of the held particles (compressed rows: particle j
+    //  owns cells[start[j] .. start[j+1]), raw weights as the void fraction
+    //  model gave them) and what decides whether one may be kept
+    struct stencils
+    {
+        DynamicList<label> cells;
+        DynamicList<scalar> raw;
+        std::vector<label> start;
+        //- Cell holding the centre on this rank, -1 elsewhere
+        std::vector<label> centreCell;
+        //- Where it was built, for which radius, how far it may move
+        std::vector<vector> x;
+        std::vector<scalar> r;
+        std::vector<scalar> margin;
+        std::vector<int> tag;
 
-    // A particle keeps its stencil while it has moved less than its margin
-    // along every axis since the stencil was built: then none of the points
-    // the model looked at has crossed a cell face (lattice meshes only).
-    // Found by tag: the held rows come in a new order at every exchange.
-    std::unordered_map<int, label> heldAt_;
-    List<vector> stencilX_;
-    scalarList stencilR_;
-    scalarList margin_;
+        //- Empty, storage kept
+        void clear();
+        void swap(stencils& other);
+    };
+
+    // This exchange's and the last one's (their storage is reused). A
+    // particle keeps its stencil while it has moved less than its margin
+    // along every axis since the stencil was built: then none of the
+    // points the model looked at has crossed a cell face (lattice meshes
+    // only). Its last row is found through its tag (slotOfTag_, one label
+    // per DEM tag, checked against the row's tag): held rows change order
+    // between exchanges.
+    stencils stencil_;
+    stencils lastStencil_;
+    std::vector<label> slotOfTag_;
     label stencilsBuilt_;
     label stencilsKept_;
 
-    // Cell holding each held particle's centre on this rank, -1 elsewhere
-    labelList centreCell_;
+    //- Weights of stencil_.cells normalised over all ranks
+    std::vector<scalar> weights_;
 
     // Per-particle sums of the held copies, on the owner, and the drag
     // coefficient the owner sends back
+    std::vector<double> heldWeightSums_;
+    std::vector<double> ownedWeightSums_;
     std::vector<double> heldSums_;
     std::vector<double> ownedSums_;
     std::vector<double> ownedBeta_;

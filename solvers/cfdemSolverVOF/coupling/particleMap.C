@@ -67,15 +67,12 @@ bool particleMap::reaches(int p, const double x[3], double reach) const
 void particleMap::distribute
 (
     const int n,
-    const double* const* x,
-    const double* reach,
-    const std::vector<double>& ownerValues,
-    const int nv,
-    std::vector<double>& heldValues
+    std::vector<double>& ownerRows,
+    const int k,
+    const std::vector<double>& reach,
+    std::vector<double>& heldRows
 )
 {
-    const int k = nv + 1;
-    std::vector<double> rows(std::size_t(n)*k);
     for (int p = 0; p < nProcs_; ++p)
     {
         all_.own[p].clear();
@@ -85,17 +82,17 @@ void particleMap::distribute
     }
     for (int i = 0; i < n; ++i)
     {
+        double* row = &ownerRows[std::size_t(i)*k];
         int holders = 0;
         for (int p = 0; p < nProcs_; ++p)
         {
-            if (reaches(p, x[i], reach[i]))
+            if (reaches(p, row, reach[i]))
             {
                 all_.own[p].push_back(i);
                 ++holders;
             }
         }
-        std::copy_n(&ownerValues[std::size_t(i)*nv], nv, &rows[std::size_t(i)*k]);
-        rows[std::size_t(i)*k + nv] = holders;
+        row[k - 1] = holders;
     }
 
     std::vector<int> sendCount(nProcs_), recvCount(nProcs_);
@@ -113,21 +110,26 @@ void particleMap::distribute
         }
     }
 
-    heldValues.resize(std::size_t(nHeld_)*k);
-    forward(all_, rows.data(), k, heldValues.data());
+    heldRows.resize(std::size_t(nHeld_)*k);
+    forward(all_, ownerRows.data(), k, heldRows.data());
+    ownRow_.assign(nHeld_, -1);
+    for (std::size_t j = 0; j < all_.own[myRank_].size(); ++j)
+    {
+        ownRow_[all_.held[myRank_][j]] = all_.own[myRank_][j];
+    }
 
     for (int p = 0; p < nProcs_; ++p)
     {
         for (const int i : all_.own[p])
         {
-            if (rows[std::size_t(i)*k + nv] > 1.5)
+            if (ownerRows[std::size_t(i)*k + k - 1] > 1.5)
             {
                 shared_.own[p].push_back(i);
             }
         }
         for (const int j : all_.held[p])
         {
-            if (heldValues[std::size_t(j)*k + nv] > 1.5)
+            if (heldRows[std::size_t(j)*k + k - 1] > 1.5)
             {
                 shared_.held[p].push_back(j);
             }
@@ -174,7 +176,8 @@ void particleMap::forward
     const links& l,
     const double* owner,
     const int k,
-    double* held
+    double* held,
+    const bool self
 ) const
 {
     for (int p = 0; p < nProcs_; ++p)
@@ -182,7 +185,7 @@ void particleMap::forward
         const std::vector<int>& own = l.own[p];
         if (p == myRank_)
         {
-            for (std::size_t j = 0; j < own.size(); ++j)
+            for (std::size_t j = 0; self && j < own.size(); ++j)
             {
                 std::copy_n(owner + std::size_t(own[j])*k, k,
                     held + std::size_t(l.held[p][j])*k);
@@ -216,7 +219,8 @@ void particleMap::reverse
     const links& l,
     const double* held,
     const int k,
-    double* owner
+    double* owner,
+    const bool self
 ) const
 {
     for (int p = 0; p < nProcs_; ++p)
@@ -224,7 +228,7 @@ void particleMap::reverse
         const std::vector<int>& held_p = l.held[p];
         if (p == myRank_)
         {
-            for (std::size_t j = 0; j < held_p.size(); ++j)
+            for (std::size_t j = 0; self && j < held_p.size(); ++j)
             {
                 const double* a = held + std::size_t(held_p[j])*k;
                 double* b = owner + std::size_t(l.own[p][j])*k;

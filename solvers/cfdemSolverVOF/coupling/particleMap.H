@@ -51,6 +51,7 @@ private:
     links all_;
     links shared_;
     int nHeld_;
+    std::vector<int> ownRow_;
 
     mutable std::vector<std::vector<double>> sendBuf_;
     mutable std::vector<std::vector<double>> recvBuf_;
@@ -68,21 +69,29 @@ public:
     //- Whether a point lies within reach of rank p's cells
     bool reaches(int p, const double x[3], double reach) const;
 
-    //- Decide where the n owned particles go (reach[i] around x[i]), then
-    //  send each, once to every rank that holds it, its nv values from
-    //  ownerValues (row i), followed by the number of ranks holding it. The
-    //  copies' rows arrive in heldValues (nv + 1 columns). Collective.
-    void distribute(int n, const double* const* x, const double* reach,
-        const std::vector<double>& ownerValues, int nv,
-        std::vector<double>& heldValues);
+    //- Decide where the n owned particles go (reach[i] around the point
+    //  in the first three columns of row i of ownerRows, k columns), write
+    //  into each row's last column how many ranks hold it, and send each
+    //  row once to every rank that holds it: the copies' rows arrive in
+    //  heldRows, in the order of the links. Collective.
+    void distribute(int n, std::vector<double>& ownerRows, int k,
+        const std::vector<double>& reach, std::vector<double>& heldRows);
 
     int nHeld() const { return nHeld_; }
 
-    //- Owners' rows (k columns) to their copies' rows
-    void forward(const links& l, const double* owner, int k, double* held) const;
+    //- Owners' rows (k columns) to their copies' rows; without self, only
+    //  the copies other ranks own
+    void forward(const links& l, const double* owner, int k, double* held,
+        bool self = true) const;
 
-    //- Copies' rows (k columns) added onto their owners' rows
-    void reverse(const links& l, const double* held, int k, double* owner) const;
+    //- Copies' rows (k columns) added onto their owners' rows; without
+    //  self, only the copies of other ranks' particles
+    void reverse(const links& l, const double* held, int k, double* owner,
+        bool self = true) const;
+
+    //- For each held copy, its row among this rank's own particles, or -1
+    //  for a copy of another rank's
+    const std::vector<int>& ownRow() const { return ownRow_; }
 
     const links& all() const { return all_; }
     const links& shared() const { return shared_; }
