@@ -149,3 +149,22 @@ def test_water_and_tank_height_are_checked():
     assert refused("fluid.tank_height=0.05", "fluid.water_depth=0.04")[0].startswith("fluid.tank_height:")
     warn = make_plan(submerged("collapse", "fluid.water_depth=0.04"), 1).warnings
     assert any(w.startswith("fluid.water_depth:") for w in warn)
+
+
+def test_cfd_cells_follow_the_dem_slabs_so_each_rank_couples_its_own_grains():
+    import numpy as np
+
+    from cfdemrun.coupled.granular import slab_ranks
+
+    scene = submerged()
+    plan = make_plan(scene, 2)
+    release = plan.stages[1]
+    cut = (release.box.lo[0] + release.box.hi[0]) / 2   # LIGGGHTS' uniform x slabs
+    x = (np.arange(plan.fluid.cells[0]) + 0.5) * scene.fluid.cell
+    centres = np.column_stack([x, np.zeros_like(x), np.zeros_like(x)])
+    ranks = slab_ranks(plan, centres)
+    assert list(ranks) == [int(c >= cut) for c in x]
+    assert 0 < ranks.sum() < len(x)
+    # serial, or a DEM grid that no cell reaches: the template's simple decomposition
+    assert slab_ranks(make_plan(scene, 1), centres) is None
+    assert slab_ranks(plan, centres[x < cut]) is None

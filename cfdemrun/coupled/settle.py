@@ -40,7 +40,8 @@ FIELD_RANGES = {
     "exchanges_per_cfd_step": (1, 100, True), "n_correctors": (1, 10, True), "n_outer": (1, 10, True),
     "n_particles": (1, 100_000, True),
 }
-# Cells a bead case may have: ~1 kB each for the solver, a few GB on this kind of machine
+# Cells a bead case may have (a bound, not a measurement: OpenFOAM takes of the order of 1 kB a
+# cell, so this is a few GB)
 MAX_CELLS = 2_000_000
 
 
