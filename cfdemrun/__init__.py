@@ -2,14 +2,16 @@
 
 Notebook use::
 
-    from cfdemrun import run, scene_from_preset
+    from . import run, scene_from_preset
     result = run(scene_from_preset("collapse", {"material.friction_wall": 0.2}), "runs/pw02", np=2)
     result.runout.plot(x="T", y="runout")
 """
-from .api import Result, run
-from .errors import RunError, SceneError
-from .plan import make_plan
-from .scene import Scene, apply_sets, build_scene, load_preset
+from cfdemrun.errors import RunError, SceneError
+from cfdemrun.families.granular.plan import make_plan
+from cfdemrun.families.granular.scene import Scene, build_scene, load_preset
+from cfdemrun.families.granular.stages import run
+from cfdemrun.rundir import Result
+from cfdemrun.scenefile import apply_sets
 
 
 def scene_from_preset(name: str, overrides: dict | None = None) -> Scene:

@@ -7,10 +7,11 @@ from pathlib import Path
 
 import click
 
-from . import api
-from .errors import RunError, SceneError
-from .plan import make_plan
-from .scene import apply_sets, build_scene, load_preset, load_yaml
+from cfdemrun.errors import RunError, SceneError
+from cfdemrun.families.granular import stages as api
+from cfdemrun.families.granular.plan import make_plan
+from cfdemrun.families.granular.scene import build_scene, load_preset, load_yaml
+from cfdemrun.scenefile import apply_sets
 
 
 def _fail(exc: Exception) -> None:
@@ -115,7 +116,7 @@ def slide(submerged, nranks, out, sets, dry_run, force, resume):
 @click.option("--label", "labels", multiple=True, help="legend label per run, in order [default: scene name]")
 def compare(runs, png, labels):
     """Runout against T of finished runs on the same axes (e.g. dry vs submerged)."""
-    from .compare import compare_runs
+    from cfdemrun.studies.compare import compare_runs
 
     try:
         table = compare_runs(list(runs), png, list(labels))
@@ -141,7 +142,7 @@ def run_file(scene_file, nranks, out, sets, dry_run, force, resume):
 @main.command()
 def doctor():
     """Versions of every engine, what is missing and the command that fixes it."""
-    from .doctor import checks
+    from cfdemrun.engines.doctor import checks
 
     rows = checks()
     for row in rows:
@@ -162,9 +163,9 @@ def _preset(name: str) -> dict:
 @common_options
 def dambreak(cell, two_d, nranks, out, sets, dry_run, force, resume):
     """Dam break of Lobovsky et al. 2014 (SCENES.md scene 3): interFoam VOF only, no DEM."""
-    from .dambreak import api as dambreak_api
-    from .dambreak.plan import make_plan as make_dambreak_plan
-    from .dambreak.scene import build_scene as build_dambreak_scene
+    from cfdemrun.families.dambreak import stages as dambreak_api
+    from cfdemrun.families.dambreak.plan import make_plan as make_dambreak_plan
+    from cfdemrun.families.dambreak.scene import build_scene as build_dambreak_scene
 
     def make_data():
         data = apply_sets({}, list(sets))
@@ -197,7 +198,7 @@ def dambreak(cell, two_d, nranks, out, sets, dry_run, force, resume):
 @click.option("--force", is_flag=True, help="replace an existing run directory")
 def settle(nranks, out, sets, force):
     """One glass bead falling from air into water (scene 4): coupled cfdemSolverVOF."""
-    from .coupled.settle import case_from_overrides, settle as run_settle
+    from cfdemrun.families.bead.settle import case_from_overrides, settle as run_settle
 
     try:
         summary = run_settle(out, nranks, case_from_overrides(list(sets)), force=force)
@@ -222,7 +223,7 @@ def settle(nranks, out, sets, force):
               help="run here, or write a Slurm job array (sweep.sbatch) and run nothing")
 def sweep(sweep_file, nranks, out, jobs, executor):
     """Run a parameter sweep (base scene + grid:/zip:); finished points are skipped on rerun."""
-    from . import sweep as sweep_mod
+    from cfdemrun.studies import sweep as sweep_mod
 
     try:
         sw = sweep_mod.load_sweep(sweep_file)
@@ -250,8 +251,8 @@ def sweep(sweep_file, nranks, out, jobs, executor):
 def stress(scene, nranks, out, jobs):
     """Stress map of a tiny dry collapse (DEM settings) or a small submerged one (coupling
     settings): which settings the preflight refuses, which diverge."""
-    from .stress import stress_collapse
-    from .stress_coupled import stress_submerged
+    from cfdemrun.studies.stress import stress_collapse
+    from cfdemrun.studies.stress_coupled import stress_submerged
 
     out = out or Path("bench-results") / f"stress-{scene}"
     run_map = stress_submerged if scene == "collapse_submerged" else stress_collapse
@@ -288,7 +289,7 @@ def bench(scene, out, tolerance, jobs):
     2 ranks."""
     out = out or Path("bench-results") / f"bench-{scene}"
     if scene == "scaling":
-        from .bench_scaling import bench_scaling
+        from cfdemrun.studies.bench_scaling import bench_scaling
 
         table, info = _or_fail(bench_scaling, out, echo=click.echo)
         click.echo(f"results: {out / 'scaling.csv'}, {out / 'scaling.png'}, {out / 'scaling.json'}")
@@ -298,7 +299,7 @@ def bench(scene, out, tolerance, jobs):
         click.echo(f"  2-rank speed-up: {info['speedup_2_ranks']}")
         return
     if scene == "dem_speed":
-        from .bench_dem import bench_dem_speed
+        from cfdemrun.studies.bench_dem import bench_dem_speed
 
         table, _ = _or_fail(bench_dem_speed, out, echo=click.echo)
         click.echo(f"results: {out / 'dem_speed.csv'}, {out / 'dem_speed.json'}")
@@ -306,7 +307,7 @@ def bench(scene, out, tolerance, jobs):
                    .to_string(index=False))
         return
     if scene == "static_bed":
-        from .bench_static import bench_static_bed
+        from cfdemrun.studies.bench_static import bench_static_bed
 
         _, info = _or_fail(bench_static_bed, out, echo=click.echo)
         click.echo(f"results: {out / 'static_bed.csv'}, {out / 'static_bed.png'}, {out / 'static_bed.json'}")
@@ -315,7 +316,7 @@ def bench(scene, out, tolerance, jobs):
                        f"{v['p99_speed_m_s']:.2g}, water in bed {v['fluid_max_in_bed_m_s']:.2g} m/s from T = 2)")
         return
     if scene == "collapse_submerged":
-        from .bench_coupled import bench_submerged
+        from cfdemrun.studies.bench_coupled import bench_submerged
 
         table, info = _or_fail(bench_submerged, out, tolerance, echo=click.echo)
         click.echo(f"results: {out / 'bench.csv'}, {out / 'pareto.png'}, {out / 'bench.json'}")
@@ -325,7 +326,7 @@ def bench(scene, out, tolerance, jobs):
         click.echo(f"  recommended: {info['recommended']}")
         return
     if scene == "dambreak":
-        from .dambreak.bench import CELLS, mesh_study, recommend
+        from cfdemrun.studies.dambreak_bench import CELLS, mesh_study, recommend
 
         table = _or_fail(mesh_study, out, CELLS, "2d", np=1)
         click.echo(f"results: {out / 'dambreak_mesh_study.csv'} and .png")
@@ -335,7 +336,7 @@ def bench(scene, out, tolerance, jobs):
                    f"  recommended: cell {rec['cell_m'] * 1e3:g} mm ({rec['criterion']}: "
                    f"{rec['peak_pstar_S1']:.2f}), {rec['wall_time_s']:.0f} s")
         return
-    from .bench import bench_collapse
+    from cfdemrun.studies.bench import bench_collapse
 
     table, info = _or_fail(bench_collapse, out, tolerance, jobs, echo=click.echo)
     click.echo(f"results: {out / 'bench.csv'}, {out / 'pareto.png'}, {out / 'bench.json'}")

@@ -4,8 +4,8 @@ import pytest
 
 import json
 
-from cfdemrun.bench_scaling import PHASES, growth, per_exchange, scaling_scenes, share_settled_column
-from cfdemrun.plan import make_plan
+from cfdemrun.studies.bench_scaling import PHASES, growth, per_exchange, scaling_scenes, share_settled_column
+from cfdemrun.families.granular.plan import make_plan
 
 
 def test_sizes_share_the_mesh_step_and_grow_the_beads():

@@ -9,8 +9,9 @@ import shutil
 
 import pytest
 
-from cfdemrun.coupled import analytic
-from cfdemrun.coupled.settle import SettleCase, render, run, settle, solver_path
+from cfdemrun.families.bead import analytic
+from cfdemrun.families.bead.settle import SettleCase, render, run, settle
+from cfdemrun.engines.cfdem import solver_path
 from cfdemrun.errors import RunError
 
 pytestmark = [

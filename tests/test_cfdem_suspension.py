@@ -9,8 +9,8 @@ import shutil
 import numpy as np
 import pytest
 
-from cfdemrun.coupled.settle import solver_path
-from cfdemrun.coupled.suspension import SuspensionCase, read_water_volume, suspension
+from cfdemrun.engines.cfdem import solver_path
+from cfdemrun.families.bead.suspension import SuspensionCase, read_water_volume, suspension
 
 pytestmark = [
     pytest.mark.skipif(not solver_path().exists(), reason="build/bin/cfdemSolverVOF missing (scripts/build_solver.sh)"),

@@ -9,12 +9,13 @@ import pytest
 from click.testing import CliRunner
 
 from cfdemrun.cli import main
-from cfdemrun.dambreak import foamio, reference
-from cfdemrun.dambreak.plan import make_plan
-from cfdemrun.dambreak.post import front_position
-from cfdemrun.dambreak.render import render_case
-from cfdemrun.dambreak.scene import build_scene
-from cfdemrun.foam_watch import FoamLogWatch
+from cfdemrun.io import foam as foamio
+from cfdemrun.families.dambreak import reference
+from cfdemrun.families.dambreak.plan import make_plan
+from cfdemrun.families.dambreak.post import front_position
+from cfdemrun.families.dambreak.case import render_case
+from cfdemrun.families.dambreak.scene import build_scene
+from cfdemrun.engines.watch import FoamLogWatch
 from cfdemrun.errors import SceneError
 from cfdemrun.physics import G
 
@@ -148,7 +149,7 @@ def coarse_run(tmp_path_factory):
 
     maxCo 0.5 instead of the default 0.2 keeps it near a minute; the checks below do not need
     the resolved impact peak."""
-    from cfdemrun.dambreak.api import run
+    from cfdemrun.families.dambreak.stages import run
 
     scene = build_scene({"name": "dambreak_smoke", "mesh": {"cell": 0.02}, "end_T": 3.2,
                          "numerics": {"max_courant": 0.5, "max_alpha_courant": 0.5},
@@ -227,7 +228,7 @@ def test_cli_runs_and_refuses_to_overwrite(tmp_path):
 
 
 def test_mesh_study_reuses_finished_runs_and_tabulates(tmp_path):
-    from cfdemrun.dambreak import bench
+    from cfdemrun.studies import dambreak_bench as bench
 
     cell = 0.015
     name = f"dambreak_2d_{cell * 1e3:g}mm"
@@ -262,7 +263,7 @@ def test_fluid_only_scene_starts_no_dem(coarse_run):
 def test_mesh_recommendation_is_the_cheapest_inside_the_band():
     import pandas as pd
 
-    from cfdemrun.dambreak.bench import recommend
+    from cfdemrun.studies.dambreak_bench import recommend
 
     t = pd.DataFrame({"cell_m": [0.015, 0.01, 0.005], "wall_time_s": [60, 300, 3000],
                       "peak_in_band": [False, True, True], "peak_pstar_S1": [1.5, 2.6, 2.7]})

@@ -9,8 +9,9 @@ import time
 import numpy as np
 import pytest
 
-from cfdemrun import api
-from cfdemrun.scene import apply_sets, build_scene, load_preset
+from cfdemrun.families.granular import stages as api
+from cfdemrun.families.granular.scene import build_scene, load_preset
+from cfdemrun.scenefile import apply_sets
 
 from small_scenes import SMALL_COLLAPSE, SMALL_SLIDE, needs_liggghts, start_interruptible
 

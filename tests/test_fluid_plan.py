@@ -6,8 +6,9 @@ import pandas as pd
 import pytest
 
 from cfdemrun.errors import SceneError
-from cfdemrun.plan import make_plan
-from cfdemrun.scene import apply_sets, build_scene, load_preset
+from cfdemrun.families.granular.plan import make_plan
+from cfdemrun.families.granular.scene import build_scene, load_preset
+from cfdemrun.scenefile import apply_sets
 
 REFDATA = Path(__file__).resolve().parents[1].parent / "shared" / "refdata"
 
@@ -94,7 +95,7 @@ def test_cells_smaller_than_grains_are_refused():
 
 
 def test_bed_coupling_number_is_checked_with_the_filter_off_and_void_fraction_floor_always():
-    from cfdemrun.fluid_plan import MAX_BED_COUPLING, bed_coupling_number
+    from cfdemrun.families.granular.fluid_plan import MAX_BED_COUPLING, bed_coupling_number
 
     scene = submerged("collapse")
     plan = make_plan(scene, 1)
@@ -118,7 +119,7 @@ def test_bed_coupling_number_is_checked_with_the_filter_off_and_void_fraction_fl
 
 
 def test_auto_exchanges_per_cfd_step_follow_the_fluids_limits():
-    from cfdemrun.fluid_plan import AUTO_COURANT, AUTO_MAX_EXCHANGES
+    from cfdemrun.families.granular.fluid_plan import AUTO_COURANT, AUTO_MAX_EXCHANGES
 
     slide = make_plan(submerged("slide"), 1).fluid
     assert slide.exchanges_per_cfd_step == 2 and slide.courant <= AUTO_COURANT  # sqrt(2 g h) = 1.98 m/s
@@ -154,7 +155,7 @@ def test_water_and_tank_height_are_checked():
 def test_cfd_cells_follow_the_dem_slabs_so_each_rank_couples_its_own_grains():
     import numpy as np
 
-    from cfdemrun.coupled.granular import slab_ranks
+    from cfdemrun.families.granular.coupled import slab_ranks
 
     scene = submerged()
     plan = make_plan(scene, 2)

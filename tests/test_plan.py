@@ -5,8 +5,9 @@ import pandas as pd
 import pytest
 
 from cfdemrun import physics
-from cfdemrun.plan import Box, make_plan, processor_grid
-from cfdemrun.scene import apply_sets, build_scene, load_preset
+from cfdemrun.families.granular.plan import Box, make_plan, processor_grid
+from cfdemrun.families.granular.scene import build_scene, load_preset
+from cfdemrun.scenefile import apply_sets
 
 REFDATA = Path(__file__).resolve().parents[1].parent / "shared" / "refdata"
 
@@ -73,7 +74,7 @@ def test_events_are_ordered_and_gate_removed_after_it_clears_the_column():
 
 
 def test_settle_friction_applies_to_the_settling_stage_only(tmp_path):
-    from cfdemrun import render
+    from cfdemrun.families.granular import case as render
 
     scene = collapse("numerics.settle_friction=0.05")
     plan = make_plan(scene, 1)

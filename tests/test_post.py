@@ -2,9 +2,9 @@
 import numpy as np
 import pytest
 
-from cfdemrun.dumps import frames, read_frame
+from cfdemrun.io.dumps import frames, read_frame
 from cfdemrun.post import mass
-from cfdemrun.vtk import write_particles
+from cfdemrun.io.vtk import write_particles
 
 D = 1e-3
 

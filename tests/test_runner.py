@@ -4,7 +4,7 @@ import sys
 import pytest
 
 from cfdemrun.errors import RunError
-from cfdemrun.runner import Thermo, ThermoTail, Watch, run_engine
+from cfdemrun.engines.process import Thermo, ThermoTail, Watch, run_engine
 
 
 def test_watch_flags_nan_runaway_energy_and_lost_particles():
@@ -50,7 +50,7 @@ def test_thermo_tail_reads_only_new_complete_lines(tmp_path):
 
 
 def test_dem_rate_sums_every_loop_of_a_log(tmp_path):
-    from cfdemrun.bench_dem import loop_rate
+    from cfdemrun.studies.bench_dem import loop_rate
 
     log = tmp_path / "log.liggghts"
     log.write_text("Step Atoms KinEng CPU\n"

@@ -2,8 +2,9 @@
 import pytest
 
 from cfdemrun.errors import SceneError
-from cfdemrun.plan import make_plan
-from cfdemrun.scene import apply_sets, build_scene, coerce_numbers, load_preset, load_yaml
+from cfdemrun.families.granular.plan import make_plan
+from cfdemrun.families.granular.scene import build_scene, load_preset, load_yaml
+from cfdemrun.scenefile import apply_sets, coerce_numbers
 
 
 def problems(*sets, preset="collapse"):

@@ -2,10 +2,10 @@
 the small column of cfdemrun.bench_static, T = 8): grains and pore water keep still, as dry."""
 import pytest
 
-from cfdemrun import api
-from cfdemrun.bench_static import FROM_T, MAX_MEAN_SPEED, MAX_P99_SPEED, MAX_WATER_SPEED_IN_BED, static_bed_scene, worst_from
-from cfdemrun.coupled.settle import solver_path
-from cfdemrun.post.bed import bed_motion
+from cfdemrun.families.granular import stages as api
+from cfdemrun.studies.bench_static import FROM_T, MAX_MEAN_SPEED, MAX_P99_SPEED, MAX_WATER_SPEED_IN_BED, static_bed_scene, worst_from
+from cfdemrun.engines.cfdem import solver_path
+from cfdemrun.families.granular.bed import bed_motion
 
 from small_scenes import needs_liggghts
 

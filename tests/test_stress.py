@@ -7,9 +7,9 @@ from click.testing import CliRunner
 
 from cfdemrun.cli import main
 from cfdemrun.errors import RunError
-from cfdemrun.runner import Thermo, Watch
-from cfdemrun.stress import classify, criterion, stress_collapse, stress_points, tiny_collapse
-from cfdemrun.sweep import Point, resolve
+from cfdemrun.engines.process import Thermo, Watch
+from cfdemrun.studies.stress import classify, criterion, stress_collapse, stress_points, tiny_collapse
+from cfdemrun.studies.sweep import Point, resolve
 
 from small_scenes import needs_liggghts
 
@@ -43,7 +43,7 @@ def test_classify_outcomes():
 
 
 def test_classify_coupled_outcomes():
-    from cfdemrun.foam_watch import FoamLogWatch
+    from cfdemrun.engines.watch import FoamLogWatch
 
     ok = Point({}, None, "k")
     done = {"state": "done", "summary": {"final_runout": 0.3}, "particles": {"conserved": True}}
@@ -58,7 +58,7 @@ def test_classify_coupled_outcomes():
 
 
 def test_coupled_stress_grid_spans_both_sides_of_the_preflight():
-    from cfdemrun.stress_coupled import coupled_stress_points, tiny_submerged
+    from cfdemrun.studies.stress_coupled import coupled_stress_points, tiny_submerged
 
     spec = coupled_stress_points()
     assert len(spec) >= 20

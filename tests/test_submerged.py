@@ -6,12 +6,12 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from cfdemrun import api
-from cfdemrun.coupled.settle import solver_path
-from cfdemrun.scene import apply_sets, build_scene, load_preset
+from cfdemrun.families.granular import stages as api
+from cfdemrun.engines.cfdem import solver_path
+from cfdemrun.families.granular.scene import build_scene, load_preset
+from cfdemrun.scenefile import apply_sets
 
-from small_scenes import (SMALL_COLLAPSE, SMALL_SUBMERGED_COLLAPSE, SMALL_SUBMERGED_SLIDE, needs_liggghts,
-                          start_interruptible)
+from small_scenes import SMALL_COLLAPSE, SMALL_SUBMERGED_COLLAPSE, SMALL_SUBMERGED_SLIDE, needs_liggghts, start_interruptible
 
 pytestmark = [needs_liggghts, pytest.mark.engine,
               pytest.mark.skipif(not solver_path().exists(), reason="cfdemSolverVOF not built (make setup)")]
@@ -45,9 +45,9 @@ def test_no_particle_lost_and_water_volume_conserved(runs):
 
 def test_smoothed_void_fraction_holds_the_grains_volume(runs):
     """The void fraction after the smoothing still accounts for every grain's volume."""
-    from cfdemrun.dambreak.foamio import read_internal_scalar, time_dirs
+    from cfdemrun.io.foam import read_internal_scalar, time_dirs
     from cfdemrun.physics import sphere_volume
-    from cfdemrun.post.fluid import cell_centres
+    from cfdemrun.families.granular.fluid_report import cell_centres
 
     res = runs["serial"]
     scene = res.path / "scene.yaml"
@@ -150,8 +150,8 @@ def test_submerged_slide_with_k_epsilon_writes_its_end_off_the_write_interval(tm
                                    SMALL_SUBMERGED_SLIDE + ["end_T=2.5", "outputs.profiles_T=[1,2]",
                                                             "fluid.turbulence=kEpsilon"]))
     res = api.run(scene, tmp_path / "slide", np=2, progress=False)
-    from cfdemrun.dambreak.foamio import time_dirs
-    from cfdemrun.plan import make_plan
+    from cfdemrun.io.foam import time_dirs
+    from cfdemrun.families.granular.plan import make_plan
 
     plan = make_plan(scene, 2)
     last = max(time_dirs(res.path / "cfd", "alpha.water"))
@@ -172,10 +172,10 @@ def test_diverging_coupled_run_is_stopped_within_one_coupling_interval(tmp_path,
     """A real blow-up: the packed bed coupled every 40 DEM steps without smoothing and without
     the void fraction filter, which the stress map saw diverge at T ~ 1 and the preflight (bed
     coupling number) refuses; the check is lifted here."""
-    from cfdemrun import fluid_plan
+    from cfdemrun.families.granular import fluid_plan
     from cfdemrun.errors import RunError
-    from cfdemrun.plan import make_plan
-    from cfdemrun.runner import parse_thermo
+    from cfdemrun.families.granular.plan import make_plan
+    from cfdemrun.engines.process import parse_thermo
 
     monkeypatch.setattr(fluid_plan, "MAX_BED_COUPLING", 1.0)
     scene = submerged("fluid.coupling_interval=40", "fluid.smoothing_length=0", "fluid.void_fraction_relaxation_time=0",

@@ -10,10 +10,9 @@ from click.testing import CliRunner
 
 from cfdemrun.cli import main
 from cfdemrun.errors import SceneError
-from cfdemrun.scene import build_scene, load_yaml
-from cfdemrun.bench import pareto, recommend
-from cfdemrun.sweep import (RUN, expand, is_done, load_sweep, parallel_points, point_key, resolve,
-                            run_points, sweep_from_dict)
+from cfdemrun.families.granular.scene import build_scene, load_yaml
+from cfdemrun.studies.bench import pareto, recommend
+from cfdemrun.studies.sweep import RUN, expand, is_done, load_sweep, parallel_points, point_key, resolve, run_points, sweep_from_dict
 
 from small_scenes import needs_liggghts
 

@@ -1,1 +1,0 @@
-"""Coupled CFD-DEM runs with cfdemSolverVOF (LIGGGHTS inside OpenFOAM)."""

@@ -1,0 +1,236 @@
+"""Launches engines, streams their logs to files, shows progress and stops a diverging run."""
+from __future__ import annotations
+
+import math
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+from cfdemrun.errors import RunError
+
+THERMO = re.compile(r"^\s*(\d+)\s+(\d+)\s+(\S+)\s+(\S+)\s*$")
+
+
+
+def engine_env() -> dict:
+    """Environment for LIGGGHTS/OpenFOAM under OpenMPI, also as root (CI runs as root)."""
+    env = dict(os.environ)
+    env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
+    env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+    env.setdefault("OMPI_MCA_rmaps_base_oversubscribe", "1")
+    # Idle ranks yield the core instead of spinning: concurrent runs on 2 cores stay usable.
+    env.setdefault("OMPI_MCA_mpi_yield_when_idle", "1")
+    env.setdefault("WM_PROJECT_DIR", "/usr/share/openfoam")
+    return env
+
+
+def mpi_command(nranks: int, argv: list[str]) -> list[str]:
+    """mpirun with unbound ranks (concurrent runs must not pile onto one core).
+
+    stdbuf keeps the engine's output line-buffered: LIGGGHTS otherwise loses its last
+    lines, the error message included, when MPI aborts.
+    """
+    return ["mpirun", "-np", str(nranks), "--bind-to", "none", "stdbuf", "-oL", "-eL", *argv]
+
+
+@dataclass
+class Thermo:
+    step: int
+    atoms: int
+    kinetic_energy: float
+
+
+class Watch:
+    """Checks on thermo lines that stop a run: NaN, runaway kinetic energy, lost particles."""
+
+    def __init__(self, max_kinetic_energy: float, atoms: int | None = None):
+        self.max_kinetic_energy = max_kinetic_energy
+        self.atoms = atoms
+
+    def check(self, t: Thermo) -> str | None:
+        if not math.isfinite(t.kinetic_energy):
+            return f"kinetic energy is {t.kinetic_energy} at step {t.step} (numerical blow-up)"
+        if t.kinetic_energy > self.max_kinetic_energy:
+            return (f"kinetic energy {t.kinetic_energy:.3g} J at step {t.step} exceeds the potential energy "
+                    f"available to the grains ({self.max_kinetic_energy:.3g} J): the DEM diverged")
+        if self.atoms is not None and t.atoms not in (0, self.atoms):
+            return f"particle count changed from {self.atoms} to {t.atoms} at step {t.step}"
+        return None
+
+
+def parse_thermo(line: str) -> Thermo | None:
+    m = THERMO.match(line)
+    if not m:
+        return None
+    try:
+        return Thermo(int(m.group(1)), int(m.group(2)), float(m.group(3)))
+    except ValueError:
+        return None
+
+
+class ThermoTail:
+    """Follows the LIGGGHTS log that a coupled solver writes beside its own and applies a Watch
+    to the thermo lines added since the last look: LIGGGHTS prints one after every coupling
+    step, so a DEM blow-up inside a coupled run is caught within one coupling interval."""
+
+    def __init__(self, log: Path, watch: Watch):
+        self.log, self.watch = log, watch
+        self._file = None
+        self._partial = ""
+
+    def check(self) -> str | None:
+        if self._file is None:
+            if not self.log.exists():
+                return None
+            self._file = open(self.log, errors="replace")
+        lines = (self._partial + self._file.read()).split("\n")
+        self._partial = lines.pop()
+        for line in lines:
+            t = parse_thermo(line)
+            reason = self.watch.check(t) if t else None
+            if reason:
+                return f"{reason}; DEM log: {self.log}"
+        return None
+
+    def close(self) -> None:
+        if self._file:
+            self._file.close()
+
+
+def run_engine(
+    argv: list[str],
+    cwd: Path,
+    log: Path,
+    label: str,
+    total_steps: int,
+    first_step: int = 0,
+    watch: Watch | None = None,
+    on_line: Callable[[str], str | None] | None = None,
+    show_progress: bool = True,
+    seconds_per_step: float | None = None,
+) -> float:
+    """Run one engine process to completion; returns its wall time in seconds.
+
+    on_line sees every log line; a string it returns stops the run with that reason.
+    """
+    if shutil.which(argv[0]) is None:
+        raise RunError(f"{label}: '{argv[0]}' is not installed; run 'make setup' (or 'cfdemrun doctor')")
+    start = time.monotonic()
+    with open(log, "w") as out:
+        proc = subprocess.Popen(argv, cwd=cwd, stdout=out, stderr=subprocess.STDOUT,
+                                env=engine_env(), start_new_session=True)
+    bar = Progress(label, total_steps, show_progress, seconds_per_step)
+    reason = None
+    try:
+        with open(log, errors="replace") as f:  # MPI aborts can leave stray bytes
+            while True:
+                line = f.readline()
+                if not line:
+                    if proc.poll() is not None:
+                        rest = f.read()
+                        for extra in rest.splitlines():
+                            reason = reason or _handle(extra, watch, bar, first_step, on_line)
+                        break
+                    time.sleep(0.2)
+                    continue
+                reason = _handle(line, watch, bar, first_step, on_line)
+                if reason:
+                    _kill(proc)
+                    break
+    except KeyboardInterrupt:
+        _kill(proc)
+        bar.close()
+        raise
+    bar.close()
+    wall = time.monotonic() - start
+    if reason:
+        raise RunError(f"{label}: stopped, {reason}; log: {log}")
+    if proc.returncode != 0:
+        raise RunError(f"{label}: engine failed (exit {proc.returncode}): {_first_error(log)}; log: {log}")
+    return wall
+
+
+def _handle(line, watch, bar, first_step, on_line):
+    """A log line: the hook's stop reason, or the thermo checks' (None: go on)."""
+    if on_line:
+        reason = on_line(line)
+        if reason:
+            return reason
+    t = parse_thermo(line)
+    if t is None:
+        return None
+    bar.update(t.step - first_step)
+    return watch.check(t) if watch else None
+
+
+def _kill(proc: subprocess.Popen) -> None:
+    try:
+        os.killpg(proc.pid, signal.SIGTERM)
+        proc.wait(timeout=10)
+    except (ProcessLookupError, subprocess.TimeoutExpired):
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+    proc.wait()
+
+
+def _first_error(log: Path) -> str:
+    lines = log.read_text(errors="replace").splitlines()
+    for line in lines:
+        if "Lost atoms" in line:
+            return (f"{line.strip()} - particles left the domain: the DEM step is too large for the "
+                    "contact stiffness, or a wall leaks")
+        if "ERROR" in line or "FOAM FATAL" in line:
+            return line.strip()
+    for line in lines:
+        if "Segmentation fault" in line or "signal" in line.lower():
+            return line.strip()
+    return (lines[-1].strip() if lines else "no output")
+
+
+class Progress:
+    """A rich progress bar on a terminal; a line every 10 % elsewhere (CI logs stay readable).
+
+    With seconds_per_step it shows the simulated time against the end time.
+    """
+
+    def __init__(self, label: str, total: int, enabled: bool, seconds_per_step: float | None = None):
+        self.total, self.label, self.enabled = max(total, 1), label, enabled
+        self.dt = seconds_per_step
+        self.tty = enabled and sys.stderr.isatty()
+        self.next_report = 0.1
+        self.start = time.monotonic()
+        if self.tty:
+            from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+            self.rich = Progress(TextColumn("{task.description}"), BarColumn(),
+                                 TextColumn("{task.percentage:>5.1f}%"), TimeRemainingColumn(),
+                                 transient=False)
+            self.task = self.rich.add_task(label, total=self.total)
+            self.rich.start()
+
+    def update(self, done: int) -> None:
+        if not self.enabled:
+            return
+        frac = min(max(done / self.total, 0.0), 1.0)
+        sim = f"  t = {done * self.dt:.4g} / {self.total * self.dt:.4g} s" if self.dt else ""
+        if self.tty:
+            self.rich.update(self.task, completed=done, description=self.label + sim)
+        elif frac >= self.next_report:
+            elapsed = time.monotonic() - self.start
+            eta = elapsed * (1 - frac) / frac if frac > 0 else float("nan")
+            print(f"  {self.label}: {frac:5.1%}{sim}  elapsed {elapsed:6.0f} s  ETA {eta:6.0f} s",
+                  file=sys.stderr, flush=True)
+            self.next_report = math.floor(frac * 10 + 1) / 10
+
+    def close(self) -> None:
+        if self.tty:
+            self.rich.stop()

@@ -1,0 +1,280 @@
+"""Submerged granular scenes (thesis 4.4.2, 4.4.3): the release stage run by cfdemSolverVOF.
+
+The DEM settles the mass dry first (the dry scenes' settle stage, LIGGGHTS alone); then the
+OpenFOAM case in <run>/cfd is meshed (blockMesh; for a slide, the cells under the incline are
+removed with topoSet + subsetMesh), the water is filled in with setFields, and the coupled
+solver runs LIGGGHTS as a library from the settled restart. The DEM writes its dumps into the
+run directory exactly as a dry release does, so the dry post-processing applies unchanged.
+"""
+from __future__ import annotations
+
+import os
+import re
+import shutil
+from pathlib import Path
+
+from cfdemrun.engines.cfdem import solver_path
+from cfdemrun.engines.process import ThermoTail, Watch, mpi_command, run_engine
+from cfdemrun.engines.watch import FoamLogWatch
+from cfdemrun.errors import RunError
+from cfdemrun.physics import G
+from cfdemrun.templates import environment, render_templates
+
+from . import case as render
+from .plan import Plan
+from .scene import Scene
+
+CFD_DIR = "cfd"
+RECONSTRUCTED = "(alpha.water U voidfraction)"
+
+
+def template_dirs(scene: Scene) -> list[str]:
+    dirs = ["cfdem/granular"]
+    if scene.fluid.turbulence == "kEpsilon":
+        dirs.append("cfdem/granular_kepsilon")
+    return dirs
+
+
+def _solid_boxes(scene: Scene, plan: Plan) -> list[tuple[float, float, float]]:
+    """One box per mesh column left of the toe, up to the incline at the column's centre:
+    a cell whose centre lies under the incline is removed (a staircase of the 45 degree wall)."""
+    from .geometry import incline_height
+
+    f = plan.fluid
+    boxes = []
+    for i in range(f.cells[0]):
+        x0, x1 = i * f.cell, (i + 1) * f.cell
+        top = incline_height(scene, 0.5 * (x0 + x1))
+        if top > 0:
+            boxes.append((x0, x1, top))
+    return boxes
+
+
+def context(scene: Scene, plan: Plan) -> dict:
+    fl, f, g = scene.fluid, plan.fluid, scene.geometry
+    # Turbulence starts from 1 % intensity of the velocity scale, mixing length of a cell.
+    k0 = 1.5 * (0.01 * f.velocity_scale) ** 2
+    return {
+        "box": [g.tank_length, g.width, fl.tank_height],
+        "cells": list(f.cells),
+        "water_depth": fl.water_depth,
+        "end_time": f.end_time,
+        "dt_cfd": f.dt,
+        "write_interval": f.write_interval,
+        "nranks": plan.np,
+        "cfd_grid": list(f.grid),
+        "water": {"rho": fl.water_density, "nu": fl.water_viscosity / fl.water_density},
+        "air": {"rho": fl.air_density, "nu": fl.air_viscosity / fl.air_density},
+        "sigma": fl.surface_tension,
+        "gravity": G,
+        "coupling_interval": f.coupling_interval,
+        "stop_at_rest": plan.rest["stop"],
+        "void_fraction_model": fl.void_fraction_model,
+        "smoothing_radius": 2 * f.cell,
+        "drag_model": fl.drag,
+        "void_fraction_min": fl.void_fraction_min,
+        "smoothing_length": fl.smoothing_length,
+        "void_fraction_relaxation_time": f.void_fraction_relaxation_time,
+        "particle_density": scene.material.density,
+        "gate": f.gate,
+        "turbulence": fl.turbulence,
+        "k_init": k0,
+        "epsilon_init": 0.09 ** 0.75 * k0 ** 1.5 / f.cell,
+        "solid_boxes": _solid_boxes(scene, plan) if g.kind == "slide" else [],
+    }
+
+
+def render_case(scene: Scene, plan: Plan, out: Path) -> Path:
+    """The OpenFOAM case, the DEM script and its events in <out>/cfd."""
+    case = out / CFD_DIR
+    render_templates(template_dirs(scene), context(scene, plan), case)
+    render.render_release(scene, plan, out, coupled_dir=case)
+    (case / "case.foam").touch()  # ParaView opens the fluid fields from this file
+    return case
+
+
+def _tool(case: Path, name: str, argv: list[str], walls: dict) -> None:
+    walls[name] = run_engine(argv, case, case / "logs" / f"{name}.log", name, 1, show_progress=False)
+
+
+def mesh_case(scene: Scene, plan: Plan, case: Path) -> dict:
+    """blockMesh, (topoSet + subsetMesh), 0.orig -> 0, setFields, (decomposePar)."""
+    (case / "logs").mkdir(exist_ok=True)
+    walls: dict = {}
+    _tool(case, "blockMesh", ["blockMesh"], walls)
+    if scene.geometry.kind == "slide":
+        _tool(case, "topoSet", ["topoSet"], walls)
+        _tool(case, "subsetMesh", ["subsetMesh", "fluid", "-patch", "walls", "-overwrite"], walls)
+    shutil.rmtree(case / "0", ignore_errors=True)
+    shutil.copytree(case / "0.orig", case / "0")
+    _tool(case, "setFields", ["setFields"], walls)
+    if plan.np > 1:
+        _align_decomposition(scene, plan, case)
+        _tool(case, "decomposePar", ["decomposePar", "-force"], walls)
+    return walls
+
+
+def slab_ranks(plan: Plan, centres):
+    """The DEM rank whose slab holds each cell centre, or None unless the release's DEM grid is
+    slabs along one axis and every slab holds cells. LIGGGHTS numbers slabs from the low end,
+    as decomposePar numbers processors, so CFD rank p then has the cells of DEM rank p."""
+    import numpy as np
+
+    release = plan.stages[1]
+    axes = [a for a in range(3) if release.grid[a] > 1]
+    if len(axes) != 1:
+        return None
+    a, n = axes[0], release.grid[axes[0]]
+    lo, hi = release.box.lo[a], release.box.hi[a]
+    ranks = np.clip(np.floor((centres[:, a] - lo) / ((hi - lo) / n)).astype(int), 0, n - 1)
+    return ranks if len(np.unique(ranks)) == n else None
+
+
+def _align_decomposition(scene: Scene, plan: Plan, case: Path) -> None:
+    """Give each CFD rank the cells of its DEM slab (constant/cellDecomposition): a particle is
+    then located and sampled on the rank that owns it, and the coupling's work is split as the
+    DEM's is (by mass). Otherwise (the template's simple slabs of equal cell counts) the rank
+    whose cells hold the grains would do all of it. The fluid's cells are split less evenly."""
+    from .fluid_report import cell_centres
+
+    ranks = slab_ranks(plan, cell_centres(case))
+    if ranks is None:
+        return
+    body = "\n".join(str(r) for r in ranks)
+    (case / "constant" / "cellDecomposition").write_text(
+        'FoamFile { version 2.0; format ascii; class labelList; object cellDecomposition; }\n'
+        f"{len(ranks)}\n(\n{body}\n)\n")
+    template = environment().get_template("cfdem/granular/system/decomposeParDict.j2")
+    (case / "system" / "decomposeParDict").write_text(
+        template.render(context(scene, plan) | {"cell_decomposition": "cellDecomposition"}))
+
+
+def run_release(scene: Scene, plan: Plan, out: Path, progress: bool, dem_watch: Watch,
+                start_step: int = 0) -> dict:
+    """Render, mesh and run the coupled release, or resume it from start_step (a DEM restart
+    written together with the CFD fields); returns wall times [s] by step."""
+    _solver_argv(plan)  # no solver: say so before meshing
+    case, walls = prepare_release(scene, plan, out, start_step)
+    walls["release"] = solve_release(plan, case, out / "log.release", progress, dem_watch)
+    if plan.np > 1:
+        _tool(case, "reconstructPar", ["reconstructPar", "-newTimes", "-fields", RECONSTRUCTED], walls)
+    return walls
+
+
+def _solver_argv(plan: Plan) -> list[str]:
+    solver = solver_path()
+    if not os.access(solver, os.X_OK):
+        raise RunError(f"cfdemSolverVOF not built at {solver}: run 'make setup'")
+    if plan.np > 1:
+        return mpi_command(plan.np, [str(solver), "-parallel"])
+    return ["stdbuf", "-oL", "-eL", str(solver)]
+
+
+def prepare_release(scene: Scene, plan: Plan, out: Path, start_step: int = 0) -> tuple[Path, dict]:
+    """The case ready for the solver: new (rendered and meshed) or cut back to start_step."""
+    case = out / CFD_DIR
+    if not start_step:
+        shutil.rmtree(case, ignore_errors=True)
+        case = render_case(scene, plan, out)
+        return case, mesh_case(scene, plan, case)
+    _drop_times_after(case, start_step * plan.timestep + 0.5 * plan.fluid.dt)
+    render_templates(template_dirs(scene), context(scene, plan), case)  # a later end (--resume extends)
+    for old in (out / "log.release", case / "log.liggghts"):
+        if old.exists():
+            old.rename(old.with_name(f"{old.name}.until_{start_step}"))
+    render.render_release(scene, plan, out, start_step, f"restart/release_{start_step}.restart", coupled_dir=case)
+    return case, {}
+
+
+def solve_release(plan: Plan, case: Path, log: Path, progress: bool, dem_watch: Watch) -> float:
+    """cfdemSolverVOF on a prepared case; returns its wall time [s]. The fluid log (NaN, FOAM
+    FATAL, Courant blow-up) and, at every CFD step, the DEM's thermo lines (NaN, runaway
+    kinetic energy) stop a diverging run within one coupling interval."""
+    argv = _solver_argv(plan)
+    fluid = FoamLogWatch(plan.fluid.end_time, "release (CFD-DEM)", progress)
+    dem = ThermoTail(case / "log.liggghts", dem_watch)
+
+    def on_line(line: str) -> str | None:
+        return fluid.check(line) or (dem.check() if line.startswith("Time =") else None)
+
+    try:
+        return run_engine(argv, case, log, "release (CFD-DEM)", 1, on_line=on_line, show_progress=False)
+    except RunError as exc:
+        dem_error = _dem_error(case / "log.liggghts")
+        if dem_error:
+            raise RunError(f"release (CFD-DEM): LIGGGHTS stopped: {dem_error}; logs: {log}, "
+                           f"{case / 'log.liggghts'}") from None
+        raise exc
+    finally:
+        fluid.close()
+        dem.close()
+
+
+def _field_roots(case: Path) -> list[Path]:
+    """Where time directories live: the case, and each processor directory of a parallel run."""
+    return [case, *sorted(case.glob("processor[0-9]*"))]
+
+
+def _times(root: Path) -> dict[float, Path]:
+    out = {}
+    for d in root.iterdir() if root.is_dir() else []:
+        try:
+            out[float(d.name)] = d
+        except ValueError:
+            continue
+    return out
+
+
+def _drop_times_after(case: Path, t: float) -> None:
+    for root in _field_roots(case):
+        for time, d in _times(root).items():
+            if time > t:
+                shutil.rmtree(d)
+
+
+def resume_step(plan: Plan, out: Path) -> int:
+    """Newest DEM step whose restart LIGGGHTS reported complete and whose CFD fields were
+    written on every rank (0: none, start the release again from the settled column)."""
+    from cfdemrun.io.logs import reported_restarts
+
+    case = out / CFD_DIR
+    roots = _field_roots(case)[1:] if plan.np > 1 else [case]
+    if not roots or len(roots) != plan.np:
+        return 0
+    for step in reported_restarts(out, case / "log.liggghts"):
+        t = step * plan.timestep
+        if all(any(abs(time - t) < 0.5 * plan.fluid.dt for time in _times(r)) for r in roots):
+            return step
+    return 0
+
+
+def _dem_error(log: Path) -> str:
+    if not log.exists():
+        return ""
+    for line in log.read_text(errors="replace").splitlines():
+        if line.startswith("ERROR"):
+            return line.strip()
+    return ""
+
+
+def release_logs(out: Path) -> list[Path]:
+    """The solver logs of the release in order: resumed parts first, then the current one."""
+    parts = sorted(out.glob("log.release.until_*"), key=lambda p: int(p.name.rsplit("_", 1)[1]))
+    return [log for log in [*parts, out / "log.release"] if log.exists()]
+
+
+def clipped_steps(out: Path) -> int:
+    """CFD steps in which the void fraction floor clipped particle volume."""
+    return sum(log.read_text(errors="replace").count("Coupling: void fraction floor") for log in release_logs(out))
+
+
+def water_volumes(out: Path) -> list[float]:
+    """sum(eps alpha1 V) of every CFD step the solver reported, in order, over resumed parts."""
+    pat = re.compile(r"^Water volume sum\(eps alpha1 V\) = (\S+)")
+    return [float(m.group(1)) for log in release_logs(out)
+            for line in log.read_text(errors="replace").splitlines() if (m := pat.match(line))]
+
+
+def written_times(case: Path) -> dict[float, Path]:
+    """Reconstructed time directories holding the fluid fields, by time [s]."""
+    return dict(sorted((t, d) for t, d in _times(case).items() if (d / "alpha.water").exists()))

@@ -1,0 +1,246 @@
+"""The fluid half of a submerged scene's plan: mesh, CFD step, coupling, gate, checks.
+
+cfdemSolverVOF runs the release stage: a CFD step of one or more exchanges (each a DEM coupling
+interval), on a uniform mesh one cell thick in y (the DEM slab's width), so the periodic DEM slab
+and the 2D flow see the same cross-section. Everything here is decided before anything is
+launched; unstable or impossible settings become one-line SceneErrors naming the field.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from cfdemrun import physics
+from cfdemrun.errors import SceneError
+
+from .scene import Scene
+
+# Largest particle diameter / cell size each void fraction model tolerates: the unresolved
+# model needs cells larger than grains. The solver's own limits (coupling/voidFractionModel.C),
+# except 'centre' in a moving packed bed: a grain crossing a face moves all its volume at once;
+# the stress map measured d / cell 0.16 stable, 0.32 diverged (the solver allows 0.35).
+MAX_DIAMETER_TO_CELL = {"centre": 0.2, "divided": 1.0, "bigParticle": 2.0}
+# The explicit exchange must be much faster than a grain's response to the fluid.
+MAX_COUPLING_OVER_RELAXATION = 0.1
+# Bed coupling number: the Ergun (viscous) drag of the packed bed over one CFD step per unit
+# grain mass, times (d / cell)^2 - how hard the pore pressure that one step's grain motion
+# builds in a cell pushes back on the grains in the next step. Without the void fraction filter
+# the stress map of the small submerged collapse packed to 0.61 (`cfdemrun stress
+# collapse_submerged`) ran stable up to 0.011 and diverged within T = 1.5 from 0.022 up (coupling
+# interval, cell and viscosity alike); the full-size slide packed to 0.61 diverged within 600 DEM
+# steps at 0.011. So 0.008, checked only with the filter off: with it, every one of those points
+# ran stable (coupling interval 40 and 80, cells of 1 and 1.25 mm, viscosity 0.01 Pa s, 8
+# exchanges per CFD step: numbers up to 0.06), the filter having removed that feedback.
+MAX_BED_COUPLING = 0.008
+# The densest a bed of monodisperse spheres packs (random close packing): a void fraction
+# floor above 1 - this clips every cell of a settled bed.
+RANDOM_CLOSE_PACKING = 0.64
+# The fluid sees the grains' void fraction through a first-order filter of this many pore water
+# relaxation times (scene default): the small packed column under still water stayed at rest with
+# 0.6 and 1.9 of them (1 and 3 ms; mean grain speed 8e-6 m/s, as dry) and moved at 4e-4 m/s
+# without (solvers/cfdemSolverVOF/README.md).
+RELAXATION_PER_PORE_TIME = 2.0
+# ... and no longer than this fraction of the time unit sqrt(h0 / g), or the fluid sees the grains
+# late: 0.16 T moved the small collapse's runout by 2 %.
+MAX_RELAXATION_OVER_T = 0.2
+# 'auto' exchanges per CFD step: the CFD step's Courant number at the velocity scale at most this,
+# and at most this many exchanges. Measured (docs/physics.md): the full-size submerged collapse on
+# 2 ranks, T = 0-4, with 1 / 2 / 4 exchanges of 10 DEM steps per CFD step (Courant 0.04 / 0.08 /
+# 0.16): runout at T = 4 0.267 / 0.270 / 0.275, the solver's time outside the DEM 56 / 42 / 32 s;
+# the small collapse to T = 8: final runout within 1 % of the finest point up to 4, 2.8 % at 8.
+AUTO_COURANT = 0.2
+AUTO_MAX_EXCHANGES = 4
+# Above the water, the fluid gate keeps rising this far before it is gone [cells].
+GATE_EXIT_CELLS = 2
+
+
+@dataclass
+class FluidPlan:
+    cell: float
+    cells: tuple[int, int, int]
+    dt: float
+    coupling_interval: int
+    exchanges_per_cfd_step: int
+    exchange_dt: float
+    end_time: float
+    write_interval: float
+    velocity_scale: float
+    courant: float
+    capillary_dt: float
+    relaxation_time: float
+    void_fraction_relaxation_time: float
+    grid: tuple[int, int, int]
+    gate: dict | None
+    incline: dict | None
+    models: dict
+    regime: dict
+
+
+def _whole_cells(length: float, cell: float) -> int | None:
+    n = round(length / cell)
+    return n if n >= 1 and abs(n * cell - length) <= 1e-9 + 1e-6 * cell else None
+
+
+def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: float,
+                    t_unit: float, nranks: int) -> FluidPlan:
+    f, m, g = scene.fluid, scene.material, scene.geometry
+    problems = []
+    cells = {}
+    for key, length in (("geometry.tank_length", g.tank_length), ("fluid.tank_height", f.tank_height),
+                        ("geometry.column_length", g.column_length)):
+        n = _whole_cells(length, f.cell)
+        if n is None:
+            lo = math.floor(length / f.cell) * f.cell
+            problems.append(f"{key}: {length:.6g} m must be a whole number of fluid.cell = {f.cell:.4g} m "
+                            f"(e.g. {lo:.6g} or {lo + f.cell:.6g})")
+        cells[key] = n
+    ratio = m.diameter / f.cell
+    limit = MAX_DIAMETER_TO_CELL[f.void_fraction_model]
+    if ratio > limit:
+        problems.append(f"fluid.cell: {f.cell:.4g} m is too small for particles of {m.diameter:.4g} m with the "
+                        f"'{f.void_fraction_model}' void fraction model (diameter / cell {ratio:.2f} must be "
+                        f"<= {limit}; cell >= {m.diameter / limit:.4g} m)")
+    if not 0 < f.water_depth < f.tank_height:
+        problems.append(f"fluid.water_depth: {f.water_depth:.4g} m must lie in (0, fluid.tank_height = "
+                        f"{f.tank_height:.4g} m)")
+    if mass_top + 4 * m.diameter > f.tank_height:
+        problems.append(f"fluid.tank_height: {f.tank_height:.4g} m must exceed the top of the granular mass by "
+                        f"4 diameters (>= {mass_top + 4 * m.diameter:.4g} m): grains above the mesh feel no fluid")
+
+    exchange_dt = f.coupling_interval * dt_dem
+    k = exchanges_per_cfd_step(scene, dt_dem)
+    dt = k * exchange_dt
+    # which key makes the CFD step too long: the exchange's when there is one per step
+    step_key = "fluid.exchanges_per_cfd_step" if k > 1 else "fluid.coupling_interval"
+
+    def fewer(limit_ratio: float) -> str:
+        """The largest setting of step_key within a limit the CFD step exceeds by limit_ratio."""
+        now = k if k > 1 else f.coupling_interval
+        return f"{step_key} <= {max(1, int(now / limit_ratio))}"
+
+    u_scale = velocity_scale(scene)
+    courant = u_scale * dt / f.cell
+    if courant > f.max_courant:
+        problems.append(
+            f"{step_key}: a CFD step of {dt:.3g} s gives a Courant number {courant:.2f} at {u_scale:.2f} m/s; "
+            f"allowed <= fluid.max_courant = {f.max_courant} ({fewer(courant / f.max_courant)})")
+    capillary = capillary_dt(scene)
+    if dt > capillary:
+        problems.append(f"{step_key}: the CFD step {dt:.3g} s exceeds the capillary limit "
+                        f"{capillary:.3g} s of {f.cell:.4g} m cells (Brackbill; {fewer(dt / capillary)})")
+    tau = m.density * m.diameter**2 / (18 * f.water_viscosity)
+    if exchange_dt > MAX_COUPLING_OVER_RELAXATION * tau:
+        problems.append(f"fluid.coupling_interval: the exchange interval {exchange_dt:.3g} s must stay below "
+                        f"{MAX_COUPLING_OVER_RELAXATION} x the grains' relaxation time {tau:.3g} s")
+    relax = void_fraction_relaxation_time(scene)
+    bed = bed_coupling_number(scene, dt)
+    if relax == 0 and bed > MAX_BED_COUPLING:
+        problems.append(f"{step_key}: the bed coupling number {bed:.3g} of a {f.cell:.4g} m cell and a "
+                        f"CFD step of {dt:.3g} s exceeds {MAX_BED_COUPLING} with the void fraction filter off (the "
+                        f"pore pressure feedback of the packed bed grows): {fewer(bed / MAX_BED_COUPLING)}, a larger "
+                        "fluid.cell or fluid.void_fraction_relaxation_time unset")
+    if relax > MAX_RELAXATION_OVER_T * t_unit:
+        problems.append(f"fluid.void_fraction_relaxation_time: {relax:.3g} s exceeds {MAX_RELAXATION_OVER_T} x the "
+                        f"time unit sqrt(h0 / g) = {t_unit:.3g} s: the fluid would see the grains too late "
+                        f"(allowed [0, {MAX_RELAXATION_OVER_T * t_unit:.3g}] s)")
+    if f.void_fraction_min > 1 - RANDOM_CLOSE_PACKING:
+        problems.append(f"fluid.void_fraction_min: {f.void_fraction_min} clips every cell of a settled bed "
+                        f"(void fraction down to {1 - RANDOM_CLOSE_PACKING:.2f}); allowed (0, {1 - RANDOM_CLOSE_PACKING:.2f}]")
+    if problems:
+        raise SceneError(problems)
+
+    nx, nz = cells["geometry.tank_length"], cells["fluid.tank_height"]
+    gate = None
+    if f.gate_in_fluid and not scene.closed_box:
+        from .geometry import gate_span
+
+        z_bottom, _ = gate_span(scene)
+        gate_speed = _gate_speed(scene)
+        gate = {"x": g.column_length, "z_bottom": z_bottom, "z_top": f.tank_height, "velocity": gate_speed,
+                "gone_after_s": (f.water_depth + GATE_EXIT_CELLS * f.cell - z_bottom) / gate_speed
+                if gate_speed else None}
+    incline = None
+    if g.kind == "slide":
+        incline = {"top": scene.slide_top, "toe": g.slope_toe}
+    sin_theta = 1.0 if g.kind == "collapse" else math.sin(math.radians(g.slope_angle_deg))
+    return FluidPlan(
+        cell=f.cell,
+        cells=(nx, 1, nz),
+        dt=dt,
+        coupling_interval=f.coupling_interval,
+        exchanges_per_cfd_step=k,
+        exchange_dt=exchange_dt,
+        end_time=release_steps * dt_dem,
+        write_interval=f.write_every_T * t_unit,
+        velocity_scale=u_scale,
+        courant=courant,
+        capillary_dt=capillary,
+        relaxation_time=tau,
+        void_fraction_relaxation_time=relax,
+        grid=cfd_grid(nranks, nx, nz),
+        gate=gate,
+        incline=incline,
+        models={"void_fraction": f.void_fraction_model, "drag": f.drag, "turbulence": f.turbulence,
+                "free_surface": "VOF (MULES)", "gate_in_fluid": f.gate_in_fluid},
+        regime=physics.regime_numbers(m.diameter, m.density, f.water_density, f.water_viscosity, sin_theta),
+    )
+
+
+def _gate_speed(scene: Scene) -> float:
+    return 0.0 if scene.gate.held else scene.gate.speed
+
+
+def velocity_scale(scene: Scene) -> float:
+    """The fastest flow expected [m/s]: free fall from the top of the mass, or the gate lifted
+    through the fluid."""
+    drop = scene.height_scale if scene.geometry.kind == "collapse" else scene.slide_top
+    return max(_gate_speed(scene) if scene.fluid.gate_in_fluid else 0.0, math.sqrt(2 * physics.G * drop))
+
+
+def capillary_dt(scene: Scene) -> float:
+    """Brackbill's limit on the CFD step for capillary waves on the scene's cells [s]."""
+    f = scene.fluid
+    if f.surface_tension <= 0:
+        return math.inf
+    return math.sqrt(0.5 * (f.water_density + f.air_density) * f.cell**3 / (2 * math.pi * f.surface_tension))
+
+
+def exchanges_per_cfd_step(scene: Scene, dt_dem: float) -> int:
+    """The scene's exchanges per CFD step, or for 'auto' the most that keep the CFD step within
+    AUTO_COURANT (or fluid.max_courant if lower) at the velocity scale, the capillary limit and,
+    with the void fraction filter off, the bed coupling limit; at most AUTO_MAX_EXCHANGES."""
+    f = scene.fluid
+    if f.exchanges_per_cfd_step != "auto":
+        return f.exchanges_per_cfd_step
+    exchange_dt = f.coupling_interval * dt_dem
+    limits = [AUTO_MAX_EXCHANGES,
+              min(AUTO_COURANT, f.max_courant) * f.cell / (velocity_scale(scene) * exchange_dt),
+              capillary_dt(scene) / exchange_dt]
+    if void_fraction_relaxation_time(scene) == 0:  # the bed coupling limit holds without the filter
+        limits.append(MAX_BED_COUPLING / bed_coupling_number(scene, exchange_dt))
+    return max(1, int(min(limits)))
+
+
+def bed_coupling_number(scene: Scene, dt: float) -> float:
+    """Ergun's viscous term for a bed at the scene's packing (pressure gradient per superficial
+    velocity), 150 mu (1 - eps)^2 / (eps^3 d^2), times dt / rho_p and (d / cell)^2: the grain
+    size cancels."""
+    eps = 1.0 - scene.numerics.expected_packing
+    f = scene.fluid
+    return 150 * (1 - eps) ** 2 / eps**3 * f.water_viscosity / scene.material.density * dt / f.cell**2
+
+
+def void_fraction_relaxation_time(scene: Scene) -> float:
+    """The scene's filter time constant [s], or RELAXATION_PER_PORE_TIME pore water relaxation times
+    of the bed at the scene's packing."""
+    f = scene.fluid
+    if f.void_fraction_relaxation_time is not None:
+        return f.void_fraction_relaxation_time
+    porosity = 1.0 - scene.numerics.expected_packing
+    return RELAXATION_PER_PORE_TIME * physics.pore_water_relaxation_time(
+        scene.material.diameter, porosity, f.water_density, f.water_viscosity)
+
+
+def cfd_grid(nranks: int, nx: int, nz: int) -> tuple[int, int, int]:
+    """Slabs along the longer direction of the 2D mesh (simple decomposition)."""
+    return (nranks, 1, 1) if nx >= nz else (1, 1, nranks)

@@ -1,0 +1,136 @@
+"""The fluid's share of a submerged run's results: water surface, fluid velocity, water volume.
+
+Reads the reconstructed ASCII fields of <run>/cfd; the mesh is one cell thick in y, so every
+field is an x-z image. Cell centres come from OpenFOAM's writeCellCentres function.
+"""
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from cfdemrun.engines.process import run_engine
+from cfdemrun.io.foam import read_internal_scalar, read_internal_vector
+
+from . import coupled as granular
+
+WET = 0.5  # alpha.water above this: the cell counts as water for the velocity field
+
+
+def cell_centres(case: Path) -> np.ndarray:
+    """[n, 3] cell centres, written once into 0/C by OpenFOAM's own function object."""
+    c_file = case / "0" / "C"
+    if not c_file.exists():
+        run_engine(["postProcess", "-func", "writeCellCentres", "-time", "0"], case,
+                   case / "logs" / "writeCellCentres.log", "writeCellCentres", 1, show_progress=False)
+    text = c_file.read_text()
+    n = int(re.search(r"internalField\s+nonuniform\s+List<vector>\s*(\d+)", text).group(1))
+    return read_internal_vector(c_file, n)
+
+
+class FluidFrames:
+    """The written fluid fields of a run on their x-z grid."""
+
+    def __init__(self, case: Path, cell: float):
+        self.case, self.cell = case, cell
+        self.centres = cell_centres(case)
+        self.ix = np.floor(self.centres[:, 0] / cell).astype(int)
+        self.iz = np.floor(self.centres[:, 2] / cell).astype(int)
+        self.times = granular.written_times(case)
+
+    def nearest(self, t: float) -> float:
+        return min(self.times, key=lambda s: abs(s - t))
+
+    def scalar(self, t: float, name: str) -> np.ndarray:
+        path = self.times[t] / name
+        return read_internal_scalar(path, len(self.centres)) if path.exists() else np.ones(len(self.centres))
+
+    def vector(self, t: float, name: str) -> np.ndarray:
+        return read_internal_vector(self.times[t] / name, len(self.centres))
+
+    def water_surface(self, t: float) -> pd.DataFrame:
+        """Free-surface height per mesh column: the column's floor plus its water depth
+        sum(alpha dz) (alpha is water per fluid volume, so grains do not count as water)."""
+        alpha = self.scalar(t, "alpha.water")
+        nx = self.ix.max() + 1
+        depth = np.bincount(self.ix, weights=alpha * self.cell, minlength=nx)
+        floor = np.full(nx, np.inf)
+        np.minimum.at(floor, self.ix, self.iz * self.cell)
+        return pd.DataFrame({"x": (np.arange(nx) + 0.5) * self.cell, "z_surface": floor + depth})
+
+    def velocity(self, t: float) -> pd.DataFrame:
+        """Interstitial fluid velocity of the water cells."""
+        alpha = self.scalar(t, "alpha.water")
+        eps = self.scalar(t, "voidfraction")
+        u = self.vector(t, "U")
+        wet = alpha > WET
+        c = self.centres[wet]
+        return pd.DataFrame({"x": c[:, 0], "z": c[:, 2], "ux": u[wet, 0], "uz": u[wet, 2],
+                             "speed": np.hypot(u[wet, 0], u[wet, 2]), "alpha": alpha[wet],
+                             "voidfraction": eps[wet]})
+
+
+def water_volume_change(out: Path) -> dict:
+    """First and last sum(eps alpha V) of the run and the largest relative departure."""
+    v = np.array(granular.water_volumes(out))
+    if v.size == 0:
+        return {}
+    return {"initial_m3": float(v[0]), "final_m3": float(v[-1]),
+            "relative_change": float((v[-1] - v[0]) / v[0]),
+            "max_relative_departure": float(np.abs(v - v[0]).max() / v[0])}
+
+
+def report_fluid(scene, plan, out: Path, summary: dict, profiles: pd.DataFrame) -> dict[str, pd.DataFrame]:
+    """Water surfaces and fluid velocity tables, plots and the fluid's headline numbers."""
+    from cfdemrun.post import plots
+
+    case = out / granular.CFD_DIR
+    frames = FluidFrames(case, plan.fluid.cell)
+    t_unit = plan.time_unit
+    T_final = summary["end_T"]
+    surf_rows, vel_rows = [], []
+    for T in sorted({*scene.outputs.profiles_T, T_final}):
+        t = frames.nearest(T * t_unit)
+        s = frames.water_surface(t)
+        s.insert(0, "T", round(t / t_unit, 2))
+        s.insert(0, "label", "final" if T == T_final else f"T = {T:g}")
+        surf_rows.append(s)
+    for T in sorted({*scene.outputs.velocity_T, T_final}):
+        t = frames.nearest(T * t_unit)
+        v = frames.velocity(t)
+        v.insert(0, "T", T)
+        vel_rows.append(v)
+    surfaces = pd.concat(surf_rows, ignore_index=True)
+    velocity = pd.concat(vel_rows, ignore_index=True)
+    surfaces.to_csv(out / "water_surface.csv", index=False)
+    velocity.to_csv(out / "fluid_velocity.csv", index=False)
+
+    from cfdemrun.io.logs import read_timing
+
+    timing = read_timing(case) if (case / "postProcessing" / "timing.dat").exists() else {}
+    summary["fluid"] = {
+        "models": plan.fluid.models,
+        "cell_m": plan.fluid.cell,
+        "cells": int(len(frames.centres)),
+        "cfd_timestep_s": plan.fluid.dt,
+        "coupling_interval": plan.fluid.coupling_interval,
+        "exchanges_per_cfd_step": plan.fluid.exchanges_per_cfd_step,
+        "courant_estimate": plan.fluid.courant,
+        "water_depth_m": scene.fluid.water_depth,
+        "water_volume": water_volume_change(out),
+        "void_fraction_floor_clipped_steps": granular.clipped_steps(out),
+        "max_fluid_speed_m_s": {f"T{T:g}": float(g["speed"].max()) for T, g in velocity.groupby("T")},
+        "solver_timing": timing,
+    }
+    if scene.outputs.plots:
+        xs = np.linspace(0, scene.geometry.tank_length, 200)
+        from .report import _floor
+
+        plots.surfaces_plot(out / "surfaces.png", profiles, surfaces, (xs, _floor(scene, xs)))
+        for T, g in velocity.groupby("T"):
+            grains = profiles[profiles["label"] == ("final" if T == T_final else f"T = {T:g}")]
+            plots.fluid_velocity_plot(out / f"fluid_velocity_T{T:g}.png", g, plan.fluid.cell, grains,
+                                      f"{scene.name}: water velocity at T = {T:g}")
+    return {"water_surface": surfaces, "fluid_velocity": velocity}

@@ -1,0 +1,373 @@
+"""The plan: everything decided from a Scene before anything is launched.
+
+Pure Python and fast: which engines run, the DEM step from the Rayleigh criterion, how many
+particles, the stages and their step counts, the processor grids, and which outputs are
+computed. ``check_plan`` turns unstable or impossible settings into SceneErrors.
+"""
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import asdict, dataclass, field
+
+from cfdemrun import physics
+from cfdemrun.errors import SceneError
+
+from .fluid_plan import FluidPlan, exchanges_per_cfd_step, make_fluid_plan
+from .scene import Scene
+
+# Memory of one LIGGGHTS particle with its neighbour list and contact history, measured on
+# the collapse preset (about 35 k particles): the log's "Memory usage per processor".
+BYTES_PER_PARTICLE = 2500
+# Fewest DEM steps per Hertz collision at the fastest impact (grains landing after the
+# settling fall): the stress map lost grains at 2.31 and was stable at 2.44.
+MIN_STEPS_PER_CONTACT = 2.4
+RELAX_TIME = 0.02  # s of settling after the top is trimmed flat
+# Diameters between the raised gate's lower edge and the column top: the gate stops there
+# and stays (LIGGGHTS loses a mesh wall that is re-created mid-run, so it is never removed).
+GATE_CLEARANCE = 5
+
+
+@dataclass(frozen=True)
+class Box:
+    lo: tuple[float, float, float]
+    hi: tuple[float, float, float]
+
+    def size(self, axis: int) -> float:
+        return self.hi[axis] - self.lo[axis]
+
+
+@dataclass
+class Stage:
+    name: str
+    box: Box
+    grid: tuple[int, int, int]
+    balance: float  # ideal 1.0: the largest rank's share of the particles times the rank count
+    steps: int
+
+
+@dataclass
+class Event:
+    """Something the release stage does at a given time after the gate opens."""
+
+    time: float
+    step: int
+    actions: list[str]
+    label: str
+
+
+@dataclass
+class Plan:
+    engines: list[str]
+    models: dict
+    np: int
+    timestep: float
+    rayleigh_time: float
+    rayleigh_fraction: float
+    contact_time: float
+    steps_per_contact: float
+    impact_overlap_fraction: float
+    time_unit: float
+    release_time: float
+    gate_clear_time: float
+    gate_lift: float
+    particles_kept: int
+    particles_inserted: int
+    memory_mb: float
+    cutoff: float
+    fill_top: float
+    trim_height: float
+    stages: list[Stage]
+    events: list[Event]
+    runout_every_steps: int
+    rest: dict
+    outputs: dict
+    fluid: FluidPlan | None = None
+    warnings: list[str] = field(default_factory=list)
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+def _mass_area(scene: Scene) -> float:
+    g = scene.geometry
+    if g.kind == "collapse":
+        return g.column_length * g.column_height
+    return 0.5 * g.column_length * scene.slide_mass_height
+
+
+def _mass_box(scene: Scene) -> tuple[tuple[float, float], tuple[float, float]]:
+    """x and z extent of the initial granular mass."""
+    g = scene.geometry
+    if g.kind == "collapse":
+        return (0.0, g.column_length), (0.0, g.column_height)
+    top = scene.slide_top
+    return (0.0, g.column_length), (top - scene.slide_mass_height, top)
+
+
+def processor_grid(nranks: int, box: Box, mass_lo, mass_hi, cutoff: float, shift_x: bool = False):
+    """The uniform grid that spreads the initial mass best (LIGGGHTS 3.8 has no balancer), and the
+    box it cuts.
+
+    Each axis is cut into equal slices. A rank's load is its largest share of the mass extent
+    (uniform density assumed) plus the ghosts it copies from its neighbours: within the cutoff of
+    each cut face, 2 cutoff / slice width of its own, at most all of them. A slab 1.2 mm wide
+    across the 2.4 mm periodic width is all ghosts: every rank then holds every particle. With
+    shift_x the box may reach below its low x end, so that two slices along x cut the mass in
+    the middle (the back half of a collapsing column stays where it is). Cells thinner than the
+    cutoff are not allowed; ties go to the grid with the thickest cells. Returns (grid, balance
+    = the largest rank's share of the particles x nranks, box).
+    """
+    best = None
+    for grid in itertools.product(range(1, nranks + 1), repeat=3):
+        if math.prod(grid) != nranks:
+            continue
+        cut = box
+        if shift_x and grid[0] == 2 and mass_lo[0] + mass_hi[0] < box.lo[0] + box.hi[0]:
+            cut = Box((mass_lo[0] + mass_hi[0] - box.hi[0], *box.lo[1:]), box.hi)
+        widths = [cut.size(a) / grid[a] for a in range(3)]
+        if min(widths) < cutoff:
+            continue
+        share, ghosts = 1.0, 1.0
+        for a in range(3):
+            lo, hi = mass_lo[a], mass_hi[a]
+            extent = max(hi - lo, 1e-300)
+            slices = [
+                max(0.0, min(hi, cut.lo[a] + (k + 1) * widths[a]) - max(lo, cut.lo[a] + k * widths[a]))
+                for k in range(grid[a])
+            ]
+            share *= max(slices) / extent
+            if grid[a] > 1:
+                ghosts *= 1.0 + min(1.0, 2.0 * cutoff / widths[a])
+        key = (round(share * ghosts, 9), -min(w / cutoff for w in widths))
+        if best is None or key < best[0]:
+            best = (key, grid, share, cut)
+    if best is None:
+        return (1, 1, 1), 1.0, box
+    return best[1], best[2] * nranks, best[3]
+
+
+def insertion(scene: Scene) -> tuple[int, int, float]:
+    """Particles kept after trimming, particles inserted, and the top of the loose fill."""
+    d, g, num = scene.material.diameter, scene.geometry, scene.numerics
+    v_p = physics.sphere_volume(d)
+    kept = int(round(num.expected_packing * _mass_area(scene) * g.width / v_p))
+    inserted = int(math.ceil(kept * num.fill_excess))
+    (mx0, mx1), (mz0, mz1) = _mass_box(scene)
+    fill_height = inserted * v_p / (num.fill_fraction * ((mx1 - mx0) - d) * g.width)
+    fill_bottom = mz1 if g.kind == "slide" else mz0
+    return kept, inserted, fill_bottom + d / 2 + fill_height
+
+
+def settle_fall_height(scene: Scene) -> float:
+    """Largest free fall of a grain: from the top of the loose fill to the lowest floor."""
+    return insertion(scene)[2] - _mass_box(scene)[1][0]
+
+
+def make_plan(scene: Scene, nranks: int = 1) -> Plan:
+    check_scene(scene, nranks)
+    m, g, num = scene.material, scene.geometry, scene.numerics
+    d = m.diameter
+    t_r = physics.rayleigh_time(d, m.density, m.youngs_modulus, m.poisson_ratio)
+    dt = num.timestep if num.timestep is not None else num.rayleigh_fraction * t_r
+    t_unit = physics.time_unit(scene.height_scale)
+    v_impact = math.sqrt(2 * physics.G * scene.height_scale)
+    t_c = physics.hertz_contact_time(d, m.density, m.youngs_modulus, m.poisson_ratio, v_impact)
+    overlap = physics.hertz_impact_overlap(d, m.density, m.youngs_modulus, m.poisson_ratio, v_impact)
+
+    kept, inserted, fill_top = insertion(scene)
+    (mx0, mx1), (mz0, mz1) = _mass_box(scene)
+    cutoff = d * (1 + num.skin_fraction)
+
+    gate_top = mz1 + 2 * d
+    lift = (mz1 - mz0) + GATE_CLEARANCE * d
+    gate_clear = math.inf if scene.gate.held else lift / scene.gate.speed
+    release_top = gate_top + lift + 2 * d
+    release_time = scene.last_T * t_unit
+
+    settle_box = Box((0.0, 0.0, mz0 - d if g.kind == "slide" else 0.0), (mx1, g.width, fill_top + d))
+    release_box = Box((0.0, 0.0, 0.0), (g.tank_length, g.width, release_top))
+    # the settling mass falls into the column it ends as: split what it ends as
+    settle_grid, settle_bal, settle_box = processor_grid(nranks, settle_box, (mx0, 0, mz0), (mx1, g.width, mz1), cutoff)
+    # A collapse's back half stays where it is: cut the column in the middle. A slide's whole mass
+    # moves down the incline onto the rank ahead (2 ranks, T = 0-4: 104 s against 78 s split
+    # across the width), so it keeps the split that shares every stretch of the mass.
+    release_grid, release_bal, release_box = processor_grid(nranks, release_box, (mx0, 0, mz0), (mx1, g.width, mz1),
+                                                            cutoff, shift_x=g.kind == "collapse")
+    settle_steps = int(math.ceil((num.settle_time + RELAX_TIME) / dt))
+    # A submerged release is driven by the CFD: DEM events fall on CFD steps.
+    quantum = scene.fluid.coupling_interval * exchanges_per_cfd_step(scene, dt) if scene.fluid else 1
+    release_steps = int(math.ceil(release_time / dt / quantum)) * quantum
+    fluid = make_fluid_plan(scene, dt, release_steps, mz1, t_unit, nranks) if scene.fluid else None
+    stages = [
+        Stage("settle", settle_box, settle_grid, settle_bal, settle_steps),
+        Stage("release", release_box, release_grid, release_bal, release_steps),
+    ]
+    # A coupled run restarts where the DEM restart and the CFD fields were written together.
+    restart_every = scene.fluid.write_every_T if fluid else None
+    every = max(1, int(round(scene.outputs.runout_every_T * t_unit / dt)))
+    rest = rest_check(scene, every, quantum, dt, t_unit)
+    events = release_events(scene, dt, t_unit, gate_clear, release_steps, quantum, restart_every,
+                            rest["check_every_steps"])
+
+    warnings = []
+    if max(settle_bal, release_bal) > 1.3 and nranks > 1:
+        warnings.append(
+            f"processor grid: the best uniform split leaves one rank {max(settle_bal, release_bal):.2f}x "
+            "its fair share of particles")
+    if overlap / d > 0.05:
+        warnings.append(f"material.youngs_modulus: impact overlap {overlap / d:.1%} of a diameter exceeds 5 %")
+
+    if scene.fluid and scene.height_scale > scene.fluid.water_depth:
+        warnings.append(f"fluid.water_depth: {scene.fluid.water_depth:.3g} m leaves the top of the mass dry")
+
+    return Plan(
+        engines=["dem", "cfd"] if fluid else ["dem"],
+        models={"contact": "hertz, tangential history (Coulomb limit)", "gravity": True,
+                "fluid": fluid.models if fluid else None},
+        np=nranks,
+        timestep=dt,
+        rayleigh_time=t_r,
+        rayleigh_fraction=dt / t_r,
+        contact_time=t_c,
+        steps_per_contact=t_c / dt,
+        impact_overlap_fraction=overlap / d,
+        time_unit=t_unit,
+        release_time=release_time,
+        gate_clear_time=gate_clear,
+        gate_lift=lift,
+        particles_kept=kept,
+        particles_inserted=inserted,
+        memory_mb=inserted * BYTES_PER_PARTICLE / 1e6,
+        cutoff=cutoff,
+        fill_top=fill_top,
+        trim_height=mz1 - d / 2,
+        stages=stages,
+        events=events,
+        runout_every_steps=every,
+        rest=rest,
+        outputs={
+            "runout_every_T": scene.outputs.runout_every_T,
+            "snapshots_T": sorted({0.0, *scene.outputs.profiles_T, *scene.outputs.velocity_T, scene.last_T}),
+            "forces_T": sorted(set(scene.outputs.forces_T)),
+            "vtk": scene.outputs.vtk,
+            "plots": scene.outputs.plots,
+        },
+        fluid=fluid,
+        warnings=warnings,
+    )
+
+
+def rest_check(scene: Scene, runout_every: int, quantum: int, dt: float, t_unit: float) -> dict:
+    """The rest criterion in the engines' terms: checked every check_every_steps (the runout
+    sampling, on a multiple of quantum), at rest after window_checks checks in a row in which
+    the rms grain speed stayed below max_rms_speed_m_s and the foremost grain moved less than
+    max_front_move_m since the window began."""
+    r, d = scene.rest, scene.material.diameter
+    every = max(quantum, int(round(runout_every / quantum)) * quantum)
+    return {
+        "check_every_steps": every,
+        "check_every_T": every * dt / t_unit,
+        "window_checks": max(1, int(round(r.window_T * t_unit / (every * dt)))),
+        "max_rms_speed_m_s": r.speed_fraction * math.sqrt(physics.G * scene.height_scale),
+        "max_front_move_m": r.front_diameters_per_T * d * r.window_T,
+        "stop": scene.stops_at_rest,
+        "cap_T": scene.last_T,
+    }
+
+
+def nearest_step(t: float, dt: float, quantum: int = 1) -> int:
+    """The multiple of quantum DEM steps nearest to time t, by OpenFOAM's rule for the time steps
+    at which runTime-controlled writes happen (the first step with t_step + dt_cfd / 2 >= t), so
+    that a coupled run's DEM output, restarts and fluid fields land on the same steps."""
+    return quantum * max(0, math.ceil(t / (quantum * dt) - 0.5 - 1e-9))
+
+
+def release_events(scene: Scene, dt: float, t_unit: float, gate_clear: float, release_steps: int,
+                   quantum: int = 1, restart_every_T: float | None = None,
+                   rest_every: int | None = None) -> list[Event]:
+    """Snapshots, force dumps, the gate's stop, restart points and rest checks, in time order,
+    on steps that are multiples of quantum (the coupling interval of a submerged run). Restarts
+    come every restart_every_T (a submerged run: where the fluid fields are written) or else every
+    unit of T once the gate has stopped; rest checks every rest_every steps."""
+    acts: dict[int, set[str]] = {}
+
+    def add(T: float, action: str):
+        step = nearest_step(T * t_unit, dt, quantum)
+        # the end of the release is a whole number of exchanges: what falls within one goes there
+        acts.setdefault(release_steps if step >= release_steps - quantum else step, set()).add(action)
+
+    for T in {0.0, *scene.outputs.profiles_T, *scene.outputs.velocity_T}:
+        add(T, "snapshot")
+    for T in scene.outputs.forces_T:
+        add(T, "forces")
+    if not scene.gate.held:
+        acts.setdefault(min(int(math.ceil(gate_clear / dt / quantum)) * quantum, release_steps), set()).add("gate_stop")
+    every = restart_every_T or 1.0
+    k = 1
+    while k * every < scene.last_T - 1e-9:
+        if restart_every_T or scene.gate.held or k * every * t_unit > gate_clear:
+            add(k * every, "restart")
+        k += 1
+    acts.setdefault(release_steps, set()).update({"snapshot", "restart"})
+    for step in range(rest_every or release_steps + 1, release_steps, rest_every or 1):
+        acts.setdefault(step, set()).add("rest_check")
+    order = ["gate_stop", "snapshot", "forces", "restart", "rest_check"]
+    return [
+        Event(step * dt, step, sorted(a, key=order.index), f"T{step * dt / t_unit:.2f}")
+        for step, a in sorted(acts.items())
+    ]
+
+
+def check_scene(scene: Scene, nranks: int) -> None:
+    """Cross-field checks that pydantic's per-field ranges cannot express."""
+    m, g, num = scene.material, scene.geometry, scene.numerics
+    d = m.diameter
+    problems = []
+    if nranks < 1 or nranks > 1024:
+        problems.append(f"np: {nranks} must lie in [1, 1024]")
+    t_r = physics.rayleigh_time(d, m.density, m.youngs_modulus, m.poisson_ratio)
+    if num.timestep is not None and num.timestep > t_r:
+        problems.append(
+            f"numerics.timestep: {num.timestep:.3g} s exceeds the Rayleigh limit {t_r:.3g} s "
+            f"(allowed (0, {t_r:.3g}]; 0.1-0.3 of it is usual)")
+    if g.width < 2 * d:
+        problems.append(f"geometry.width: {g.width:.3g} m must be at least 2 particle diameters ({2 * d:.3g} m)")
+    if g.kind == "collapse":
+        if g.column_length >= g.tank_length and not scene.closed_box:
+            problems.append(
+                f"geometry.column_length: {g.column_length:.3g} m must be shorter than "
+                f"geometry.tank_length ({g.tank_length:.3g} m), or equal to it with gate.held (a closed box)")
+        for key in ("column_length", "column_height"):
+            if getattr(g, key) < 4 * d:
+                problems.append(f"geometry.{key}: {getattr(g, key):.3g} m must be at least 4 diameters ({4 * d:.3g} m)")
+    else:
+        if g.column_length >= g.slope_toe:
+            problems.append(
+                f"geometry.column_length: the gate ({g.column_length:.3g} m) must stand on the incline, "
+                f"before its toe (geometry.slope_toe = {g.slope_toe:.3g} m)")
+        if g.slope_toe >= g.tank_length:
+            problems.append(
+                f"geometry.slope_toe: {g.slope_toe:.3g} m must lie inside the tank "
+                f"(geometry.tank_length = {g.tank_length:.3g} m)")
+        if scene.slide_mass_height < 4 * d:
+            problems.append("geometry.column_length: the mass must be at least 4 diameters high")
+    if not problems:
+        problems += _collision_resolution(scene, t_r)
+    if problems:
+        raise SceneError(problems)
+
+
+def _collision_resolution(scene: Scene, t_r: float) -> list[str]:
+    """A step must resolve the fastest collision, not only the Rayleigh wave."""
+    m, num = scene.material, scene.numerics
+    dt = num.timestep if num.timestep is not None else num.rayleigh_fraction * t_r
+    fall = settle_fall_height(scene)
+    t_c = physics.hertz_contact_time(m.diameter, m.density, m.youngs_modulus, m.poisson_ratio,
+                                     math.sqrt(2 * physics.G * fall))
+    if t_c / dt < MIN_STEPS_PER_CONTACT:
+        key = "numerics.timestep" if num.timestep is not None else "numerics.rayleigh_fraction"
+        return [f"{key}: the DEM step {dt:.3g} s resolves a collision at the settling impact speed in only "
+                f"{t_c / dt:.2f} steps; at least {MIN_STEPS_PER_CONTACT} are needed "
+                f"(step <= {t_c / MIN_STEPS_PER_CONTACT:.3g} s)"]
+    return []

@@ -1,0 +1,208 @@
+"""Turns a finished run's dumps into CSV tables, PNG plots, VTK files and summary.json."""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from cfdemrun import physics
+from cfdemrun.io import vtk
+from cfdemrun.io.dumps import frames, read_frame
+from cfdemrun.io.logs import rest_step
+from cfdemrun.post import fields
+from cfdemrun.post import mass
+from cfdemrun.post import plots
+from cfdemrun.post import reference
+
+from .plan import Plan
+from .scene import Scene
+
+STATIC_SPEED_FRACTION = 0.01  # of sqrt(g h0): slower cells count as static (non-yielded)
+
+
+def _xyz(frame: dict) -> np.ndarray:
+    return np.column_stack([frame["x"], frame["y"], frame["z"]])
+
+
+def runout_series(scene: Scene, plan: Plan, out: Path) -> pd.DataFrame:
+    d, w, l0 = scene.material.diameter, scene.geometry.width, scene.geometry.column_length
+    rows, seen = [], set()
+    paths = frames(out / "front") + frames(out / "snapshots")[-1:]
+    for path in paths:
+        step, fr = read_frame(path)
+        if step in seen:
+            continue
+        seen.add(step)
+        xyz = _xyz(fr)
+        in_mass = mass.connected_mass(xyz, d, w)
+        front = float(xyz[in_mass, 0].max() + d / 2)
+        t = step * plan.timestep
+        rows.append({"t": t, "T": t / plan.time_unit, "front_x": front, "runout": (front - l0) / l0,
+                     "particles": len(xyz), "in_mass": int(in_mass.sum())})
+    return pd.DataFrame(rows).sort_values("t", ignore_index=True)
+
+
+def _floor(scene: Scene, x: np.ndarray) -> np.ndarray:
+    if scene.geometry.kind == "collapse":
+        return np.zeros_like(x)
+    from .geometry import incline_height
+
+    return np.maximum(incline_height(scene, x), 0.0)
+
+
+def report(scene: Scene, plan: Plan, out: Path, status: dict):
+    from cfdemrun.rundir import Result
+
+    d, g = scene.material.diameter, scene.geometry
+    h0, l0 = scene.height_scale, g.column_length
+    t_unit = plan.time_unit
+    runout = runout_series(scene, plan, out)
+    runout.to_csv(out / "runout.csv", index=False)
+
+    snaps = {}
+    for path in frames(out / "snapshots"):
+        step, fr = read_frame(path)
+        snaps[round(step * plan.timestep / t_unit, 2)] = fr
+    if not snaps:
+        raise FileNotFoundError(f"no snapshots in {out / 'snapshots'}")
+    T_final = max(snaps)
+    first = snaps[min(snaps)]
+    final = snaps[T_final]
+
+    def nearest(T):
+        return snaps[min(snaps, key=lambda s: abs(s - T))]
+
+    profile_rows = []
+    for T in [*scene.outputs.profiles_T, T_final]:
+        fr = nearest(T)
+        m = mass.connected_mass(_xyz(fr), d, g.width)
+        xc, top = mass.surface_profile(fr["x"][m], fr["z"][m], d, g.tank_length)
+        label = "final" if T == T_final else f"T = {T:g}"
+        profile_rows.append(pd.DataFrame({"label": label, "T": T, "x": xc, "height": top}))
+    profiles = pd.concat(profile_rows, ignore_index=True)
+    profiles.to_csv(out / "profiles.csv", index=False)
+
+    static = STATIC_SPEED_FRACTION * math.sqrt(physics.G * h0)
+    cell = 2.5 * d
+    vel_rows = []
+    for T in [*scene.outputs.velocity_T, T_final]:
+        grid = fields.velocity_grid(nearest(T), cell, static)
+        grid.insert(0, "T", T)
+        vel_rows.append(grid)
+    velocity = pd.concat(vel_rows, ignore_index=True)
+    velocity.to_csv(out / "velocity.csv", index=False)
+
+    force_tables = {}
+    for path in frames(out / "forces"):
+        step, local = read_frame(path)
+        T = round(step * plan.timestep / t_unit, 2)
+        contacts = fields.normal_forces(local)
+        contacts.to_csv(out / f"forces_T{T:g}.csv", index=False)
+        force_tables[T] = contacts
+
+    # Headline numbers.
+    xc, top_final = mass.surface_profile(final["x"], final["z"], d, g.tank_length)
+    base = _floor(scene, xc)
+    n0, n_end = len(first["x"]), len(final["x"])
+    xc0, top0 = mass.surface_profile(first["x"], first["z"], d, l0)
+    speed_final = np.sqrt(final["vx"] ** 2 + final["vy"] ** 2 + final["vz"] ** 2)
+    area0 = l0 * h0 if g.kind == "collapse" else 0.5 * l0 * h0
+    summary = {
+        "scene": scene.name,
+        "kind": g.kind,
+        "engines": plan.engines,
+        "width_m": g.width,
+        "particles": {"initial": n0, "final": n_end, "conserved": n0 == n_end},
+        "initial_packing_fraction": n0 * physics.sphere_volume(d) / (area0 * g.width),
+        "initial_height_m": float(np.nanmax(top0)),
+        "h0_m": h0,
+        "aspect_ratio": h0 / l0,
+        "final_runout": float(runout["runout"].iloc[-1]),
+        "final_runout_m": float(runout["front_x"].iloc[-1] - l0),
+        "final_height_m": float(np.nanmax(top_final - base)),
+        "final_height_ratio": float(np.nanmax(top_final - base) / h0),
+        "deposit_angle_deg": mass.deposit_angle(xc, top_final, base),
+        "final_mean_speed_m_s": float(speed_final.mean()),
+        "final_max_speed_m_s": float(speed_final.max()),
+        "static_speed_m_s": static,
+        "rest": rest_summary(scene, plan, out),
+        "regime": _regime(scene),
+        "time_unit_s": t_unit,
+        "end_T": T_final,
+        "plan": {"timestep_s": plan.timestep, "rayleigh_fraction": plan.rayleigh_fraction,
+                 "particles_inserted": plan.particles_inserted, "np": plan.np,
+                 "grids": {s.name: s.grid for s in plan.stages}, "warnings": plan.warnings},
+    }
+    if g.kind == "collapse":
+        a = h0 / l0
+        summary["reference"] = {
+            "runout_lube2005": reference.collapse_runout(a),
+            "runout_range_published": [c * a for c in reference.RUNOUT_COEFF_RANGE],
+            "final_height_ratio_lube2005": reference.collapse_final_height_ratio(a),
+        }
+    if force_tables:
+        summary["normal_force_by_layer"] = {
+            f"T{T:g}": fields.force_depth_profile(c).to_dict(orient="list") for T, c in force_tables.items()
+        }
+
+    if scene.outputs.vtk:
+        (out / "vtk").mkdir(exist_ok=True)
+        for T, fr in snaps.items():
+            vtk.write_particles(out / "vtk" / f"particles_T{T:05.2f}.vtp", fr)
+    if scene.outputs.plots:
+        _plots(scene, out, runout, profiles, velocity, force_tables, summary, cell)
+    tables = {"runout": runout, "profiles": profiles, "velocity": velocity}
+    if scene.fluid:
+        from .fluid_report import report_fluid
+
+        tables |= report_fluid(scene, plan, out, summary, profiles)
+    return Result(out, summary, tables)
+
+
+def rest_summary(scene: Scene, plan: Plan, out: Path) -> dict:
+    """When the release's rest check (plan.rest) found the mass at rest: time_of_rest_T is the
+    start of the quiet window, detected_T its end (where end_T 'auto' stops the run)."""
+    from .coupled import CFD_DIR
+
+    step = rest_step(out / CFD_DIR / "log.liggghts" if scene.fluid else out / "log.release")
+    detected = None if step is None else step * plan.timestep / plan.time_unit
+    rest = plan.rest
+    return {
+        "at_rest": step is not None,
+        "time_of_rest_T": None if step is None else detected - rest["window_checks"] * rest["check_every_T"],
+        "detected_T": detected,
+        "stopped_at_rest": rest["stop"] and step is not None,
+        "cap_T": rest["cap_T"],
+        "cap_reached": rest["stop"] and step is None,
+        "criterion": {"max_rms_speed_m_s": rest["max_rms_speed_m_s"], "max_front_move_m": rest["max_front_move_m"],
+                      "window_T": rest["window_checks"] * rest["check_every_T"]},
+    }
+
+
+def _regime(scene: Scene) -> dict:
+    """Courrech du Pont's St and r for the ambient fluid: water when submerged, else air."""
+    g, m, f = scene.geometry, scene.material, scene.fluid
+    sin_theta = 1.0 if g.kind == "collapse" else math.sin(math.radians(g.slope_angle_deg))
+    rho_f, mu_f = (f.water_density, f.water_viscosity) if f else (1.204, 1.813e-5)
+    return {"fluid": "water" if f else "air"} | physics.regime_numbers(m.diameter, m.density, rho_f, mu_f, sin_theta)
+
+
+def _plots(scene, out, runout, profiles, velocity, force_tables, summary, cell):
+    g = scene.geometry
+    if g.kind == "collapse":
+        ref = summary["reference"]["runout_lube2005"]
+        plots.runout_plot(out / "runout.png", runout,
+                          f"{'CFD-DEM, submerged' if scene.fluid else 'DEM'}, a = {summary['aspect_ratio']:.2f}", ref,
+                          "Lube et al. 2005 (dry): 1.2 a", (1.0, 8.0) if scene.fluid else (1.0, 3.0),
+                          r"$(L - l_0) / l_0$", band=tuple(summary["reference"]["runout_range_published"]),
+                          band_label="dry, published 1.2 a - 1.8 a")
+    else:
+        plots.runout_plot(out / "runout.png", runout, "CFD-DEM submerged slide" if scene.fluid else "DEM slide", None, "", (1.5, 3.5), r"$(l - l_g) / l_g$")
+    xs = np.linspace(0, g.tank_length, 200)
+    plots.profiles_plot(out / "profiles.png", profiles, (xs, _floor(scene, xs)))
+    for T, grid in velocity.groupby("T"):
+        plots.velocity_plot(out / f"velocity_T{T:g}.png", grid, cell, f"{scene.name}: velocity at T = {T:g}")
+    for T, contacts in force_tables.items():
+        plots.forces_plot(out / f"forces_T{T:g}.png", contacts, f"{scene.name}: normal contact forces at T = {T:g}")

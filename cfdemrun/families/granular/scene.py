@@ -1,0 +1,251 @@
+"""The Scene: a typed, validated description of one simulation (the single source of truth).
+
+Every field is SI. Presets (presets/*.yaml) give the thesis's values; YAML files and
+``--set key.path=value`` override any field. Unknown keys and out-of-range values are
+refused with one line per problem naming the dotted field and the allowed range.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Literal
+
+import yaml
+from pydantic import Field, ValidationError, field_validator, model_validator
+
+from cfdemrun.errors import SceneError
+from cfdemrun.scenefile import Strict, coerce_numbers, deep_merge, format_validation_error, read_yaml_file
+
+Pos = dict(gt=0)
+
+
+class Material(Strict):
+    """Glass beads (thesis Tables 2-1 and 4-1). Friction is per pair of materials."""
+
+    diameter: float = Field(8e-4, gt=0, le=0.05, description="particle diameter [m]")
+    density: float = Field(2500.0, gt=0, description="particle density [kg/m3]")
+    youngs_modulus: float = Field(
+        5e6, ge=5e6, le=1e12,
+        description="Young's modulus [Pa]; the thesis ran a value far below the 60 GPa of glass "
+                    "to afford a larger DEM step; LIGGGHTS refuses values below 5 MPa in SI units",
+    )
+    poisson_ratio: float = Field(0.45, gt=0, lt=0.5)
+    restitution: float = Field(0.9, gt=0, le=1)
+    friction_particle: float = Field(0.4, ge=0, le=10, description="particle-particle")
+    friction_wall: float = Field(0.4, ge=0, le=10, description="particle-wall (floor, walls, incline)")
+    friction_gate: float = Field(0.6, ge=0, le=10, description="particle-gate")
+    rolling_friction: float = Field(
+        0.0, ge=0, le=1,
+        description="rolling resistance coefficient (LIGGGHTS 'cdt' model) for every contact; "
+                    "0 switches the model off",
+    )
+
+
+class Geometry(Strict):
+    """A quasi-2D slab of the lab tank: periodic across its width, walls elsewhere.
+
+    collapse: a rectangular column (column_length x column_height) against the back wall
+    x = 0 of a flat tank, held by a gate at x = column_length.
+    slide: a triangular mass in the corner between the back wall and a 45 degree incline
+    whose toe is at x = slope_toe (the incline runs from height slope_toe * tan(angle) at x = 0
+    to the floor); the gate stands at x = column_length, the mass fills up to the
+    incline's top height.
+    """
+
+    kind: Literal["collapse", "slide"] = "collapse"
+    column_length: float = Field(0.0975, gt=0, description="l0 [m]: column length / gate position")
+    column_height: float = Field(0.049, gt=0, description="h0 [m] (collapse); for a slide it follows from the incline")
+    tank_length: float = Field(0.2925, gt=0, description="[m]")
+    width: float = Field(3.2e-3, gt=0, description="periodic slab width [m]")
+    slope_angle_deg: float = Field(45.0, gt=0, lt=90)
+    slope_toe: float = Field(0.2, gt=0, description="x of the incline's toe [m] (slide)")
+
+
+class Gate(Strict):
+    speed: float = Field(1.0, gt=0, le=100, description="upward gate speed [m/s]")
+    held: bool = Field(
+        False, description="the gate never opens: the mass stays behind it for the whole run (a bed at rest, "
+                           "the static-bed check); a collapse with geometry.tank_length = column_length has no "
+                           "gate at all, the column fills a closed box")
+
+
+class Numerics(Strict):
+    """How the DEM is integrated; the step follows from the Rayleigh criterion unless set."""
+
+    rayleigh_fraction: float = Field(0.2, gt=0, le=1, description="DEM step / Rayleigh time")
+    timestep: float | None = Field(None, gt=0, description="explicit DEM step [s]; must stay below the Rayleigh limit")
+    skin_fraction: float = Field(0.25, gt=0, le=2, description="neighbour skin / diameter")
+    fill_fraction: float = Field(0.25, gt=0, le=0.35, description="solid fraction of the random insertion before settling")
+    fill_excess: float = Field(1.12, ge=1.0, le=2.0, description="particles inserted / particles kept after trimming the top")
+    expected_packing: float = Field(0.6, gt=0.3, lt=0.74, description="settled solid fraction used to size the insertion")
+    settle_time: float = Field(0.2, gt=0, description="settling stage duration [s]")
+    settle_friction: float | None = Field(
+        None, ge=0, le=1.0,
+        description="sliding friction of every contact while the column settles (None: the material's); "
+        "lower packs denser, the release always uses the material's")
+    seed: int = Field(5731, gt=0, lt=2**31)
+
+
+class Outputs(Strict):
+    """What post-processing computes; times are dimensionless T = t / sqrt(h0 / g)."""
+
+    runout_every_T: float = Field(0.1, gt=0, description="sampling of the runout time series")
+    profiles_T: list[float] = Field(default_factory=lambda: [0.0, 2.0, 4.0])
+    velocity_T: list[float] = Field(default_factory=lambda: [1.0, 2.0, 3.0])
+    forces_T: list[float] = Field(default_factory=lambda: [2.0])
+    vtk: bool = True
+    plots: bool = True
+
+
+class Rest(Strict):
+    """When the granular mass counts as at rest, checked while the release runs (every
+    outputs.runout_every_T): over window_T the front (the foremost grain) has moved less than
+    front_diameters_per_T diameters per unit T and the rms grain speed has stayed below
+    speed_fraction x sqrt(g h0). With end_T 'auto' the run stops there; else it only reports it."""
+
+    front_diameters_per_T: float = Field(0.5, gt=0, le=100, description="[diameters per unit T]")
+    speed_fraction: float = Field(0.01, gt=0, lt=1, description="rms grain speed limit / sqrt(g h0) (the "
+                                                               "static cells' limit of the velocity maps)")
+    window_T: float = Field(1.0, gt=0, le=100, description="how long both must hold [T]")
+    max_T: float = Field(30.0, gt=0, le=1000, description="end_T 'auto' stops here if the mass is still moving [T]")
+
+
+class Fluid(Strict):
+    """Water with air above it, solved by cfdemSolverVOF on a 2D mesh one cell thick in y.
+
+    The mesh is uniform, cells of `cell` in x and z and the slab width in y; the tank must be a
+    whole number of cells long and high and the gate must stand on a mesh face.
+    """
+
+    water_depth: float = Field(0.07, gt=0, description="still-water level above the floor [m]")
+    tank_height: float = Field(0.1, gt=0, description="height of the CFD box, open to the atmosphere on top [m]")
+    water_density: float = Field(1000.0, gt=0, description="[kg/m3]")
+    water_viscosity: float = Field(1e-3, gt=0, description="dynamic viscosity [Pa s]")
+    air_density: float = Field(1.0, gt=0, description="[kg/m3]")
+    air_viscosity: float = Field(1e-5, gt=0, description="dynamic viscosity [Pa s]")
+    surface_tension: float = Field(0.07, ge=0, description="[N/m]")
+    cell: float = Field(2.5e-3, gt=0, description="CFD cell size in x and z [m]")
+    coupling_interval: int = Field(20, ge=1, le=100000, description="DEM steps per exchange")
+    exchanges_per_cfd_step: int | Literal["auto"] = Field(
+        "auto",
+        description="exchanges per CFD step: the CFD step is this many coupling intervals, the fluid solved "
+                    "less often than the grains are exchanged; 'auto': as many as the fluid's own limits allow "
+                    "(fluid_plan.exchanges_per_cfd_step)")
+    max_courant: float = Field(0.5, gt=0, le=1, description="largest Courant number allowed at the gate speed "
+                                                            "or the fastest expected flow")
+    void_fraction_model: Literal["divided", "centre", "bigParticle"] = "divided"
+    void_fraction_min: float = Field(
+        0.2, gt=0, lt=1,
+        description="floor of the void fraction; below the densest packing a cell reaches (about 0.28 "
+                    "at 2.5 mm): a floor that clips turns the grains' motion into spurious d(eps)/dt")
+    drag: Literal["DiFelice", "SchillerNaumann"] = "DiFelice"
+    smoothing_length: float = Field(
+        0.0, ge=0, le=0.05,
+        description="length of the implicit diffusion that smooths the void fraction and drag fields "
+                    "once per CFD step [m] (0: off)")
+    void_fraction_relaxation_time: float | None = Field(
+        None, ge=0, le=1,
+        description="time constant of the filter through which the fluid sees the grains' void fraction [s]; "
+                    "None: twice the pore water's relaxation time rho k / (mu eps) of the packed bed "
+                    "(Carman-Kozeny), 0: off (a packed bed under still water then jitters at mm/s)")
+    gate_in_fluid: bool = Field(True, description="the gate is an impermeable plate lifted through the fluid too "
+                                                  "(false: the thesis's set-up, gate in the DEM only)")
+    turbulence: Literal["laminar", "kEpsilon"] = "laminar"
+    write_every_T: float = Field(1.0, gt=0, description="interval of the fluid fields written [T]")
+
+    @field_validator("exchanges_per_cfd_step", mode="before")
+    @classmethod
+    def _exchanges(cls, value):
+        if value == "auto":
+            return value
+        if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= 100:
+            raise ValueError("must be 'auto' or a whole number in [1, 100]")
+        return value
+
+
+class Scene(Strict):
+    name: str = Field("collapse", min_length=1, max_length=80, pattern=r"^[A-Za-z0-9_.-]+$")
+    material: Material = Material()
+    geometry: Geometry = Geometry()
+    gate: Gate = Gate()
+    numerics: Numerics = Numerics()
+    outputs: Outputs = Outputs()
+    end_T: float | Literal["auto"] = Field(
+        "auto", description="end time in units of sqrt(h0/g) after the gate opens, or 'auto': when the mass "
+                            "comes to rest (see rest), at most rest.max_T")
+    rest: Rest = Rest()
+    fluid: Fluid | None = Field(None, description="absent: dry (DEM only); present: submerged (CFD-DEM)")
+
+    @field_validator("end_T", mode="before")
+    @classmethod
+    def _end_T(cls, value):
+        if value == "auto":
+            return value
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 < value <= 1000:
+            raise ValueError("must be 'auto' or a number in (0, 1000]")
+        return float(value)
+
+    @model_validator(mode="after")
+    def _times_inside_run(self):
+        last = "rest.max_T" if self.stops_at_rest else "end_T"
+        for key in ("profiles_T", "velocity_T", "forces_T"):
+            for t in getattr(self.outputs, key):
+                if not 0 <= t <= self.last_T:
+                    raise ValueError(f"outputs.{key}: {t} must lie in [0, {last} = {self.last_T}]")
+        return self
+
+    @property
+    def stops_at_rest(self) -> bool:
+        return self.end_T == "auto"
+
+    @property
+    def last_T(self) -> float:
+        """The planned end of the release [T]: end_T, or the cap rest.max_T of end_T 'auto'."""
+        return self.rest.max_T if self.stops_at_rest else self.end_T
+
+    # ---- derived geometry (one place, used by plan, render and post) ----
+    @property
+    def closed_box(self) -> bool:
+        """A held collapse column that fills its tank: end wall, no gate."""
+        g = self.geometry
+        return self.gate.held and g.kind == "collapse" and abs(g.tank_length - g.column_length) <= 1e-9
+    @property
+    def height_scale(self) -> float:
+        """h0 for T = t / sqrt(h0 / g): the column height (collapse) or the mass height (slide)."""
+        g = self.geometry
+        return g.column_height if g.kind == "collapse" else self.slide_mass_height
+
+    @property
+    def slide_top(self) -> float:
+        import math
+        g = self.geometry
+        return g.slope_toe * math.tan(math.radians(g.slope_angle_deg))
+
+    @property
+    def slide_mass_height(self) -> float:
+        import math
+        g = self.geometry
+        return g.column_length * math.tan(math.radians(g.slope_angle_deg))
+
+
+def build_scene(data: dict) -> Scene:
+    try:
+        return Scene.model_validate(data)
+    except ValidationError as exc:
+        raise SceneError(format_validation_error(exc)) from None
+
+
+def load_preset(name: str) -> dict:
+    path = Path(__file__).with_name("presets") / f"{name}.yaml"
+    if not path.exists():
+        raise SceneError([f"preset: unknown scene {name!r}"])
+    return coerce_numbers(yaml.safe_load(path.read_text()) or {})
+
+
+def load_yaml(path: str | Path) -> dict:
+    """A scene file: either a full scene or 'preset: NAME' plus overrides."""
+    data = read_yaml_file(path, "scene file") or {}
+    if not isinstance(data, dict):
+        raise SceneError([f"scene file: {path} must hold a mapping of fields"])
+    data = coerce_numbers(data)
+    preset = data.pop("preset", None)
+    return deep_merge(load_preset(preset), data) if preset else data

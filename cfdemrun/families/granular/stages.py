@@ -1,0 +1,155 @@
+"""The granular scenes' stages, ``run(scene) -> Result``: settle the column (DEM), release it
+(DEM alone, or coupled with the fluid by cfdemSolverVOF), report. The CLI is a thin layer over it."""
+from __future__ import annotations
+
+import json
+import re
+import shutil
+import time
+from pathlib import Path
+
+from cfdemrun import physics
+from cfdemrun.engines.process import Watch, mpi_command, run_engine
+from cfdemrun.errors import RunError, SceneError
+from cfdemrun.io.logs import latest_release_restart, rest_step
+from cfdemrun.rundir import Result, load_status, prepare_directory, save_status
+
+from . import case as render
+from . import coupled
+from .plan import Plan, make_plan
+from .report import report
+from .scene import Scene
+
+
+def _extend(scene: Scene, out: Path, scene_file: Path) -> dict:
+    """--resume with a later end (end_T, or rest.max_T of end_T 'auto') and nothing else changed:
+    the release goes on from its last restart; the scene run so far is kept as scene.yaml.until_T."""
+    import yaml
+
+    old = Scene.model_validate(yaml.safe_load(scene_file.read_text()))
+    same = {k: v for k, v in scene.model_dump().items() if k not in ("end_T", "rest")}
+    rest = scene.rest.model_dump() | {"max_T": old.rest.max_T}
+    if ({k: v for k, v in old.model_dump().items() if k not in ("end_T", "rest")} != same
+            or old.rest.model_dump() != rest or old.stops_at_rest != scene.stops_at_rest
+            or scene.last_T <= old.last_T):
+        raise SceneError([f"--resume: the scene differs from the one run in {out} (only a later end_T or "
+                          "rest.max_T continues a run); use --force to start it again"])
+    status = load_status(out)
+    scene_file.rename(out / f"scene.yaml.until_T{old.last_T:g}")
+    scene_file.write_text(scene.to_yaml())
+    status["release_done"] = False
+    status.setdefault("extended", []).append({"from_T": old.last_T, "to_T": scene.last_T})
+    save_status(out, status)
+    return status
+
+
+def run(scene: Scene, out: str | Path, np: int = 1, force: bool = False, resume: bool = False,
+        progress: bool = True) -> Result:
+    """Validate, plan, render, run the engines the scene needs, post-process, report."""
+    out = Path(out).resolve()
+    plan = make_plan(scene, np)
+    status = prepare_directory(scene, out, force, resume, extend=_extend)
+    (out / "plan.json").write_text(json.dumps(plan.to_dict(), indent=2))
+    status.setdefault("wall_time_s", {})
+    if "cfd" in plan.engines:
+        _settle(scene, plan, out, status, progress)
+        _run_coupled(scene, plan, out, status, progress)
+    elif "dem" in plan.engines:
+        _settle(scene, plan, out, status, progress)
+        _run_dem(scene, plan, out, status, progress)
+    t_post = time.monotonic()
+    result = report(scene, plan, out, status)
+    status["wall_time_s"]["post"] = time.monotonic() - t_post
+    status["state"] = "done"
+    save_status(out, status)
+    result.summary["timings_s"] = status["wall_time_s"]
+    (out / "summary.json").write_text(json.dumps(result.summary, indent=2))
+    return result
+
+
+def _max_kinetic_energy(scene: Scene, plan: Plan) -> float:
+    """All the potential energy the inserted grains could ever release, doubled."""
+    mass = plan.particles_inserted * scene.material.density * physics.sphere_volume(scene.material.diameter)
+    return 2.0 * mass * physics.G * max(plan.fill_top, plan.stages[1].box.hi[2])
+
+
+def _settle(scene: Scene, plan: Plan, out: Path, status: dict, progress: bool) -> None:
+    """The DEM settling stage behind the closed gate (dry and submerged scenes alike)."""
+    settle = plan.stages[0]
+    watch = Watch(_max_kinetic_energy(scene, plan))
+    (out / "restart").mkdir(exist_ok=True)
+    if not status.get("settle_done"):
+        status["state"] = "settling"
+        save_status(out, status)
+        script = render.render_settle(scene, plan, out)
+        wall = run_engine(mpi_command(settle.grid[0] * settle.grid[1] * settle.grid[2],
+                                      ["liggghts", "-in", script.name, "-log", "none", "-nocite"]),
+                          out, out / "log.settle", "settle (DEM)", settle.steps, watch=watch,
+                          show_progress=progress, seconds_per_step=plan.timestep)
+        status["wall_time_s"]["settle"] = wall
+        status["settle_done"] = True
+        save_status(out, status)
+
+
+def _run_coupled(scene: Scene, plan: Plan, out: Path, status: dict, progress: bool) -> None:
+    """The submerged release, run by cfdemSolverVOF; an interrupted one resumes from its newest
+    DEM restart written with the CFD fields (or from the settled column)."""
+    if status.get("release_done"):
+        return
+    start = 0
+    if status.get("release_started"):
+        if status.get("np") != plan.np:
+            raise SceneError([f"--resume: this run's release used --np {status.get('np')}; resume it with the same"])
+        start = coupled.resume_step(plan, out)
+    if not start:
+        for sub in ("front", "snapshots", "forces"):
+            shutil.rmtree(out / sub, ignore_errors=True)
+    status |= {"state": "releasing", "release_started": True, "np": plan.np}
+    save_status(out, status)
+    walls = coupled.run_release(scene, plan, out, progress, Watch(_max_kinetic_energy(scene, plan)), start)
+    status["wall_time_s"]["release"] = status["wall_time_s"].get("release", 0.0) + walls.pop("release")
+    status["wall_time_s"]["cfd_tools"] = status["wall_time_s"].get("cfd_tools", 0.0) + sum(walls.values())
+    status["release_done"] = True
+    save_status(out, status)
+    last = f"release_{latest_release_restart(out, out / coupled.CFD_DIR / 'log.liggghts')}.restart"
+    for old in (out / "restart").glob("release_*.restart"):
+        if old.name != last:
+            old.unlink()
+
+
+def _run_dem(scene: Scene, plan: Plan, out: Path, status: dict, progress: bool) -> None:
+    release = plan.stages[1]
+    watch = Watch(_max_kinetic_energy(scene, plan))
+    log = out / "log.release"
+    done_step = latest_release_restart(out, log) if status.get("release_started") else 0
+    if done_step >= release.steps or (status.get("release_started") and _stopped_at_rest(plan, log)):
+        return
+    status["state"] = "releasing"
+    status["release_started"] = True
+    save_status(out, status)
+    if done_step > 0:
+        log.rename(out / f"log.release.until_{done_step}")
+        script = render.render_release(scene, plan, out, done_step, f"restart/release_{done_step}.restart")
+    else:
+        script = render.render_release(scene, plan, out)
+
+    def prune(line: str) -> None:
+        """Keep only the newest complete release restart."""
+        m = re.search(r"cfdemrun: restart written at step (\d+)", line)
+        if m:
+            for old in (out / "restart").glob("release_*.restart"):
+                if old.name != f"release_{m.group(1)}.restart":
+                    old.unlink()
+
+    wall = run_engine(mpi_command(plan.np, ["liggghts", "-in", script.name, "-log", "none", "-nocite"]),
+                      out, log, "release (DEM)", release.steps, first_step=0, watch=watch,
+                      on_line=prune, show_progress=progress, seconds_per_step=plan.timestep)
+    status["wall_time_s"]["release"] = status["wall_time_s"].get("release", 0.0) + wall
+    save_status(out, status)
+    if latest_release_restart(out, log) < release.steps and not _stopped_at_rest(plan, log):
+        raise RunError(f"release: LIGGGHTS ended before the end time; log: {log}")
+
+
+def _stopped_at_rest(plan: Plan, log: Path) -> bool:
+    """Whether the release ended early because the mass came to rest (end_T 'auto')."""
+    return plan.rest["stop"] and rest_step(log) is not None

@@ -1,0 +1,52 @@
+"""What the engines' logs and timing files say: log parts set aside by resumed runs, the rest
+check, restarts reported complete, the solver's phase timings and peak memory."""
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+
+AT_REST = re.compile(r"^cfdemrun: at rest at step (\d+)", re.M)
+
+
+def log_parts(log: Path) -> list[Path]:
+    """A log and the parts of it that resumed runs set aside (log.NAME.until_STEP)."""
+    return sorted(log.parent.glob(log.name + "*"))
+
+
+def rest_step(log: Path) -> int | None:
+    """The DEM step at which the release's rest check (case_templates/liggghts/rest.j2) found the
+    mass at rest, from a LIGGGHTS log and its resumed parts; None: not (yet) at rest."""
+    steps = [int(s) for part in log_parts(log) for s in AT_REST.findall(part.read_text(errors="replace"))]
+    return min(steps) if steps else None
+
+
+_MEMORY = re.compile(r"^Memory: peak resident memory per rank ([0-9.]+) MB max, ([0-9.]+) MB mean", re.M)
+
+
+def peak_memory(solver_log: Path) -> dict:
+    """The ranks' peak resident memory [MB], from the solver log's last lines (NaN if absent)."""
+    m = _MEMORY.search(solver_log.read_text(errors="replace")) if solver_log.exists() else None
+    return {"rss_max_MB": float(m[1]) if m else math.nan, "rss_mean_MB": float(m[2]) if m else math.nan}
+
+
+def read_timing(case_dir: Path) -> dict:
+    """Last line of postProcessing/timing.dat: seconds and share per solver phase."""
+    path = case_dir / "postProcessing" / "timing.dat"
+    lines = [l for l in path.read_text().splitlines() if l.strip()]
+    names = lines[0].lstrip("#").split()
+    values = [float(v) for v in lines[-1].split()]
+    return dict(zip(names, values))
+
+
+def reported_restarts(out: Path, log: Path) -> list[int]:
+    """Steps of the release restarts LIGGGHTS reported complete in log (and its earlier parts)
+    whose files still exist, newest first."""
+    done = {int(s) for old in log_parts(log)
+            for s in re.findall(r"cfdemrun: restart written at step (\d+)", old.read_text(errors="replace"))}
+    return sorted((s for s in done if (out / "restart" / f"release_{s}.restart").exists()), reverse=True)
+
+
+def latest_release_restart(out: Path, log: Path) -> int:
+    """Step of the newest release restart that LIGGGHTS reported complete (0: none)."""
+    return next(iter(reported_restarts(out, log)), 0)

@@ -1,0 +1,105 @@
+"""How fast is the DEM: particle-steps per second per core of the dry collapse's release and of
+the DEM inside the submerged collapse (cfdemSolverVOF), beside LIGGGHTS alone on the same
+settled beads (same contact law, walls and processor grid, the gate shut, no fix but gravity
+and the walls, no output), on 1 and 2 ranks, one run after the other.
+
+The releases run to a fixed T (the gate's rise and the flow, where neighbour lists are rebuilt
+most often); a rate is the sum of LIGGGHTS' own "Loop time" lines of the log (the coupled run's
+DEM is stepped between couplings, each stretch prints one). Results: dem_speed.csv, .json.
+"""
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import pandas as pd
+
+from cfdemrun.families.granular.scene import build_scene, load_preset
+from cfdemrun.scenefile import apply_sets
+
+RELEASE_T = 2.0
+COUPLED_T = 1.0
+PLAIN_STEPS = 3000
+RANKS = (1, 2)
+LOOP = re.compile(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
+
+
+def loop_rate(log: Path) -> dict:
+    """Particle-steps per second per core over every "Loop time" line of a LIGGGHTS log."""
+    seconds = work = 0.0
+    ranks = 1
+    for line in log.read_text(errors="replace").splitlines():
+        m = LOOP.match(line)
+        if m:
+            seconds += float(m[1])
+            ranks = int(m[2])
+            work += int(m[3]) * int(m[4])
+    if seconds == 0:
+        raise ValueError(f"no 'Loop time' line in {log}")
+    return {"loop_s": seconds, "particle_steps": work, "ranks": ranks,
+            "particle_steps_per_s_per_core": work / seconds / ranks}
+
+
+def _release_grid(plan) -> str:
+    return "x".join(map(str, plan.stages[1].grid))
+
+
+def _plain_script(scene, plan, run: Path) -> Path:
+    """LIGGGHTS alone on run's settled column: the release's set-up without its gate motion,
+    rest check, front dump and events."""
+    from cfdemrun.families.granular import geometry
+    from cfdemrun.families.granular.case import common_context
+    from cfdemrun.templates import environment
+
+    meshes = geometry.write_meshes(scene, plan, run)
+    ctx = common_context(scene, plan) | {
+        "walls": geometry.walls(scene, "release"),
+        "static_meshes": geometry.static_meshes(scene, "release", meshes),
+        "gate_stl": meshes["gate"],
+        "grid": plan.stages[1].grid,
+        "restart_in": "restart/settle.restart",
+        "steps": PLAIN_STEPS,
+    }
+    script = run / "in.plain"
+    script.write_text(environment().get_template("liggghts/in.plain.j2").render(ctx))
+    return script
+
+
+def bench_dem_speed(out: Path, echo=print, sets: tuple[str, ...] = ()) -> tuple[pd.DataFrame, dict]:
+    """sets: extra --set lines on both presets (a smaller column for a quick look)."""
+    from cfdemrun.families.granular import stages as api
+    from cfdemrun.families.granular.plan import make_plan
+    from cfdemrun.families.granular.coupled import CFD_DIR
+    from cfdemrun.engines.process import mpi_command, run_engine
+
+    out.mkdir(parents=True, exist_ok=True)
+    scene = build_scene(apply_sets(load_preset("collapse"), [f"end_T={RELEASE_T:g}", "outputs.vtk=false",
+                                                              "outputs.plots=false", "outputs.profiles_T=[0,1,2]",
+                                                              "outputs.velocity_T=[1,2]", *sets]))
+    wet_scene = build_scene(apply_sets(load_preset("collapse_submerged"), [
+        f"end_T={COUPLED_T:g}", "outputs.vtk=false", "outputs.plots=false", "outputs.profiles_T=[0,1]",
+        "outputs.velocity_T=[1]", "outputs.forces_T=[]", *sets]))
+    rows = []
+    for n in RANKS:
+        run = out / f"collapse_np{n}"
+        echo(f"  dry collapse release to T = {RELEASE_T:g} on {n} rank(s)")
+        api.run(scene, run, np=n, force=True, progress=False)
+        plan = make_plan(scene, n)
+        rows.append({"run": "release", "grid": _release_grid(plan)} | loop_rate(run / "log.release"))
+        echo(f"  LIGGGHTS alone, {PLAIN_STEPS} steps on the settled column, {n} rank(s)")
+        script = _plain_script(scene, plan, run)
+        run_engine(mpi_command(n, ["liggghts", "-in", script.name, "-log", "none", "-nocite"]), run,
+                   run / "log.plain", "plain LIGGGHTS", PLAIN_STEPS, show_progress=False)
+        rows.append({"run": "plain", "grid": rows[-1]["grid"]} | loop_rate(run / "log.plain"))
+        echo(f"  submerged collapse to T = {COUPLED_T:g} on {n} rank(s)")
+        wet = out / f"collapse_submerged_np{n}"
+        api.run(wet_scene, wet, np=n, force=True, progress=False)
+        rows.append({"run": "coupled", "grid": _release_grid(make_plan(wet_scene, n))} | loop_rate(wet / CFD_DIR / "log.liggghts"))
+    table = pd.DataFrame(rows)
+    plain = table[table["run"] == "plain"].set_index("ranks")["particle_steps_per_s_per_core"]
+    table["of_plain"] = table["particle_steps_per_s_per_core"] / table["ranks"].map(plain)
+    table.to_csv(out / "dem_speed.csv", index=False)
+    info = {"release_T": RELEASE_T, "coupled_T": COUPLED_T, "plain_steps": PLAIN_STEPS, "rows": table.to_dict(orient="records")}
+    (out / "dem_speed.json").write_text(json.dumps(info, indent=2))
+    return table, info
