@@ -2,7 +2,7 @@
 
 Notebook use::
 
-    from . import run, scene_from_preset
+    from cfdemrun import run, scene_from_preset
     result = run(scene_from_preset("collapse", {"material.friction_wall": 0.2}), "runs/pw02", np=2)
     result.runout.plot(x="T", y="runout")
 """

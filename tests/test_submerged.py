@@ -47,7 +47,7 @@ def test_smoothed_void_fraction_holds_the_grains_volume(runs):
     """The void fraction after the smoothing still accounts for every grain's volume."""
     from cfdemrun.io.foam import read_internal_scalar, time_dirs
     from cfdemrun.physics import sphere_volume
-    from cfdemrun.families.granular.fluid_report import cell_centres
+    from cfdemrun.engines.openfoam import cell_centres
 
     res = runs["serial"]
     scene = res.path / "scene.yaml"

@@ -1,9 +1,8 @@
-"""A tiny reader for the few OpenFOAM outputs the dam break needs (ASCII, as rendered).
+"""A small reader of the OpenFOAM outputs the scenes need (ASCII, as the templates write them):
+probes and volFieldValue tables, time directories, internal fields.
 
 Probe and volFieldValue files are whitespace tables with '#' headers; a resumed run adds a
-directory per start time, so those are joined in time order with overlaps dropped. Cell
-centres follow blockMesh's numbering (block by block, x fastest inside a block), which the
-plan's block layout fixes.
+directory per start time, so those are joined in time order with overlaps dropped.
 """
 from __future__ import annotations
 
@@ -11,8 +10,6 @@ import re
 from pathlib import Path
 
 import numpy as np
-
-from cfdemrun.families.dambreak.plan import Plan
 
 _PROBE = re.compile(r"^#\s*Probe\s+\d+\s+\(([^)]*)\)")
 
@@ -102,35 +99,3 @@ def read_internal_vector(path: Path, n_cells: int) -> np.ndarray:
     if values.shape[0] != n_cells:
         raise ValueError(f"{path}: {values.shape[0]} values for {n_cells} cells")
     return values
-
-
-def cell_centres(plan: Plan) -> np.ndarray:
-    """Cell centres [n, 3] in blockMesh order for the plan's block layout (k-major tiles)."""
-    xs, ys, zs = plan.x, plan.y, plan.z
-    out = []
-    for k in range(len(zs.cells)):
-        zc = _block_centres(zs, k)
-        for i in range(len(xs.cells)):
-            xc = _block_centres(xs, i)
-            yc = _block_centres(ys, 0)
-            Z, Y, X = np.meshgrid(zc, yc, xc, indexing="ij")
-            out.append(np.column_stack([X.ravel(), Y.ravel(), Z.ravel()]))
-    return np.vstack(out)
-
-
-def _block_centres(axis, b: int) -> np.ndarray:
-    lo, hi, n = axis.edges[b], axis.edges[b + 1], axis.cells[b]
-    return lo + (np.arange(n) + 0.5) * (hi - lo) / n
-
-
-def structured(plan: Plan, values: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """A cell field on the x-z grid of the mid-width cell row: (x centres, z centres, field[z, x])."""
-    centres = cell_centres(plan)
-    xc, zc = np.array(plan.x.centres), np.array(plan.z.centres)
-    y_mid = plan.y.centres[plan.y.cell_of(plan.thickness / 2)]
-    row = np.isclose(centres[:, 1], y_mid)
-    ix = np.searchsorted(xc, centres[row, 0] - 1e-12)
-    iz = np.searchsorted(zc, centres[row, 2] - 1e-12)
-    grid = np.full((zc.size, xc.size), np.nan)
-    grid[iz, ix] = values[row]
-    return xc, zc, grid

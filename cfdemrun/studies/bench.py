@@ -13,6 +13,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from cfdemrun.errors import SceneError
 from cfdemrun.families.granular.scene import load_preset
 from cfdemrun.scenefile import deep_merge
 
@@ -68,8 +69,6 @@ def bench_collapse(out: Path, tolerance: float = 0.05, jobs: int = 1, echo=print
     resolved = resolve(base, points or ladder(), 1)
     bad = [f"{p.label()}: {x}" for p in resolved for x in p.problems]
     if bad:
-        from cfdemrun.errors import SceneError
-
         raise SceneError(bad)
     out.mkdir(parents=True, exist_ok=True)
     statuses = run_points(resolved, out, 1, jobs, echo)

@@ -15,8 +15,15 @@ from pathlib import Path
 
 import pandas as pd
 
+from cfdemrun.engines.process import mpi_command, run_engine
+from cfdemrun.families.granular import geometry
+from cfdemrun.families.granular import stages as api
+from cfdemrun.families.granular.case import common_context
+from cfdemrun.families.granular.fluid_case import CFD_DIR
+from cfdemrun.families.granular.plan import make_plan
 from cfdemrun.families.granular.scene import build_scene, load_preset
 from cfdemrun.scenefile import apply_sets
+from cfdemrun.templates import environment
 
 RELEASE_T = 2.0
 COUPLED_T = 1.0
@@ -48,10 +55,6 @@ def _release_grid(plan) -> str:
 def _plain_script(scene, plan, run: Path) -> Path:
     """LIGGGHTS alone on run's settled column: the release's set-up without its gate motion,
     rest check, front dump and events."""
-    from cfdemrun.families.granular import geometry
-    from cfdemrun.families.granular.case import common_context
-    from cfdemrun.templates import environment
-
     meshes = geometry.write_meshes(scene, plan, run)
     ctx = common_context(scene, plan) | {
         "walls": geometry.walls(scene, "release"),
@@ -68,11 +71,6 @@ def _plain_script(scene, plan, run: Path) -> Path:
 
 def bench_dem_speed(out: Path, echo=print, sets: tuple[str, ...] = ()) -> tuple[pd.DataFrame, dict]:
     """sets: extra --set lines on both presets (a smaller column for a quick look)."""
-    from cfdemrun.families.granular import stages as api
-    from cfdemrun.families.granular.plan import make_plan
-    from cfdemrun.families.granular.coupled import CFD_DIR
-    from cfdemrun.engines.process import mpi_command, run_engine
-
     out.mkdir(parents=True, exist_ok=True)
     scene = build_scene(apply_sets(load_preset("collapse"), [f"end_T={RELEASE_T:g}", "outputs.vtk=false",
                                                               "outputs.plots=false", "outputs.profiles_T=[0,1,2]",

@@ -17,7 +17,13 @@ from pathlib import Path
 
 import pandas as pd
 
+from cfdemrun.engines.cfdem import solver_path
+from cfdemrun.families.granular import stages as api
+from cfdemrun.families.granular.fluid_case import CFD_DIR
+from cfdemrun.families.granular.plan import make_plan
 from cfdemrun.families.granular.scene import build_scene, load_preset
+from cfdemrun.io.logs import peak_memory, read_timing
+from cfdemrun.rundir import load_status, save_status
 from cfdemrun.scenefile import apply_sets, deep_merge
 
 from .bench_coupled import SMALL_SUBMERGED
@@ -64,8 +70,6 @@ def growth(table: pd.DataFrame) -> dict:
 def share_settled_column(settled: Path, run: Path) -> None:
     """Start `run` from the column `settled` settled, run with the same scene and rank count (the
     settle restart holds the release box, which the rank count shifts to balance the ranks)."""
-    from cfdemrun.rundir import load_status, save_status
-
     if run.exists():
         shutil.rmtree(run)
     (run / "restart").mkdir(parents=True)
@@ -79,12 +83,6 @@ def bench_scaling(out: Path, echo=print, settled_from: Path | None = None) -> tu
     """The runs and their table; with settled_from (an earlier bench's directory, e.g. of
     another solver build), every run starts from that bench's settled column of the same size
     and rank count (the wide column takes ~10 min to settle on one core)."""
-    from cfdemrun.families.granular import stages as api
-    from cfdemrun.families.granular.coupled import CFD_DIR
-    from cfdemrun.io.logs import peak_memory, read_timing
-    from cfdemrun.engines.cfdem import solver_path
-    from cfdemrun.families.granular.plan import make_plan
-
     out.mkdir(parents=True, exist_ok=True)
     rows = []
     for name, scene in scaling_scenes().items():

@@ -16,6 +16,8 @@ from pathlib import Path
 
 import pandas as pd
 
+from cfdemrun.families.granular import stages as api
+from cfdemrun.families.granular.bed import bed_motion
 from cfdemrun.families.granular.scene import Scene, build_scene, load_preset
 from cfdemrun.scenefile import apply_sets
 
@@ -63,9 +65,6 @@ def passes(worst: dict) -> bool:
 
 
 def bench_static_bed(out: Path, echo=print) -> tuple[pd.DataFrame, dict]:
-    from cfdemrun.families.granular import stages as api
-    from cfdemrun.families.granular.bed import bed_motion
-
     out.mkdir(parents=True, exist_ok=True)
     tables, info = [], {}
     for name, (sets, nranks, dry) in VARIANTS.items():

@@ -15,7 +15,9 @@ from pathlib import Path
 import pandas as pd
 
 from cfdemrun import physics
+from cfdemrun.families.granular.plan import make_plan
 from cfdemrun.families.granular.scene import build_scene, load_preset
+from cfdemrun.scenefile import deep_merge
 
 from .sweep import Point, resolve, run_points
 
@@ -30,8 +32,6 @@ TINY_COLLAPSE = {
 
 
 def tiny_collapse() -> dict:
-    from cfdemrun.scenefile import deep_merge
-
     return deep_merge(load_preset("collapse"), TINY_COLLAPSE)
 
 
@@ -114,8 +114,6 @@ def classify(point: Point, status: dict) -> dict:
 def _plan_numbers(point: Point) -> dict:
     if point.scene is None or point.problems:
         return {}
-    from cfdemrun.families.granular.plan import make_plan
-
     p = make_plan(point.scene, 1)
     return {"rayleigh_fraction_eff": p.rayleigh_fraction, "steps_per_contact": p.steps_per_contact,
             "impact_overlap_fraction": p.impact_overlap_fraction}

@@ -23,8 +23,10 @@ from pathlib import Path
 import pandas as pd
 
 from cfdemrun.errors import RunError, SceneError
+from cfdemrun.families.granular import stages as api
 from cfdemrun.families.granular.plan import make_plan
 from cfdemrun.families.granular.scene import Scene, build_scene, load_preset
+from cfdemrun.families.granular.scene import load_yaml
 from cfdemrun.rundir import save_status
 from cfdemrun.scenefile import coerce_numbers, deep_merge, read_yaml_file
 
@@ -186,9 +188,6 @@ def write_point(out: Path, point: Point) -> Path:
 
 def run_point(point_dir: str, nranks: int) -> dict:
     """Worker: api.run into <point>/run; the outcome goes to <point>/status.json."""
-    from cfdemrun.families.granular import stages as api
-    from cfdemrun.families.granular.scene import load_yaml
-
     d = Path(point_dir)
     status = {"state": "running", "np": nranks, "started_unix": time.time()}
     save_status(d, status)

@@ -86,7 +86,7 @@ def profiles(case: Path, scene: DamBreakScene, plan: Plan) -> pd.DataFrame:
             break
         t_have = min(written, key=lambda t: abs(t - T * plan.time_unit))
         alpha = foamio.read_internal_scalar(written[t_have] / "alpha.water", plan.n_cells)
-        xc, zc, grid = foamio.structured(plan, alpha)
+        xc, zc, grid = structured(plan, alpha)
         xs, zs = _padded(plan, xc, zc, grid)
         lines = contourpy.contour_generator(xs, zs, _pad(grid)).lines(0.5)
         for n, line in enumerate(lines):
@@ -104,3 +104,37 @@ def _padded(plan: Plan, xc, zc, grid):
     x = np.concatenate([[plan.x.edges[0]], xc, [plan.x.edges[-1]]])
     z = np.concatenate([[plan.z.edges[0]], zc, [plan.z.edges[-1]]])
     return np.meshgrid(x, z)
+
+
+# Cell centres follow blockMesh's numbering (block by block, x fastest inside a block), which
+# the plan's block layout fixes.
+def cell_centres(plan: Plan) -> np.ndarray:
+    """Cell centres [n, 3] in blockMesh order for the plan's block layout (k-major tiles)."""
+    xs, ys, zs = plan.x, plan.y, plan.z
+    out = []
+    for k in range(len(zs.cells)):
+        zc = _block_centres(zs, k)
+        for i in range(len(xs.cells)):
+            xc = _block_centres(xs, i)
+            yc = _block_centres(ys, 0)
+            Z, Y, X = np.meshgrid(zc, yc, xc, indexing="ij")
+            out.append(np.column_stack([X.ravel(), Y.ravel(), Z.ravel()]))
+    return np.vstack(out)
+
+
+def _block_centres(axis, b: int) -> np.ndarray:
+    lo, hi, n = axis.edges[b], axis.edges[b + 1], axis.cells[b]
+    return lo + (np.arange(n) + 0.5) * (hi - lo) / n
+
+
+def structured(plan: Plan, values: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A cell field on the x-z grid of the mid-width cell row: (x centres, z centres, field[z, x])."""
+    centres = cell_centres(plan)
+    xc, zc = np.array(plan.x.centres), np.array(plan.z.centres)
+    y_mid = plan.y.centres[plan.y.cell_of(plan.thickness / 2)]
+    row = np.isclose(centres[:, 1], y_mid)
+    ix = np.searchsorted(xc, centres[row, 0] - 1e-12)
+    iz = np.searchsorted(zc, centres[row, 2] - 1e-12)
+    grid = np.full((zc.size, xc.size), np.nan)
+    grid[iz, ix] = values[row]
+    return xc, zc, grid

@@ -10,6 +10,8 @@ import pandas as pd
 
 from cfdemrun.io.dumps import frames, read_frame
 
+from .fluid_report import FluidFrames
+
 # A cell counts as inside the bed below this void fraction (settled beds: 0.36 - 0.42).
 BED_VOID_FRACTION = 0.5
 
@@ -46,6 +48,4 @@ def bed_motion(run: Path) -> pd.DataFrame:
 def _fluid_frames(run: Path, plan: dict):
     if not plan.get("fluid"):
         return None
-    from .fluid_report import FluidFrames
-
     return FluidFrames(run / "cfd", plan["fluid"]["cell"])

@@ -9,23 +9,24 @@ run directory exactly as a dry release does, so the dry post-processing applies 
 from __future__ import annotations
 
 import os
-import re
 import shutil
 from pathlib import Path
 
 from cfdemrun.engines.cfdem import solver_path
+from cfdemrun.engines.openfoam import cell_centres
 from cfdemrun.engines.process import ThermoTail, Watch, mpi_command, run_engine
 from cfdemrun.engines.watch import FoamLogWatch
 from cfdemrun.errors import RunError
+from cfdemrun.io.logs import reported_restarts
 from cfdemrun.physics import G
 from cfdemrun.templates import environment, render_templates
 
 from . import case as render
+from .fluid_case import CFD_DIR, RECONSTRUCTED, field_roots, times
 from .plan import Plan
 from .scene import Scene
+from .shape import incline_height
 
-CFD_DIR = "cfd"
-RECONSTRUCTED = "(alpha.water U voidfraction)"
 
 
 def template_dirs(scene: Scene) -> list[str]:
@@ -38,8 +39,6 @@ def template_dirs(scene: Scene) -> list[str]:
 def _solid_boxes(scene: Scene, plan: Plan) -> list[tuple[float, float, float]]:
     """One box per mesh column left of the toe, up to the incline at the column's centre:
     a cell whose centre lies under the incline is removed (a staircase of the 45 degree wall)."""
-    from .geometry import incline_height
-
     f = plan.fluid
     boxes = []
     for i in range(f.cells[0]):
@@ -135,8 +134,6 @@ def _align_decomposition(scene: Scene, plan: Plan, case: Path) -> None:
     then located and sampled on the rank that owns it, and the coupling's work is split as the
     DEM's is (by mass). Otherwise (the template's simple slabs of equal cell counts) the rank
     whose cells hold the grains would do all of it. The fluid's cells are split less evenly."""
-    from .fluid_report import cell_centres
-
     ranks = slab_ranks(plan, cell_centres(case))
     if ranks is None:
         return
@@ -210,24 +207,9 @@ def solve_release(plan: Plan, case: Path, log: Path, progress: bool, dem_watch: 
         dem.close()
 
 
-def _field_roots(case: Path) -> list[Path]:
-    """Where time directories live: the case, and each processor directory of a parallel run."""
-    return [case, *sorted(case.glob("processor[0-9]*"))]
-
-
-def _times(root: Path) -> dict[float, Path]:
-    out = {}
-    for d in root.iterdir() if root.is_dir() else []:
-        try:
-            out[float(d.name)] = d
-        except ValueError:
-            continue
-    return out
-
-
 def _drop_times_after(case: Path, t: float) -> None:
-    for root in _field_roots(case):
-        for time, d in _times(root).items():
+    for root in field_roots(case):
+        for time, d in times(root).items():
             if time > t:
                 shutil.rmtree(d)
 
@@ -235,15 +217,13 @@ def _drop_times_after(case: Path, t: float) -> None:
 def resume_step(plan: Plan, out: Path) -> int:
     """Newest DEM step whose restart LIGGGHTS reported complete and whose CFD fields were
     written on every rank (0: none, start the release again from the settled column)."""
-    from cfdemrun.io.logs import reported_restarts
-
     case = out / CFD_DIR
-    roots = _field_roots(case)[1:] if plan.np > 1 else [case]
+    roots = field_roots(case)[1:] if plan.np > 1 else [case]
     if not roots or len(roots) != plan.np:
         return 0
     for step in reported_restarts(out, case / "log.liggghts"):
         t = step * plan.timestep
-        if all(any(abs(time - t) < 0.5 * plan.fluid.dt for time in _times(r)) for r in roots):
+        if all(any(abs(time - t) < 0.5 * plan.fluid.dt for time in times(r)) for r in roots):
             return step
     return 0
 
@@ -255,26 +235,3 @@ def _dem_error(log: Path) -> str:
         if line.startswith("ERROR"):
             return line.strip()
     return ""
-
-
-def release_logs(out: Path) -> list[Path]:
-    """The solver logs of the release in order: resumed parts first, then the current one."""
-    parts = sorted(out.glob("log.release.until_*"), key=lambda p: int(p.name.rsplit("_", 1)[1]))
-    return [log for log in [*parts, out / "log.release"] if log.exists()]
-
-
-def clipped_steps(out: Path) -> int:
-    """CFD steps in which the void fraction floor clipped particle volume."""
-    return sum(log.read_text(errors="replace").count("Coupling: void fraction floor") for log in release_logs(out))
-
-
-def water_volumes(out: Path) -> list[float]:
-    """sum(eps alpha1 V) of every CFD step the solver reported, in order, over resumed parts."""
-    pat = re.compile(r"^Water volume sum\(eps alpha1 V\) = (\S+)")
-    return [float(m.group(1)) for log in release_logs(out)
-            for line in log.read_text(errors="replace").splitlines() if (m := pat.match(line))]
-
-
-def written_times(case: Path) -> dict[float, Path]:
-    """Reconstructed time directories holding the fluid fields, by time [s]."""
-    return dict(sorted((t, d) for t, d in _times(case).items() if (d / "alpha.water").exists()))

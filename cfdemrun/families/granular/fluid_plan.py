@@ -14,6 +14,7 @@ from cfdemrun import physics
 from cfdemrun.errors import SceneError
 
 from .scene import Scene
+from .shape import gate_span
 
 # Largest particle diameter / cell size each void fraction model tolerates: the unresolved
 # model needs cells larger than grains. The solver's own limits (coupling/voidFractionModel.C),
@@ -152,8 +153,6 @@ def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: f
     nx, nz = cells["geometry.tank_length"], cells["fluid.tank_height"]
     gate = None
     if f.gate_in_fluid and not scene.closed_box:
-        from .geometry import gate_span
-
         z_bottom, _ = gate_span(scene)
         gate_speed = _gate_speed(scene)
         gate = {"x": g.column_length, "z_bottom": z_bottom, "z_top": f.tank_height, "velocity": gate_speed,

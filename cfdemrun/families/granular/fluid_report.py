@@ -5,29 +5,20 @@ field is an x-z image. Cell centres come from OpenFOAM's writeCellCentres functi
 """
 from __future__ import annotations
 
-import re
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from cfdemrun.engines.process import run_engine
+from cfdemrun.engines.openfoam import cell_centres
 from cfdemrun.io.foam import read_internal_scalar, read_internal_vector
+from cfdemrun.io.logs import read_timing
+from cfdemrun.post import plots
 
-from . import coupled as granular
+from .fluid_case import CFD_DIR, clipped_steps, water_volumes, written_times
+from .shape import floor_height
 
 WET = 0.5  # alpha.water above this: the cell counts as water for the velocity field
-
-
-def cell_centres(case: Path) -> np.ndarray:
-    """[n, 3] cell centres, written once into 0/C by OpenFOAM's own function object."""
-    c_file = case / "0" / "C"
-    if not c_file.exists():
-        run_engine(["postProcess", "-func", "writeCellCentres", "-time", "0"], case,
-                   case / "logs" / "writeCellCentres.log", "writeCellCentres", 1, show_progress=False)
-    text = c_file.read_text()
-    n = int(re.search(r"internalField\s+nonuniform\s+List<vector>\s*(\d+)", text).group(1))
-    return read_internal_vector(c_file, n)
 
 
 class FluidFrames:
@@ -38,7 +29,7 @@ class FluidFrames:
         self.centres = cell_centres(case)
         self.ix = np.floor(self.centres[:, 0] / cell).astype(int)
         self.iz = np.floor(self.centres[:, 2] / cell).astype(int)
-        self.times = granular.written_times(case)
+        self.times = written_times(case)
 
     def nearest(self, t: float) -> float:
         return min(self.times, key=lambda s: abs(s - t))
@@ -74,7 +65,7 @@ class FluidFrames:
 
 def water_volume_change(out: Path) -> dict:
     """First and last sum(eps alpha V) of the run and the largest relative departure."""
-    v = np.array(granular.water_volumes(out))
+    v = np.array(water_volumes(out))
     if v.size == 0:
         return {}
     return {"initial_m3": float(v[0]), "final_m3": float(v[-1]),
@@ -84,9 +75,7 @@ def water_volume_change(out: Path) -> dict:
 
 def report_fluid(scene, plan, out: Path, summary: dict, profiles: pd.DataFrame) -> dict[str, pd.DataFrame]:
     """Water surfaces and fluid velocity tables, plots and the fluid's headline numbers."""
-    from cfdemrun.post import plots
-
-    case = out / granular.CFD_DIR
+    case = out / CFD_DIR
     frames = FluidFrames(case, plan.fluid.cell)
     t_unit = plan.time_unit
     T_final = summary["end_T"]
@@ -107,8 +96,6 @@ def report_fluid(scene, plan, out: Path, summary: dict, profiles: pd.DataFrame) 
     surfaces.to_csv(out / "water_surface.csv", index=False)
     velocity.to_csv(out / "fluid_velocity.csv", index=False)
 
-    from cfdemrun.io.logs import read_timing
-
     timing = read_timing(case) if (case / "postProcessing" / "timing.dat").exists() else {}
     summary["fluid"] = {
         "models": plan.fluid.models,
@@ -120,15 +107,13 @@ def report_fluid(scene, plan, out: Path, summary: dict, profiles: pd.DataFrame) 
         "courant_estimate": plan.fluid.courant,
         "water_depth_m": scene.fluid.water_depth,
         "water_volume": water_volume_change(out),
-        "void_fraction_floor_clipped_steps": granular.clipped_steps(out),
+        "void_fraction_floor_clipped_steps": clipped_steps(out),
         "max_fluid_speed_m_s": {f"T{T:g}": float(g["speed"].max()) for T, g in velocity.groupby("T")},
         "solver_timing": timing,
     }
     if scene.outputs.plots:
         xs = np.linspace(0, scene.geometry.tank_length, 200)
-        from .report import _floor
-
-        plots.surfaces_plot(out / "surfaces.png", profiles, surfaces, (xs, _floor(scene, xs)))
+        plots.surfaces_plot(out / "surfaces.png", profiles, surfaces, (xs, floor_height(scene, xs)))
         for T, g in velocity.groupby("T"):
             grains = profiles[profiles["label"] == ("final" if T == T_final else f"T = {T:g}")]
             plots.fluid_velocity_plot(out / f"fluid_velocity_T{T:g}.png", g, plan.fluid.cell, grains,

@@ -1,15 +1,13 @@
 """Walls, gate and insertion region of a scene, as LIGGGHTS commands and STL files."""
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import numpy as np
 
 from .plan import Plan
 from .scene import Scene
-
-
+from .shape import gate_span, incline_height
 
 def write_stl(path: Path, name: str, quads: list[list[tuple[float, float, float]]], max_edge: float) -> None:
     """ASCII STL of planar quads (corners in order), cut into strips no longer than max_edge.
@@ -43,19 +41,6 @@ def _facets(a, b, c, d) -> list[str]:
 def _xz_quad(x0, z0, x1, z1, width):
     """A quad spanning the periodic width between the points (x0, z0) and (x1, z1)."""
     return [(x0, 0.0, z0), (x0, width, z0), (x1, width, z1), (x1, 0.0, z1)]
-
-
-def incline_height(scene: Scene, x: float) -> float:
-    g = scene.geometry
-    return scene.slide_top - x * math.tan(math.radians(g.slope_angle_deg))
-
-
-def gate_span(scene: Scene) -> tuple[float, float]:
-    """Lower and upper edge of the closed gate: from the floor (or incline) to 2 d above the mass."""
-    g, d = scene.geometry, scene.material.diameter
-    if g.kind == "collapse":
-        return 1e-6, g.column_height + 2 * d
-    return incline_height(scene, g.column_length) + 1e-6, scene.slide_top + 2 * d
 
 
 def write_meshes(scene: Scene, plan: Plan, case: Path) -> dict[str, str]:

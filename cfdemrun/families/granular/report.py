@@ -15,9 +15,13 @@ from cfdemrun.post import fields
 from cfdemrun.post import mass
 from cfdemrun.post import plots
 from cfdemrun.post import reference
+from cfdemrun.rundir import Result
 
+from .fluid_case import CFD_DIR
+from .fluid_report import report_fluid
 from .plan import Plan
 from .scene import Scene
+from .shape import floor_height
 
 STATIC_SPEED_FRACTION = 0.01  # of sqrt(g h0): slower cells count as static (non-yielded)
 
@@ -44,17 +48,10 @@ def runout_series(scene: Scene, plan: Plan, out: Path) -> pd.DataFrame:
     return pd.DataFrame(rows).sort_values("t", ignore_index=True)
 
 
-def _floor(scene: Scene, x: np.ndarray) -> np.ndarray:
-    if scene.geometry.kind == "collapse":
-        return np.zeros_like(x)
-    from .geometry import incline_height
 
-    return np.maximum(incline_height(scene, x), 0.0)
 
 
 def report(scene: Scene, plan: Plan, out: Path, status: dict):
-    from cfdemrun.rundir import Result
-
     d, g = scene.material.diameter, scene.geometry
     h0, l0 = scene.height_scale, g.column_length
     t_unit = plan.time_unit
@@ -104,7 +101,7 @@ def report(scene: Scene, plan: Plan, out: Path, status: dict):
 
     # Headline numbers.
     xc, top_final = mass.surface_profile(final["x"], final["z"], d, g.tank_length)
-    base = _floor(scene, xc)
+    base = floor_height(scene, xc)
     n0, n_end = len(first["x"]), len(final["x"])
     xc0, top0 = mass.surface_profile(first["x"], first["z"], d, l0)
     speed_final = np.sqrt(final["vx"] ** 2 + final["vy"] ** 2 + final["vz"] ** 2)
@@ -155,8 +152,6 @@ def report(scene: Scene, plan: Plan, out: Path, status: dict):
         _plots(scene, out, runout, profiles, velocity, force_tables, summary, cell)
     tables = {"runout": runout, "profiles": profiles, "velocity": velocity}
     if scene.fluid:
-        from .fluid_report import report_fluid
-
         tables |= report_fluid(scene, plan, out, summary, profiles)
     return Result(out, summary, tables)
 
@@ -164,8 +159,6 @@ def report(scene: Scene, plan: Plan, out: Path, status: dict):
 def rest_summary(scene: Scene, plan: Plan, out: Path) -> dict:
     """When the release's rest check (plan.rest) found the mass at rest: time_of_rest_T is the
     start of the quiet window, detected_T its end (where end_T 'auto' stops the run)."""
-    from .coupled import CFD_DIR
-
     step = rest_step(out / CFD_DIR / "log.liggghts" if scene.fluid else out / "log.release")
     detected = None if step is None else step * plan.timestep / plan.time_unit
     rest = plan.rest
@@ -201,7 +194,7 @@ def _plots(scene, out, runout, profiles, velocity, force_tables, summary, cell):
     else:
         plots.runout_plot(out / "runout.png", runout, "CFD-DEM submerged slide" if scene.fluid else "DEM slide", None, "", (1.5, 3.5), r"$(l - l_g) / l_g$")
     xs = np.linspace(0, g.tank_length, 200)
-    plots.profiles_plot(out / "profiles.png", profiles, (xs, _floor(scene, xs)))
+    plots.profiles_plot(out / "profiles.png", profiles, (xs, floor_height(scene, xs)))
     for T, grid in velocity.groupby("T"):
         plots.velocity_plot(out / f"velocity_T{T:g}.png", grid, cell, f"{scene.name}: velocity at T = {T:g}")
     for T, contacts in force_tables.items():

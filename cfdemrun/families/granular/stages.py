@@ -16,6 +16,7 @@ from cfdemrun.rundir import Result, load_status, prepare_directory, save_status
 
 from . import case as render
 from . import coupled
+from .fluid_case import CFD_DIR
 from .plan import Plan, make_plan
 from .report import report
 from .scene import Scene
@@ -111,7 +112,7 @@ def _run_coupled(scene: Scene, plan: Plan, out: Path, status: dict, progress: bo
     status["wall_time_s"]["cfd_tools"] = status["wall_time_s"].get("cfd_tools", 0.0) + sum(walls.values())
     status["release_done"] = True
     save_status(out, status)
-    last = f"release_{latest_release_restart(out, out / coupled.CFD_DIR / 'log.liggghts')}.restart"
+    last = f"release_{latest_release_restart(out, out / CFD_DIR / 'log.liggghts')}.restart"
     for old in (out / "restart").glob("release_*.restart"):
         if old.name != last:
             old.unlink()

@@ -1,0 +1,47 @@
+"""Where a submerged run keeps its fluid case (<run>/cfd), and what its time directories and
+solver logs hold: written times, water volumes, steps that clipped the void fraction."""
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+CFD_DIR = "cfd"
+RECONSTRUCTED = "(alpha.water U voidfraction)"
+
+
+def field_roots(case: Path) -> list[Path]:
+    """Where time directories live: the case, and each processor directory of a parallel run."""
+    return [case, *sorted(case.glob("processor[0-9]*"))]
+
+
+def times(root: Path) -> dict[float, Path]:
+    out = {}
+    for d in root.iterdir() if root.is_dir() else []:
+        try:
+            out[float(d.name)] = d
+        except ValueError:
+            continue
+    return out
+
+
+def release_logs(out: Path) -> list[Path]:
+    """The solver logs of the release in order: resumed parts first, then the current one."""
+    parts = sorted(out.glob("log.release.until_*"), key=lambda p: int(p.name.rsplit("_", 1)[1]))
+    return [log for log in [*parts, out / "log.release"] if log.exists()]
+
+
+def clipped_steps(out: Path) -> int:
+    """CFD steps in which the void fraction floor clipped particle volume."""
+    return sum(log.read_text(errors="replace").count("Coupling: void fraction floor") for log in release_logs(out))
+
+
+def water_volumes(out: Path) -> list[float]:
+    """sum(eps alpha1 V) of every CFD step the solver reported, in order, over resumed parts."""
+    pat = re.compile(r"^Water volume sum\(eps alpha1 V\) = (\S+)")
+    return [float(m.group(1)) for log in release_logs(out)
+            for line in log.read_text(errors="replace").splitlines() if (m := pat.match(line))]
+
+
+def writtentimes(case: Path) -> dict[float, Path]:
+    """Reconstructed time directories holding the fluid fields, by time [s]."""
+    return dict(sorted((t, d) for t, d in times(case).items() if (d / "alpha.water").exists()))
