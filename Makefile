@@ -30,7 +30,9 @@ $(STAMP): pyproject.toml | system
 demo: setup
 	@$(VENV)/bin/cfdemrun collapse --np $(NP) --out runs/collapse --resume
 
+# The import layers (pyproject.toml [tool.importlinter]) first: an upward import fails the suite.
 test: setup
+	@$(VENV)/bin/lint-imports
 	@$(VENV)/bin/python -m pytest -q -ra
 
 bench: setup

@@ -1,4 +1,4 @@
-"""Command line: a thin layer over cfdemrun.api. Exit codes: 0 ok, 2 bad input, 3 solver failure."""
+"""Command line: a thin layer over the families' stages and the studies. Exit codes: 0 ok, 2 bad input, 3 solver failure."""
 from __future__ import annotations
 
 import json

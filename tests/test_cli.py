@@ -110,9 +110,10 @@ def test_compare_overlays_finished_runs(tmp_path):
 
 
 def test_resume_with_a_later_end_continues_a_finished_run_and_nothing_else(tmp_path):
-    from cfdemrun.rundir import prepare_directory, save_status
     from cfdemrun.errors import SceneError
     from cfdemrun.families.granular.scene import build_scene, load_preset
+    from cfdemrun.families.granular.stages import claim_directory as prepare_directory
+    from cfdemrun.rundir import save_status
     from cfdemrun.scenefile import apply_sets
 
     def scene(*sets):

@@ -66,7 +66,7 @@ def test_point_hash_stable_across_order_spelling_and_processes():
     b = resolve(base, [{"end_T": 2.0, "material.friction_wall": 0.50}], 1)[0]
     c = resolve(base, [{"material.friction_wall": 0.6, "end_T": 2}], 1)[0]
     assert a.key == b.key != c.key and len(a.key) == 10
-    code = ("from cfdemrun.scene import build_scene; from cfdemrun.sweep import point_key; import json, sys; "
+    code = ("from cfdemrun.families.granular.scene import build_scene; from cfdemrun.studies.sweep import point_key; import json, sys; "
             "print(point_key(build_scene(json.loads(sys.argv[1]))))")
     other = subprocess.run([sys.executable, "-c", code, json.dumps(a.scene.model_dump(mode="json"))],
                            capture_output=True, text=True, check=True).stdout.strip()

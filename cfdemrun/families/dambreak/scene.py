@@ -1,7 +1,7 @@
 """The dam-break Scene (SCENES.md scene 3): Lobovsky et al. (2014), H = 300 mm, VOF only.
 
 Every field is SI and has a range, so a bad value is refused with one line naming the
-dotted field and the range (same formatting as cfdemrun.scene). Cross-field checks
+dotted field and the range (same formatting as cfdemrun.scenefile). Cross-field checks
 (column inside the tank, probes inside the tank) live in dambreak.plan.check_scene.
 """
 from __future__ import annotations

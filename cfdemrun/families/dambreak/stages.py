@@ -1,6 +1,6 @@
 """``run(scene) -> Result`` for the dam break: validate, plan, render, run OpenFOAM, post, report.
 
-The run directory follows cfdemrun.api's rules (prepare_directory: never overwritten
+The run directory follows cfdemrun.rundir's rules (prepare_directory: never overwritten
 without --force; --resume continues interFoam from its latest written time).
 """
 from __future__ import annotations

@@ -42,6 +42,6 @@ def water_volumes(out: Path) -> list[float]:
             for line in log.read_text(errors="replace").splitlines() if (m := pat.match(line))]
 
 
-def writtentimes(case: Path) -> dict[float, Path]:
+def written_times(case: Path) -> dict[float, Path]:
     """Reconstructed time directories holding the fluid fields, by time [s]."""
     return dict(sorted((t, d) for t, d in times(case).items() if (d / "alpha.water").exists()))

@@ -22,6 +22,11 @@ from .report import report
 from .scene import Scene
 
 
+def claim_directory(scene: Scene, out: Path, force: bool, resume: bool) -> dict:
+    """The run directory (cfdemrun.rundir), where --resume may also continue a run to a later end."""
+    return prepare_directory(scene, out, force, resume, extend=_extend)
+
+
 def _extend(scene: Scene, out: Path, scene_file: Path) -> dict:
     """--resume with a later end (end_T, or rest.max_T of end_T 'auto') and nothing else changed:
     the release goes on from its last restart; the scene run so far is kept as scene.yaml.until_T."""
@@ -49,7 +54,7 @@ def run(scene: Scene, out: str | Path, np: int = 1, force: bool = False, resume:
     """Validate, plan, render, run the engines the scene needs, post-process, report."""
     out = Path(out).resolve()
     plan = make_plan(scene, np)
-    status = prepare_directory(scene, out, force, resume, extend=_extend)
+    status = claim_directory(scene, out, force, resume)
     (out / "plan.json").write_text(json.dumps(plan.to_dict(), indent=2))
     status.setdefault("wall_time_s", {})
     if "cfd" in plan.engines:
