@@ -1,8 +1,10 @@
 """Command line: a thin layer over the families' stages and the studies. Exit codes: 0 ok, 2 bad input, 3 solver failure."""
 from __future__ import annotations
 
+import functools
 import json
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 
 import click
@@ -29,30 +31,52 @@ def _or_fail(fn, *args, **kwargs):
         _fail(exc)
 
 
+@dataclass(frozen=True)
+class RunOptions:
+    """The options every scene command takes."""
+
+    nranks: int
+    out: Path | None
+    sets: tuple[str, ...]
+    dry_run: bool
+    as_json: bool
+    force: bool
+    resume: bool
+
+
 def common_options(f):
-    f = click.option("--np", "nranks", type=click.IntRange(1, 1024), default=1, show_default=True,
-                     help="MPI ranks")(f)
-    f = click.option("--out", type=click.Path(file_okay=False, path_type=Path), default=None,
-                     help="run directory [default: runs/<scene name>]")(f)
-    f = click.option("--set", "sets", multiple=True, metavar="KEY.PATH=VALUE",
-                     help="override a scene field (repeatable), e.g. --set material.friction_wall=0.2")(f)
-    f = click.option("--dry-run", is_flag=True, help="print the plan, launch nothing")(f)
-    f = click.option("--force", is_flag=True, help="replace an existing run directory")(f)
-    f = click.option("--resume", is_flag=True, help="continue an interrupted run from its last restart")(f)
-    return f
+    """Adds the common options; the command receives them as one RunOptions named opts."""
+    @functools.wraps(f)
+    def command(*args, nranks, out, sets, dry_run, as_json, force, resume, **kwargs):
+        return f(*args, opts=RunOptions(nranks, out, sets, dry_run, as_json, force, resume), **kwargs)
+
+    for option in reversed([
+        click.option("--np", "nranks", type=click.IntRange(1, 1024), default=1, show_default=True, help="MPI ranks"),
+        click.option("--out", type=click.Path(file_okay=False, path_type=Path), default=None,
+                     help="run directory [default: runs/<scene name>]"),
+        click.option("--set", "sets", multiple=True, metavar="KEY.PATH=VALUE",
+                     help="override a scene field (repeatable), e.g. --set material.friction_wall=0.2"),
+        click.option("--dry-run", is_flag=True, help="print the plan as a short table, launch nothing"),
+        click.option("--json", "as_json", is_flag=True, help="with --dry-run: the whole scene and plan as JSON"),
+        click.option("--force", is_flag=True, help="replace an existing run directory"),
+        click.option("--resume", is_flag=True, help="continue an interrupted run from its last restart"),
+    ]):
+        command = option(command)
+    return command
 
 
-def _plan_and_run(make_data, build, plan_for, run, nranks, out, dry_run, force, resume):
+def _plan_and_run(make_data, build, plan_for, run, opts: RunOptions):
     """What every scene command does: validate, plan (printed for --dry-run), run; errors
     become exit codes (2 bad input, 3 solver failure, 130 interrupted)."""
+    out = opts.out
     try:
         scene = build(make_data())
-        plan = plan_for(scene, nranks)
-        if dry_run:
-            click.echo(json.dumps({"scene": scene.model_dump(mode="json"), "plan": plan.to_dict()}, indent=2))
+        plan = plan_for(scene, opts.nranks)
+        if opts.dry_run:
+            _print_plan(scene, plan, opts)
             return None
         out = out or Path("runs") / scene.name
-        return run(scene, out, np=nranks, force=force, resume=resume)
+        return run(scene, out, np=opts.nranks, force=opts.force, resume=opts.resume)
     except (SceneError, RunError) as exc:
         _fail(exc)
     except KeyboardInterrupt:
@@ -60,9 +84,21 @@ def _plan_and_run(make_data, build, plan_for, run, nranks, out, dry_run, force, 
         sys.exit(130)
 
 
-def _execute(data: dict, nranks, out, sets, dry_run, force, resume):
-    result = _plan_and_run(lambda: apply_sets(data, list(sets)), build_scene, make_plan, api.run,
-                           nranks, out, dry_run, force, resume)
+def _print_plan(scene, plan, opts: RunOptions) -> None:
+    if opts.as_json:
+        click.echo(json.dumps({"scene": scene.model_dump(mode="json"), "plan": plan.to_dict()}, indent=2))
+        return
+    out = opts.out or Path("runs") / scene.name
+    click.echo(f"plan of {scene.name} on {opts.nranks} rank(s), into {out}; nothing launched "
+               "(--dry-run --json: the whole plan)")
+    rows = plan.rows()
+    width = max(len(label) for label, _ in rows)
+    for label, text in rows:
+        click.echo(f"  {label:<{width}}  {text}")
+
+
+def _execute(data: dict, opts: RunOptions):
+    result = _plan_and_run(lambda: apply_sets(data, list(opts.sets)), build_scene, make_plan, api.run, opts)
     if result is None:
         return
     s = result.summary
@@ -96,17 +132,17 @@ submerged_option = click.option(
 @main.command()
 @submerged_option
 @common_options
-def collapse(submerged, nranks, out, sets, dry_run, force, resume):
+def collapse(submerged, opts):
     """Granular column collapse: dry (thesis 2.4.1, DEM only) or --submerged (4.4.2, CFD-DEM)."""
-    _execute(_preset("collapse_submerged" if submerged else "collapse"), nranks, out, sets, dry_run, force, resume)
+    _execute(_preset("collapse_submerged" if submerged else "collapse"), opts)
 
 
 @main.command()
 @submerged_option
 @common_options
-def slide(submerged, nranks, out, sets, dry_run, force, resume):
+def slide(submerged, opts):
     """Granular slide down a 45 degree incline: dry (2.4.2, DEM only) or --submerged (4.4.3, CFD-DEM)."""
-    _execute(_preset("slide_submerged" if submerged else "slide"), nranks, out, sets, dry_run, force, resume)
+    _execute(_preset("slide_submerged" if submerged else "slide"), opts)
 
 
 @main.command()
@@ -130,13 +166,13 @@ def compare(runs, png, labels):
 @main.command("run")
 @click.argument("scene_file", type=click.Path(dir_okay=False, path_type=Path))
 @common_options
-def run_file(scene_file, nranks, out, sets, dry_run, force, resume):
+def run_file(scene_file, opts):
     """Run a scene from a YAML file (a full scene, or 'preset: NAME' plus overrides)."""
     try:
         data = load_yaml(scene_file)
     except SceneError as exc:
         _fail(exc)
-    _execute(data, nranks, out, sets, dry_run, force, resume)
+    _execute(data, opts)
 
 
 @main.command()
@@ -161,22 +197,21 @@ def _preset(name: str) -> dict:
 @click.option("--cell", type=float, default=None, help="uniform cell size [m] (default 0.01; mesh study 0.015/0.01/0.005)")
 @click.option("--2d/--3d", "two_d", default=None, help="one cell thick (default) or the 0.15 m wide tank")
 @common_options
-def dambreak(cell, two_d, nranks, out, sets, dry_run, force, resume):
+def dambreak(cell, two_d, opts):
     """Dam break of Lobovsky et al. 2014 (SCENES.md scene 3): interFoam VOF only, no DEM."""
     from cfdemrun.families.dambreak import stages as dambreak_api
     from cfdemrun.families.dambreak.plan import make_plan as make_dambreak_plan
     from cfdemrun.families.dambreak.scene import build_scene as build_dambreak_scene
 
     def make_data():
-        data = apply_sets({}, list(sets))
+        data = apply_sets({}, list(opts.sets))
         if cell is not None:
             data.setdefault("mesh", {})["cell"] = cell
         if two_d is not None:
             data.setdefault("tank", {})["dims"] = "2d" if two_d else "3d"
         return data
 
-    result = _plan_and_run(make_data, build_dambreak_scene, make_dambreak_plan, dambreak_api.run,
-                           nranks, out, dry_run, force, resume)
+    result = _plan_and_run(make_data, build_dambreak_scene, make_dambreak_plan, dambreak_api.run, opts)
     if result is None:
         return
     s, s1 = result.summary, result.summary["pressure"]["S1"]

@@ -12,12 +12,32 @@ def invoke(*args, env=None):
     return CliRunner().invoke(main, list(args), env=env)
 
 
-def test_dry_run_prints_the_plan_and_launches_nothing(tmp_path):
+def test_dry_run_prints_a_short_plan_and_launches_nothing(tmp_path):
     res = invoke("collapse", "--dry-run", "--np", "2", "--out", str(tmp_path / "r"))
     assert res.exit_code == 0, res.output
+    lines = res.output.splitlines()
+    assert len(lines) < 20 and "on 2 rank(s)" in lines[0] and "nothing launched" in lines[0]
+    rows = {line.split()[0]: line for line in lines[1:]}
+    assert rows["engines"].endswith("LIGGGHTS (DEM)") and "cfdemSolverVOF" not in res.output
+    assert {"particles", "DEM", "settle", "release", "memory", "wall", "outputs"} <= set(rows)
+    res = invoke("collapse", "--dry-run", "--json", "--np", "2", "--out", str(tmp_path / "r"))
     plan = json.loads(res.output)["plan"]
     assert plan["engines"] == ["dem"] and plan["np"] == 2
     assert not (tmp_path / "r").exists()
+
+
+def test_the_plans_wall_time_follows_the_measured_cost_model():
+    """The estimate printed by --dry-run against the runs it was fitted on (plan.py): the default
+    submerged collapse to T = 4, 301.5 s serial and 160 s on 2 ranks, within 15 %."""
+    from cfdemrun.families.granular.plan import make_plan
+    from cfdemrun.families.granular.scene import build_scene, load_preset
+    from cfdemrun.scenefile import apply_sets
+
+    sets = ["end_T=4", "outputs.profiles_T=[0,2,4]", "outputs.velocity_T=[2,4]", "outputs.forces_T=[2]"]
+    scene = build_scene(apply_sets(load_preset("collapse_submerged"), sets))
+    for np_, measured in ((1, 301.5), (2, 160.0)):
+        release = make_plan(scene, np_).estimated_wall_s()["release"]
+        assert abs(release / measured - 1) < 0.15, (np_, release)
 
 
 def test_bad_scene_exit_code_2_one_line_each(tmp_path):
@@ -83,11 +103,12 @@ def test_doctor_names_the_fix_when_engines_are_missing(tmp_path):
 
 def test_submerged_flag_plans_the_coupled_scene(tmp_path):
     res = invoke("collapse", "--submerged", "--dry-run", "--np", "2", "--out", str(tmp_path / "r"))
-    assert res.exit_code == 0, res.output
+    assert res.exit_code == 0 and "cfdemSolverVOF" in res.output and "fluid mesh" in res.output, res.output
+    res = invoke("collapse", "--submerged", "--dry-run", "--json", "--np", "2", "--out", str(tmp_path / "r"))
     out = json.loads(res.output)
     assert out["plan"]["engines"] == ["dem", "cfd"]
     assert out["scene"]["material"]["friction_wall"] == 0.1 and out["scene"]["material"]["friction_gate"] == 0.4
-    res = invoke("slide", "--submerged", "--dry-run", "--set", "fluid.turbulence=kEpsilon")
+    res = invoke("slide", "--submerged", "--dry-run", "--json", "--set", "fluid.turbulence=kEpsilon")
     assert res.exit_code == 0 and json.loads(res.output)["plan"]["fluid"]["models"]["turbulence"] == "kEpsilon"
     res = invoke("slide", "--submerged", "--dry-run", "--set", "fluid.turbulence=LES")
     assert res.exit_code == 2 and "fluid.turbulence" in res.output

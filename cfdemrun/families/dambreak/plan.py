@@ -88,6 +88,38 @@ class Plan:
     def to_dict(self) -> dict:
         return asdict(self)
 
+    def estimated_wall_s(self) -> float:
+        """interFoam's wall time [s] on a machine like the reference one, by the cost model below."""
+        ranks = self.np * (PARALLEL_EFFICIENCY if self.np > 1 else 1.0)
+        return self.n_cells * self.estimated_steps * STEPS_PER_BOUND * CELL_STEP_S / ranks
+
+    def rows(self) -> list[tuple[str, str]]:
+        """The plan as a person reads it: one (label, text) row per decision."""
+        cells = " x ".join(str(sum(a.cells)) for a in (self.x, self.y, self.z))
+        wall = self.estimated_wall_s()
+        rows = [("engines", f"{self.solver} (OpenFOAM VOF), no DEM"),
+                ("mesh", f"{cells} = {self.n_cells:,} cells on {self.np} rank(s) "
+                         f"({self.decomposition['method']} {'x'.join(map(str, self.decomposition['n']))})"),
+                ("time", f"to {self.end_time:.3g} s = T {self.end_time / self.time_unit:.3g} "
+                         f"(T = sqrt(H/g) = {self.time_unit:.4g} s)"),
+                ("time step", f"adaptive, Courant <= {self.max_courant:g} (interface {self.max_alpha_courant:g}), "
+                              f"at most {self.max_delta_t:.3g} s: >= {self.estimated_steps:,} steps"),
+                ("sampling", f"{len(self.pressure_points)} wall pressure probes, {len(self.level_columns)} water "
+                             f"level gauges every {self.sample_interval:.3g} s; fields every {self.write_interval:.3g} s"),
+                ("models", ", ".join(f"{k.replace('_', ' ')} {v}" for k, v in self.models.items() if v is not None)),
+                ("wall time", f"~{wall:.0f} s on a machine like the 2-core reference one" if wall < 120
+                 else f"~{wall / 60:.0f} min on a machine like the 2-core reference one")]
+        return rows + [("warning", w) for w in self.warnings]
+
+
+# The cost model of estimated_wall_s, measured on the 2-core reference machine (`cfdemrun bench
+# dambreak`, Dec 2026, one core): interFoam costs 1.9-2.0e-6 s per cell and time step at 15, 10 and
+# 5 mm (23.8 s, 82.8 s, 841.9 s), and takes 2.0-2.6 times the steps that the largest step allows
+# (2,839 / 4,625 / 10,801 for bounds of 1,400 / 2,100 / 4,200). 2 ranks: 0.9 of twice one core's rate.
+CELL_STEP_S = 2.0e-6
+STEPS_PER_BOUND = 2.3
+PARALLEL_EFFICIENCY = 0.9
+
 
 def _axis(edges: list[float], cell: float) -> Axis:
     return Axis(list(edges), [max(1, round((b - a) / cell)) for a, b in zip(edges, edges[1:])])

@@ -88,6 +88,83 @@ class Plan:
     def to_dict(self) -> dict:
         return asdict(self)
 
+    def estimated_wall_s(self) -> dict[str, float]:
+        """Wall time [s] of each stage on a machine like the reference one, by the cost model
+        below; a release that stops at rest takes at most its estimate."""
+        settle, release = self.stages
+        ranks = settle.grid[0] * settle.grid[1] * settle.grid[2]
+        out = {"settle": self.particles_inserted * settle.steps / _dem_rate(ranks)}
+        out["release"] = self.particles_kept * release.steps / _dem_rate(self.np)
+        if self.fluid is not None:
+            f = self.fluid
+            cfd_steps = release.steps / (f.coupling_interval * f.exchanges_per_cfd_step)
+            exchanges = release.steps / f.coupling_interval
+            work = (f.cells[0] * f.cells[1] * f.cells[2] * cfd_steps * CFD_CELL_STEP_S
+                    + self.particles_kept * exchanges * EXCHANGE_PARTICLE_S)
+            out["release"] += work / (_dem_rate(self.np) / DEM_RATE_PER_CORE)
+        return out
+
+    def rows(self) -> list[tuple[str, str]]:
+        """The plan as a person reads it: one (label, text) row per decision."""
+        settle, release = self.stages
+        rows = [("engines", " + ".join(ENGINE_NAMES[e] for e in self.engines)),
+                ("particles", f"{self.particles_inserted:,} inserted, {self.particles_kept:,} kept in the mass"),
+                ("DEM step", f"{self.timestep:.3g} s = {self.rayleigh_fraction:g} Rayleigh time, "
+                             f"{self.steps_per_contact:.1f} steps per contact, impact overlap "
+                             f"{100 * self.impact_overlap_fraction:.1f} % of d"),
+                ("time unit", f"T = sqrt(h0/g) = {self.time_unit:.4g} s; release to T = "
+                              f"{self.release_time / self.time_unit:g}"
+                              + (" at most (stops at rest)" if self.rest.get("stop") else ""))]
+        for st in self.stages:
+            rows.append((f"{st.name} stage", f"{st.steps:,} DEM steps on {_grid(st.grid)} ranks "
+                                             f"(load balance {st.balance:.2f}; 1 is even)"))
+        if self.fluid is not None:
+            f = self.fluid
+            rows += [("fluid mesh", f"{_grid(f.cells, ' x ')} cells of {1e3 * f.cell:g} mm on {_grid(f.grid)} ranks"),
+                     ("CFD step", f"{f.dt:.3g} s (Courant {f.courant:.2f}; capillary limit {f.capillary_dt:.2g} s), "
+                                  f"{f.exchanges_per_cfd_step} exchanges per CFD step, one every "
+                                  f"{f.coupling_interval} DEM steps"),
+                     ("models", ", ".join(f"{k.replace('_', ' ')} {v}" for k, v in f.models.items()
+                                          if not isinstance(v, bool)))]
+        rows.append(("memory", f"~{self.memory_mb:.0f} MB for the particles"))
+        wall = self.estimated_wall_s()
+        rows.append(("wall time", ("at most " if self.rest.get("stop") else "")
+                     + f"~{_minutes(sum(wall.values()))} on a machine like the 2-core reference one "
+                       f"(settle {_minutes(wall['settle'])}, release {_minutes(wall['release'])})"))
+        o = self.outputs
+        rows.append(("outputs", f"snapshots at T = {', '.join(f'{t:g}' for t in o['snapshots_T'])}; runout every "
+                                f"T = {o['runout_every_T']:g}" + ("; vtk" if o["vtk"] else "")
+                                + ("; plots" if o["plots"] else "")))
+        rows += [("warning", w) for w in self.warnings]
+        return rows
+
+
+ENGINE_NAMES = {"dem": "LIGGGHTS (DEM)", "cfd": "cfdemSolverVOF (OpenFOAM VOF coupled to the DEM)"}
+
+# The cost model of estimated_wall_s, measured on the 2-core reference machine (Dec 2026,
+# `cfdemrun bench dem_speed` and `cfdemrun bench scaling`): the DEM does about 2.6e6
+# particle-steps/s per core (dry release 2.43-2.81e6, inside cfdemSolverVOF 1.92-2.55e6) and 2
+# ranks do 0.9 of twice that. In a coupled release the fluid costs ~5.3e-6 core-s per cell and CFD
+# step and the coupling ~4.1e-7 core-s per particle and exchange (default submerged collapse,
+# T = 0-4 on 2 ranks: 23.7 s outside the DEM, 9.4 % of it coupling). The model against that run:
+# 174 s for 160 s measured on 2 ranks, 314 s for 301.5 s serial.
+DEM_RATE_PER_CORE = 2.6e6
+PARALLEL_EFFICIENCY = 0.9
+CFD_CELL_STEP_S = 5.3e-6
+EXCHANGE_PARTICLE_S = 4.1e-7
+
+
+def _dem_rate(ranks: int) -> float:
+    return DEM_RATE_PER_CORE * ranks * (PARALLEL_EFFICIENCY if ranks > 1 else 1.0)
+
+
+def _grid(grid, sep: str = "x") -> str:
+    return sep.join(str(n) for n in grid)
+
+
+def _minutes(seconds: float) -> str:
+    return f"{seconds:.0f} s" if seconds < 120 else f"{seconds / 60:.0f} min"
+
 
 def _mass_area(scene: Scene) -> float:
     g = scene.geometry
