@@ -224,26 +224,44 @@ def dambreak(cell, two_d, opts):
                f"wall time {s['wall_time_s']:.0f} s")
 
 
-@main.command()
-@click.option("--np", "nranks", type=click.IntRange(1, 64), default=1, show_default=True, help="MPI ranks")
-@click.option("--out", type=click.Path(file_okay=False, path_type=Path), default=Path("runs/settle"),
-              show_default=True, help="run directory")
-@click.option("--set", "sets", multiple=True, metavar="FIELD=VALUE",
-              help="override a case field (repeatable), e.g. --set drag_model=SchillerNaumann")
-@click.option("--force", is_flag=True, help="replace an existing run directory")
-def settle(nranks, out, sets, force):
-    """One glass bead falling from air into water (scene 4): coupled cfdemSolverVOF."""
-    from cfdemrun.families.bead.settle import case_from_overrides, settle as run_settle
+def _run_bead(name: str, opts: RunOptions):
+    from cfdemrun.families.bead import stages as bead
+    from cfdemrun.families.bead.plan import make_plan as make_bead_plan
+    from cfdemrun.families.bead.scene import build_scene as build_bead_scene
 
-    try:
-        summary = run_settle(out, nranks, case_from_overrides(list(sets)), force=force)
-    except (SceneError, RunError) as exc:
-        _fail(exc)
-    click.echo(f"results: {out.resolve()}")
+    return _plan_and_run(lambda: apply_sets({"name": name}, list(opts.sets)), build_bead_scene, make_bead_plan,
+                         bead.run, opts)
+
+
+@main.command()
+@common_options
+def settle(opts):
+    """One glass bead falling from air into water (thesis 4.4.1): coupled cfdemSolverVOF, against
+    the single-sphere equation of motion."""
+    result = _run_bead("settle", opts)
+    if result is None:
+        return
+    s = result.summary
+    click.echo(f"results: {result.path}")
     click.echo("  summary.json, trajectory.csv, trajectory.png, postProcessing/timing.dat")
-    click.echo(f"  terminal velocity {summary['terminal_velocity_measured_m_s'] * 1e3:.2f} mm/s, "
-               f"{summary['drag_law']} analytic {summary['terminal_velocity_analytic_m_s'] * 1e3:.2f} mm/s "
-               f"({summary['terminal_velocity_rel_error']:+.1%})")
+    click.echo(f"  terminal velocity {s['terminal_velocity_measured_m_s'] * 1e3:.2f} mm/s, "
+               f"{s['drag_law']} analytic {s['terminal_velocity_analytic_m_s'] * 1e3:.2f} mm/s "
+               f"({s['terminal_velocity_rel_error']:+.1%})")
+
+
+@main.command()
+@common_options
+def suspension(opts):
+    """Beads settling from a suspension to a bed in a closed water column: particle count, water
+    volume and the water at rest above the bed."""
+    result = _run_bead("suspension", opts)
+    if result is None:
+        return
+    s = result.summary
+    click.echo(f"results: {result.path}")
+    click.echo(f"  {s['particles_last']} of {s['particles_requested']} particles, water volume change "
+               f"{s['water_volume_rel_change']:.1e}, water above the bed at {s['fluid_max_U_above_bed_over_v_t']:.1%} "
+               "of the terminal velocity")
 
 
 @main.command()

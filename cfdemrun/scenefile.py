@@ -2,6 +2,7 @@
 files read with one-line errors, and the --set key.path=value overrides."""
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import yaml
@@ -13,10 +14,14 @@ from cfdemrun.errors import SceneError
 class Strict(BaseModel):
     """Every scene model: unknown keys refused, values frozen once validated."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    # NaN and infinity are refused even where a field has no bounds: no field means them.
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
     def to_yaml(self) -> str:
         return yaml.safe_dump(self.model_dump(mode="json"), sort_keys=False)
+
+
+_NAMES_ITS_FIELD = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z0-9_]+)*: ")
 
 
 def format_validation_error(exc: ValidationError) -> list[str]:
@@ -25,8 +30,8 @@ def format_validation_error(exc: ValidationError) -> list[str]:
     for err in exc.errors():
         loc = ".".join(str(p) for p in err["loc"]) or "scene"
         msg = err["msg"].removeprefix("Value error, ")
-        if msg.startswith("outputs."):
-            lines.append(msg)
+        if _NAMES_ITS_FIELD.match(msg):  # a cross-field check: its lines name their fields
+            lines.extend(msg.split("\n"))
             continue
         got = err.get("input")
         got_txt = "" if err["type"] == "missing" or isinstance(got, dict) else f" (got {got!r})"

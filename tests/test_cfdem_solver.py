@@ -9,17 +9,32 @@ import shutil
 
 import pytest
 
-from cfdemrun.families.bead import analytic
-from cfdemrun.families.bead.settle import SettleCase, render, run, settle
 from cfdemrun.engines.cfdem import solver_path
 from cfdemrun.errors import RunError
+from cfdemrun.families.bead import analytic, solve
+from cfdemrun.families.bead.case import render_case
+from cfdemrun.families.bead.plan import make_plan
+from cfdemrun.families.bead.scene import SettleScene
+from cfdemrun.families.bead.stages import run
 
 pytestmark = [
     pytest.mark.skipif(not solver_path().exists(), reason="build/bin/cfdemSolverVOF missing (scripts/build_solver.sh)"),
     pytest.mark.skipif(shutil.which("mpirun") is None, reason="mpirun not installed"),
 ]
 
-SHORT = SettleCase(end_time=0.05, write_interval=0.025)
+SHORT = SettleScene(end_time=0.05, write_interval=0.025)
+
+
+def settle(out, nranks, scene):
+    return run(scene, out, np=nranks, progress=False).summary
+
+
+def render(scene, case_dir):
+    """The case meshed and filled, ready for the solver."""
+    plan = make_plan(scene, 1)
+    render_case(scene, plan, case_dir)
+    solve.mesh_and_fill(plan, case_dir)
+    return case_dir
 
 
 @pytest.fixture(scope="module")
@@ -67,14 +82,14 @@ def test_every_rank_reports_its_peak_memory(serial, parallel):
         assert 20 < m["rss_mean_MB"] <= m["rss_max_MB"] < 2000, m
 
 
-def _solver_failure(case_dir, nranks=1):
+def _solver_failure(case_dir):
     with pytest.raises(RunError):
-        run(case_dir, nranks)
-    return (case_dir / "logs" / "cfdemSolverVOF.log").read_text()
+        solve.solve(make_plan(SHORT, 1), case_dir)
+    return (case_dir / solve.SOLVER_LOG).read_text()
 
 
 def test_refuses_cfd_step_and_coupling_time_that_are_not_whole_multiples(tmp_path):
-    case = render(SettleCase(end_time=0.001), tmp_path)
+    case = render(SettleScene(end_time=0.001), tmp_path)
     props = case / "constant" / "couplingProperties"
     props.write_text(re.sub(r"couplingInterval\s+\d+;", "couplingInterval 15;", props.read_text()))
     log = _solver_failure(case)
@@ -84,9 +99,9 @@ def test_refuses_cfd_step_and_coupling_time_that_are_not_whole_multiples(tmp_pat
 def test_several_exchanges_per_cfd_step_keep_the_terminal_velocity(tmp_path, serial):
     # the same CFD step of 1e-4 s holding two exchanges of 5 DEM steps: the fluid's drag is their
     # mean, so the bead must settle as with one exchange of 10 steps
-    case = SettleCase(end_time=0.05, write_interval=0.025, coupling_interval=5, exchanges_per_cfd_step=2)
+    case = SettleScene(end_time=0.05, write_interval=0.025, coupling_interval=5, exchanges_per_cfd_step=2)
     two = settle(tmp_path / "run", 1, case)
-    log = (tmp_path / "run" / "logs" / "cfdemSolverVOF.log").read_text()
+    log = (tmp_path / "run" / solve.SOLVER_LOG).read_text()
     assert "Coupling: 2 exchange(s) of 5e-05 s per 1 CFD step(s) of 0.0001 s" in log
     assert abs(two["terminal_velocity_rel_error"]) < 0.03, two
     v1 = serial["terminal_velocity_measured_m_s"]
@@ -95,14 +110,14 @@ def test_several_exchanges_per_cfd_step_keep_the_terminal_velocity(tmp_path, ser
 
 def test_refuses_centre_model_for_a_bead_this_large(tmp_path):
     # d / dx = 0.8: the centre model would put the whole bead in one cell
-    case = render(SettleCase(end_time=0.001, void_fraction_model="centre"), tmp_path)
+    case = render(SettleScene(end_time=0.001, void_fraction_model="centre"), tmp_path)
     log = _solver_failure(case)
     assert "'centre' void fraction model is only valid up to" in log
 
 
 def test_drag_law_is_selected_at_run_time(tmp_path, serial):
     # Schiller-Naumann settles 8 % faster than Di Felice: the dictionary switch must show
-    sn = settle(tmp_path / "sn", 1, SettleCase(end_time=0.05, write_interval=0.025,
+    sn = settle(tmp_path / "sn", 1, SettleScene(end_time=0.05, write_interval=0.025,
                                               drag_model="SchillerNaumann"))
     assert abs(sn["terminal_velocity_rel_error"]) < 0.03, sn
     assert sn["terminal_velocity_measured_m_s"] > 1.04 * serial["terminal_velocity_measured_m_s"]
@@ -110,9 +125,9 @@ def test_drag_law_is_selected_at_run_time(tmp_path, serial):
 
 def test_void_fraction_floor_reports_the_clipped_volume(tmp_path):
     # divided model: the bead fills ~27 % of its cell, so a 0.95 floor must clip
-    case = render(SettleCase(end_time=0.0005, void_fraction_model="divided", void_fraction_min=0.95), tmp_path)
-    run(case, 1)
-    log = (case / "logs" / "cfdemSolverVOF.log").read_text()
+    case = render(SettleScene(end_time=0.0005, void_fraction_model="divided", void_fraction_min=0.95), tmp_path)
+    solve.solve(make_plan(SHORT, 1), case)
+    log = (case / solve.SOLVER_LOG).read_text()
     clipped = [float(m) for m in re.findall(r"void fraction floor 0\.95 clipped (\S+) m3", log)]
     bead = math.pi / 6 * (2e-4) ** 3
     assert clipped and 0 < clipped[-1] < bead

@@ -10,20 +10,22 @@ import numpy as np
 import pytest
 
 from cfdemrun.engines.cfdem import solver_path
-from cfdemrun.families.bead.suspension import SuspensionCase, read_water_volume, suspension
+from cfdemrun.families.bead.report import read_water_volume
+from cfdemrun.families.bead.scene import SuspensionScene
+from cfdemrun.families.bead.stages import run as run_bead
 
 pytestmark = [
     pytest.mark.skipif(not solver_path().exists(), reason="build/bin/cfdemSolverVOF missing (scripts/build_solver.sh)"),
     pytest.mark.skipif(shutil.which("mpirun") is None, reason="mpirun not installed"),
 ]
 
-CASE = SuspensionCase(end_time=0.3, write_interval=0.1)
+CASE = SuspensionScene(end_time=0.3, write_interval=0.1)
 
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
     out = tmp_path_factory.mktemp("suspension") / "run"
-    return out, suspension(out, 1, CASE)
+    return out, run_bead(CASE, out, np=1, progress=False).summary
 
 
 def test_particle_count_is_constant(run):

@@ -1,0 +1,182 @@
+"""What a finished bead case shows. The bead (settle): its track against the single-sphere equation
+of motion (analytic.py): entry time, terminal velocity, height error. The suspension: particle
+count, water volume sum(eps alpha1 V), the bed's settling and the water at rest above it."""
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+
+from cfdemrun.errors import RunError
+from cfdemrun.io.foam import read_internal_scalar, read_internal_vector, time_dirs
+from cfdemrun.io.logs import peak_memory, read_timing
+
+from . import analytic
+from .case import STATS, TRAJECTORY
+from .plan import BeadPlan
+from .plot import trajectory_plot
+from .scene import BeadScene, SettleScene, SuspensionScene
+from .solve import SOLVER_LOG
+
+WATER_VOLUME = re.compile(r"^Water volume sum\(eps alpha1 V\) = (\S+)")
+
+
+def report(scene: BeadScene, plan: BeadPlan, out: Path) -> dict:
+    """The summary of a finished case (also written as tables and a figure into out)."""
+    summary = {"scene": scene.name, "nranks": plan.np}
+    summary |= _settle(scene, plan, out) if isinstance(scene, SettleScene) else _suspension(scene, out)
+    summary["timing"] = read_timing(out)
+    summary["memory"] = peak_memory(out / SOLVER_LOG)
+    return summary
+
+
+def _settle(scene: SettleScene, plan: BeadPlan, out: Path) -> dict:
+    traj = read_trajectory(out)
+    summary = compare(scene, traj)
+    z_ref, w_ref = analytic.fall(scene.drag_model, scene.diameter, scene.density, scene.release_height,
+                                 scene.water_depth, scene.water, scene.air, traj[:, 0])
+    table = np.column_stack([traj, z_ref, w_ref])
+    np.savetxt(out / "trajectory.csv", table, delimiter=",",
+               header="t_s,z_m,w_m_s,z_analytic_m,w_analytic_m_s", comments="")
+    trajectory_plot(out / "trajectory.png", table, scene.water_depth, summary["terminal_velocity_analytic_m_s"],
+                    f"cfdemSolverVOF, {plan.np} rank(s), {scene.void_fraction_model}")
+    return summary
+
+
+def _suspension(scene: SuspensionScene, out: Path) -> dict:
+    stats = read_stats(out)
+    vol = read_water_volume(out)
+    v_t = analytic.terminal_velocity(scene.drag_model, scene.diameter, scene.density, scene.water)
+    counts = stats[:, 1]
+    bed_top = float(stats[-1, 3]) + scene.diameter / 2
+    rest = fluid_at_rest(scene, out, bed_top)
+    return {
+        "particles_requested": scene.n_particles,
+        "particles_first": int(counts[0]),
+        "particles_min": int(counts.min()),
+        "particles_max": int(counts.max()),
+        "particles_last": int(counts[-1]),
+        "water_volume_start_m3": float(vol[0]),
+        "water_volume_end_m3": float(vol[-1]),
+        "water_volume_rel_change": float((vol[-1] - vol[0]) / vol[0]),
+        "water_volume_max_rel_dev": float(np.max(np.abs(vol - vol[0])) / vol[0]),
+        "water_volume_nominal_m3": scene.box[0] * scene.box[1] * scene.water_depth
+        - scene.n_particles * np.pi / 6 * scene.diameter ** 3,
+        "terminal_velocity_m_s": v_t,
+        "particle_speed_max_end_m_s": float(stats[-1, 4]),
+        "particle_z_mean_start_m": float(stats[0, 2]),
+        "particle_z_mean_end_m": float(stats[-1, 2]),
+        "particle_z_mean_rate_end_m_s": _end_rate(stats[:, 0], stats[:, 2], SETTLED_WINDOW_S),
+        "bed_top_m": bed_top,
+        **{f"fluid_{k}": v for k, v in rest.items()},
+        "fluid_max_U_above_bed_over_v_t": rest["max_U_water_above_bed_m_s"] / v_t,
+    }
+
+
+def read_trajectory(case_dir: Path) -> np.ndarray:
+    """Columns t [s], z [m], w [m/s] from the LIGGGHTS fix print file (duplicates dropped)."""
+    path = case_dir / TRAJECTORY
+    if not path.exists():
+        raise RunError(f"no particle trajectory at {path}; see {case_dir / 'log.liggghts'}")
+    data = np.loadtxt(path, comments="#", ndmin=2)
+    _, keep = np.unique(data[:, 0], return_index=True)
+    return data[np.sort(keep)]
+
+
+def compare(scene: SettleScene, traj: np.ndarray) -> dict:
+    """Terminal velocity in the settling window and trajectory error against the ODE."""
+    t, z, w = traj[:, 0], traj[:, 1], traj[:, 2]
+    law = scene.drag_model
+    v_t = analytic.terminal_velocity(law, scene.diameter, scene.density, scene.water)
+    tau = analytic.relaxation_time(law, scene.diameter, scene.density, scene.water)
+    z_ref, w_ref = analytic.fall(law, scene.diameter, scene.density, scene.release_height,
+                                 scene.water_depth, scene.water, scene.air, t)
+
+    # Settled: 8 relaxation times after the centre crossed the surface, 2 cells off the floor
+    below = np.nonzero(z < scene.water_depth)[0]
+    if len(below) == 0:
+        raise RunError("the particle never reached the water; run longer")
+    t_entry = t[below[0]]
+    window = (t > t_entry + 8 * tau) & (z > 2 * scene.cell + scene.diameter)
+    if window.sum() < 5:
+        raise RunError("too few samples in the settling window; run longer")
+    v_meas = float(-np.mean(w[window]))
+    entry_ref = np.nonzero(z_ref < scene.water_depth)[0]
+    return {
+        "drag_law": law,
+        "terminal_velocity_analytic_m_s": v_t,
+        "terminal_velocity_measured_m_s": v_meas,
+        "terminal_velocity_rel_error": (v_meas - v_t) / v_t,
+        "relaxation_time_s": tau,
+        "entry_time_s": float(t_entry),
+        "entry_time_analytic_s": float(t[entry_ref[0]]) if len(entry_ref) else math.nan,
+        "impact_speed_m_s": float(-w[below[0]]),
+        # until the ODE bead (which has no floor) would touch the bottom
+        "height_rmse_m": float(np.sqrt(np.mean((z - z_ref)[z_ref > scene.diameter / 2] ** 2))),
+        "window_s": [float(t[window][0]), float(t[window][-1])],
+    }
+
+
+def read_stats(case_dir: Path) -> np.ndarray:
+    """Columns t, n, z_mean, z_max, v_max of the LIGGGHTS fix print file."""
+    path = case_dir / STATS
+    if not path.exists():
+        raise RunError(f"no particle statistics at {path}; see {case_dir / 'log.liggghts'}")
+    data = np.loadtxt(path, comments="#", ndmin=2)
+    _, keep = np.unique(data[:, 0], return_index=True)
+    return data[np.sort(keep)]
+
+
+def read_water_volume(case_dir: Path) -> np.ndarray:
+    """sum(eps alpha1 V) [m3] as the solver prints it: at t = 0, then after each alpha solve."""
+    log = case_dir / SOLVER_LOG
+    values = [float(m.group(1)) for line in log.read_text(errors="replace").splitlines()
+              if (m := WATER_VOLUME.match(line))]
+    if len(values) < 2:
+        raise RunError(f"no 'Water volume' lines in {log}: solver too old?")
+    return np.array(values)
+
+
+def cell_centres(scene: SuspensionScene) -> np.ndarray:
+    """blockMesh order of the single block: x fastest, then y, then z."""
+    n = [int(round(b / scene.cell)) for b in scene.box]
+    axes = [(np.arange(k) + 0.5) * scene.cell for k in n]
+    Z, Y, X = np.meshgrid(axes[2], axes[1], axes[0], indexing="ij")
+    return np.column_stack([X.ravel(), Y.ravel(), Z.ravel()])
+
+
+def fluid_at_rest(scene: SuspensionScene, case_dir: Path, bed_top: float) -> dict:
+    """max |U| at the last written time: in the water above the bed (one smoothing radius
+    over its top, where eps = 1), in all the water, and in the whole box (air included)."""
+    times = time_dirs(case_dir, "U")
+    t_last = max(times)
+    d = times[t_last]
+    C = cell_centres(scene)
+    n = len(C)
+    U = np.linalg.norm(read_internal_vector(d / "U", n), axis=1)
+    alpha = read_internal_scalar(d / "alpha.water", n)
+    eps = read_internal_scalar(d / "voidfraction", n) if (d / "voidfraction").exists() else np.ones(n)
+    water = alpha > 0.5
+    above = water & (C[:, 2] > bed_top + scene.smoothing_radius)
+    if not above.any():
+        raise RunError("no water cells above the bed: bed too high for the water depth")
+    return {
+        "time_s": t_last,
+        "max_U_water_above_bed_m_s": float(U[above].max()),
+        "max_U_water_m_s": float(U[water].max()),
+        "max_U_all_m_s": float(U.max()),
+        "min_voidfraction": float(eps.min()),
+        "cells_above_bed": int(above.sum()),
+    }
+
+
+# The bed's mean height is judged over this last stretch of the run [s]
+SETTLED_WINDOW_S = 0.02
+
+
+def _end_rate(t, z, window: float) -> float:
+    """Mean rate of change of z over the last `window` seconds of t."""
+    start = min(int(np.searchsorted(t, t[-1] - window - 1e-12)), len(t) - 2)
+    return float((z[-1] - z[start]) / (t[-1] - t[start]))

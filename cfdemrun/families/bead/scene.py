@@ -1,0 +1,175 @@
+"""The bead scenes (thesis 4.4.1 and the many-bead check): one glass bead falling from air into
+water (`settle`), a suspension of beads settling to a bed in a closed column (`suspension`).
+
+Every field is SI and bounded; the bounds are wide on purpose: they catch signs, zeros and unit
+slips, not physics. Cross-field checks (whole cells, the release point in the air, the mesh that
+fits the machine) follow the field checks, every problem on its own line naming its field.
+"""
+from __future__ import annotations
+
+import math
+from typing import Literal
+
+from pydantic import Field, ValidationError, model_validator
+
+from cfdemrun.errors import SceneError
+from cfdemrun.scenefile import Strict, deep_merge, format_validation_error
+
+# Cells a bead case may have (a bound, not a measurement: OpenFOAM takes of the order of 1 kB a
+# cell, so this is a few GB)
+MAX_CELLS = 2_000_000
+
+
+class FluidProperties(Strict):
+    rho: float = Field(gt=0, le=2e4, description="density [kg/m3]")
+    mu: float = Field(gt=0, le=10.0, description="dynamic viscosity [Pa s]")
+
+    @property
+    def nu(self) -> float:
+        return self.mu / self.rho
+
+
+WATER = FluidProperties(rho=1000.0, mu=1e-3)
+AIR = FluidProperties(rho=1.0, mu=1e-5)
+
+
+class BeadScene(Strict):
+    """What both bead scenes share: the box and its mesh, the fluids, the coupling, the contact law."""
+
+    name: str
+    box: tuple[float, float, float] = Field(description="x, y, z extent of the closed box [m], each in (0, 1]")
+    water_depth: float = Field(gt=0, le=1.0)
+    cell: float = Field(0.25e-3, gt=0, le=0.1, description="uniform CFD cell [m]")
+    diameter: float = Field(2e-4, gt=0, le=0.01)
+    density: float = Field(2500.0, gt=1.0, le=2e4)
+    water: FluidProperties = WATER
+    air: FluidProperties = AIR
+    sigma: float = Field(0.07, ge=0, le=1.0, description="surface tension [N/m]")
+    dt_dem: float = Field(gt=0, le=1e-3)
+    coupling_interval: int = Field(ge=1, le=10_000, description="DEM steps per exchange")
+    cfd_steps_per_coupling: int = Field(1, ge=1, le=1000)
+    exchanges_per_cfd_step: int = Field(1, ge=1, le=100)
+    end_time: float = Field(gt=0, le=100.0)
+    write_interval: float = Field(gt=0, le=100.0)
+    void_fraction_model: Literal["centre", "divided", "bigParticle"] = "bigParticle"
+    smoothing_radius: float = Field(gt=0, le=0.1, description="bigParticle's smoothing radius [m]")
+    drag_model: Literal["DiFelice", "SchillerNaumann"] = "DiFelice"
+    two_way: bool = True
+    void_fraction_min: float = Field(0.3, gt=0, le=1.0)
+    youngs: float = Field(5e6, ge=1e3, le=1e12)
+    poisson: float = Field(0.45, gt=0, le=0.5)
+    restitution: float = Field(gt=0, le=1.0)
+    friction: float = Field(0.4, ge=0, le=10.0)
+    n_correctors: int = Field(2, ge=1, le=10)
+
+    @property
+    def dt_cfd(self) -> float:
+        return self.coupling_interval * self.dt_dem * self.exchanges_per_cfd_step / self.cfd_steps_per_coupling
+
+    @property
+    def cells(self) -> tuple[int, int, int]:
+        return tuple(int(round(b / self.cell)) for b in self.box)
+
+    def _problems(self) -> list[str]:
+        if any(not 0 < b <= 1.0 for b in self.box):
+            return [f"box: {self.box} must be three lengths in 0 < x <= 1 m"]
+        problems = []
+        if any(abs(b / self.cell - round(b / self.cell)) > 1e-6 for b in self.box):
+            problems.append(f"cell: the box {self.box} is not a whole number of cells of {self.cell:g} m")
+        elif math.prod(self.cells) > MAX_CELLS:
+            problems.append(f"cell: {self.cell:g} m gives {math.prod(self.cells):.3g} cells; at most {MAX_CELLS:.0e} "
+                            f"fit (cell >= {max(self.box) / round(MAX_CELLS ** (1 / 3)):.2g} m for this box)")
+        if self.void_fraction_model == "bigParticle" and self.smoothing_radius < max(self.cell, self.diameter):
+            problems.append(f"smoothing_radius: {self.smoothing_radius:g} m must be at least the cell "
+                            f"({self.cell:g} m) and the diameter ({self.diameter:g} m)")
+        if self.cfd_steps_per_coupling > 1 and self.exchanges_per_cfd_step > 1:
+            problems.append("exchanges_per_cfd_step: with cfd_steps_per_coupling > 1 it must be 1 (one of the two)")
+        if self.end_time < self.dt_cfd:
+            problems.append(f"end_time: {self.end_time:g} s is shorter than one CFD step ({self.dt_cfd:g} s)")
+        return problems
+
+    @model_validator(mode="after")
+    def _cross_field(self):
+        problems = self._problems()
+        if problems:
+            raise ValueError("\n".join(problems))
+        return self
+
+
+class SettleScene(BeadScene):
+    """One bead released in air above a water pool (thesis 4.4.1)."""
+
+    name: Literal["settle"] = "settle"
+    box: tuple[float, float, float] = (4e-3, 4e-3, 8e-3)
+    water_depth: float = Field(4e-3, gt=0, le=1.0)
+    drop_height: float = Field(1e-3, gt=0, le=1.0, description="the centre's height above the free surface at release")
+    dt_dem: float = Field(1e-5, gt=0, le=1e-3)
+    # 10 x 1e-5 s = 1e-4 s per exchange and CFD step (capillary limit on 0.25 mm: ~1.3e-4 s)
+    coupling_interval: int = Field(10, ge=1, le=10_000)
+    end_time: float = Field(0.2, gt=0, le=100.0)
+    write_interval: float = Field(0.02, gt=0, le=100.0)
+    # bigParticle over 5 cells: a lone bead then keeps eps ~ 1 and sees little of its own wake
+    # (terminal velocity +5.2 % at 3 cells, +2.5 % at 4, +1.8 % at 5 on the 0.25 mm mesh)
+    smoothing_radius: float = Field(1.25e-3, gt=0, le=0.1)
+    restitution: float = Field(0.9, gt=0, le=1.0)
+
+    @property
+    def release_height(self) -> float:
+        return self.water_depth + self.drop_height
+
+    def _problems(self) -> list[str]:
+        problems = super()._problems()
+        if problems[:1] and problems[0].startswith("box:"):
+            return problems
+        if not self.release_height < self.box[2] - self.diameter:
+            problems.append(f"drop_height: the release point ({self.release_height:g} m) must lie below the "
+                            f"top of the box less a diameter ({self.box[2] - self.diameter:g} m)")
+        if not self.water_depth < self.box[2]:
+            problems.append(f"water_depth: {self.water_depth:g} m must be below the top of the box ({self.box[2]:g} m)")
+        return problems
+
+
+class SuspensionScene(BeadScene):
+    """Beads inserted as a suspension layer in a closed water column settle to a bed."""
+
+    name: Literal["suspension"] = "suspension"
+    box: tuple[float, float, float] = (2e-3, 2e-3, 4e-3)
+    water_depth: float = Field(3e-3, gt=0, le=1.0)
+    n_particles: int = Field(200, ge=1, le=100_000)
+    fill_z: tuple[float, float] = Field((1.2e-3, 2.2e-3), description="the suspension layer at t = 0 [m]")
+    dt_dem: float = Field(5e-6, gt=0, le=1e-3)
+    coupling_interval: int = Field(20, ge=1, le=10_000)   # 20 x 5e-6 s = 1e-4 s = one CFD step
+    end_time: float = Field(0.3, gt=0, le=100.0)
+    write_interval: float = Field(0.05, gt=0, le=100.0)
+    smoothing_radius: float = Field(0.75e-3, gt=0, le=0.1)  # 3 cells
+    restitution: float = Field(0.5, gt=0, le=1.0)
+    n_outer: int = Field(2, ge=1, le=10)
+    seeds: tuple[int, int, int] = (15485863, 32452843, 86028121)
+
+    def _problems(self) -> list[str]:
+        problems = super()._problems()
+        if problems[:1] and problems[0].startswith("box:"):
+            return problems
+        lo, hi = self.fill_z
+        if not self.diameter < lo < hi <= self.water_depth - self.diameter:
+            problems.append(f"fill_z: {self.fill_z} must lie in the water, above the floor: "
+                            f"{self.diameter:g} < low < high <= {self.water_depth - self.diameter:g} m")
+        if not self.water_depth < self.box[2] - self.cell:
+            problems.append(f"water_depth: leave an air layer of at least one cell under the lid "
+                            f"(water_depth < {self.box[2] - self.cell:g} m)")
+        return problems
+
+
+SCENES = {"settle": SettleScene, "suspension": SuspensionScene}
+
+
+def build_scene(data: dict) -> BeadScene:
+    """A bead scene from a mapping ('name' picks settle or suspension; default settle)."""
+    model = SCENES.get(data.get("name", "settle"))
+    if model is None:
+        raise SceneError([f"name: {data.get('name')!r} is not a bead scene ({', '.join(SCENES)})"])
+    try:
+        # onto the defaults, so that --set water.mu=... changes one property of the default water
+        return model.model_validate(deep_merge(model().model_dump(), data))
+    except ValidationError as exc:
+        raise SceneError(format_validation_error(exc)) from None
