@@ -12,7 +12,7 @@ import click
 from cfdemrun.errors import RunError, SceneError
 from cfdemrun.families.granular import stages as api
 from cfdemrun.families.granular.plan import make_plan
-from cfdemrun.families.granular.scene import build_scene, load_preset, load_yaml
+from cfdemrun.families.granular.scene import build_scene, load_preset
 from cfdemrun.scenefile import apply_sets
 
 
@@ -167,12 +167,24 @@ def compare(runs, png, labels):
 @click.argument("scene_file", type=click.Path(dir_okay=False, path_type=Path))
 @common_options
 def run_file(scene_file, opts):
-    """Run a scene from a YAML file (a full scene, or 'preset: NAME' plus overrides)."""
+    """Run a scene of any family from a YAML file: a full scene, or 'preset: NAME' plus overrides
+    (presets: collapse, collapse_submerged, slide, slide_submerged, dambreak, settle, suspension);
+    'family: granular | dambreak | bead' where a full scene needs it."""
+    from cfdemrun.pipeline import headline, load_scene_file
+
     try:
-        data = load_yaml(scene_file)
+        family, data = load_scene_file(scene_file)
     except SceneError as exc:
         _fail(exc)
-    _execute(data, opts)
+    if family.name == "granular":
+        _execute(data, opts)
+        return
+    result = _plan_and_run(lambda: apply_sets(data, list(opts.sets)), family.build, family.plan, family.run, opts)
+    if result is None:
+        return
+    click.echo(f"results: {result.path}")
+    click.echo("  " + ", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}"
+                                for k, v in headline(family, result.summary).items() if v is not None))
 
 
 @main.command()
@@ -274,7 +286,9 @@ def suspension(opts):
               help="points at once [default: cores // --np]")
 @click.option("--executor", type=click.Choice(["local", "slurm"]), default="local", show_default=True,
               help="run here, or write a Slurm job array (sweep.sbatch) and run nothing")
-def sweep(sweep_file, nranks, out, jobs, executor):
+@click.option("--rerun-stale", is_flag=True,
+              help="run again the finished points whose scene differs from today's (kept and reported otherwise)")
+def sweep(sweep_file, nranks, out, jobs, executor, rerun_stale):
     """Run a parameter sweep (base scene + grid:/zip:); finished points are skipped on rerun."""
     from cfdemrun.studies import sweep as sweep_mod
 
@@ -285,7 +299,7 @@ def sweep(sweep_file, nranks, out, jobs, executor):
             script = sweep_mod.slurm_script(sw, out, nranks)
             click.echo(f"job array: {script}  (submit with: sbatch {script})")
             return
-        table = sweep_mod.run_sweep(sw, out, nranks, jobs, echo=click.echo)
+        table = sweep_mod.run_sweep(sw, out, nranks, jobs, echo=click.echo, rerun_stale=rerun_stale)
     except (SceneError, RunError) as exc:
         _fail(exc)
     click.echo(f"summary: {out / sweep_mod.SUMMARY}")

@@ -3,7 +3,8 @@ import pytest
 
 from cfdemrun.errors import SceneError
 from cfdemrun.families.granular.plan import make_plan
-from cfdemrun.families.granular.scene import build_scene, load_preset, load_yaml
+from cfdemrun.families.granular.scene import build_scene, load_preset
+from cfdemrun.pipeline import load_scene_file
 from cfdemrun.scenefile import apply_sets, coerce_numbers
 
 
@@ -69,7 +70,7 @@ def test_output_time_after_end_is_refused():
 def test_yaml_numbers_are_numbers(tmp_path):
     f = tmp_path / "s.yaml"
     f.write_text("preset: collapse\nnumerics:\n  timestep: 1e-6\n")
-    scene = build_scene(load_yaml(f))
+    scene = build_scene(load_scene_file(f)[1])
     assert scene.numerics.timestep == 1e-6
     assert coerce_numbers({"a": ["2e3", "x"]}) == {"a": [2000.0, "x"]}
 

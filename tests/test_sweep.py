@@ -10,9 +10,11 @@ from click.testing import CliRunner
 
 from cfdemrun.cli import main
 from cfdemrun.errors import SceneError
-from cfdemrun.families.granular.scene import build_scene, load_yaml
+from cfdemrun.families.granular.scene import build_scene
+from cfdemrun.pipeline import family_of, load_scene_file
 from cfdemrun.studies.bench import pareto, recommend
-from cfdemrun.studies.sweep import RUN, expand, is_done, load_sweep, parallel_points, point_key, resolve, run_points, sweep_from_dict
+from cfdemrun.studies.sweep import (RUN, expand, is_done, load_sweep, parallel_points, point_key, resolve, run_points,
+                                    sweep_from_dict, write_point)
 
 from small_scenes import needs_liggghts
 
@@ -54,7 +56,7 @@ def test_zip_walks_lists_together_and_crosses_the_grid():
 
 def test_sweep_file_with_preset_base(tmp_path):
     sw = load_sweep(write_sweep(tmp_path, grid={"material.friction_wall": [0.2, "4e-1"]}))
-    assert sw.name == "t" and sw.base["material"]["rolling_friction"] == 0.45  # from the preset
+    assert sw.name == "t" and family_of(sw.base)[1]["material"]["rolling_friction"] == 0.45  # from the preset
     assert [p["material.friction_wall"] for p in sw.points] == [0.2, 0.4]  # '4e-1' read as a number
     with pytest.raises(SceneError, match="unknown key 'gird'"):
         sweep_from_dict({"base": TINY, "gird": {}})
@@ -66,11 +68,22 @@ def test_point_hash_stable_across_order_spelling_and_processes():
     b = resolve(base, [{"end_T": 2.0, "material.friction_wall": 0.50}], 1)[0]
     c = resolve(base, [{"material.friction_wall": 0.6, "end_T": 2}], 1)[0]
     assert a.key == b.key != c.key and len(a.key) == 10
-    code = ("from cfdemrun.families.granular.scene import build_scene; from cfdemrun.studies.sweep import point_key; import json, sys; "
-            "print(point_key(build_scene(json.loads(sys.argv[1]))))")
-    other = subprocess.run([sys.executable, "-c", code, json.dumps(a.scene.model_dump(mode="json"))],
+    code = ("from cfdemrun.studies.sweep import resolve; import json, sys; "
+            "print(resolve(json.loads(sys.argv[1]), [json.loads(sys.argv[2])], 1)[0].key)")
+    other = subprocess.run([sys.executable, "-c", code, json.dumps(base), json.dumps(a.params)],
                            capture_output=True, text=True, check=True).stdout.strip()
-    assert other == a.key == point_key(a.scene)
+    assert other == a.key
+
+
+def test_point_hash_is_of_what_the_user_set_not_of_the_defaults():
+    """A field that the user never set may gain a default without renaming finished points: the
+    key covers the preset's name, the base file's own fields and the point's values only."""
+    base = sweep_from_dict({"base": TINY, "grid": {"end_T": [2]}}).base
+    point = resolve(base, [{"material.friction_wall": 0.5}], 1)[0]
+    other_default = point.scene.model_copy(update={"rest": point.scene.rest.model_copy(update={"max_T": 99.0})})
+    assert point_key(point.family, base, point.params, other_default) == point.key
+    moved = point.scene.model_copy(update={"end_T": 3.0})  # end_T is set in the base file
+    assert point_key(point.family, base, point.params, moved) != point.key
 
 
 def test_done_means_status_done_and_a_summary(tmp_path):
@@ -87,17 +100,38 @@ def test_done_means_status_done_and_a_summary(tmp_path):
     assert not is_done(d)
 
 
+def _finished(out, point):
+    d = write_point(out, point)
+    (d / RUN).mkdir(parents=True)
+    (d / "status.json").write_text(json.dumps({"state": "done", "wall_time_s": 1.0}))
+    (d / RUN / "summary.json").write_text("{}")
+    return d
+
+
 def test_done_points_are_not_relaunched(tmp_path):
     sw = sweep_from_dict({"base": TINY, "grid": {"material.friction_wall": [0.1, 0.3]}})
     points = resolve(sw.base, sw.points, 1)
     for p in points:
-        (tmp_path / p.key / RUN).mkdir(parents=True)
-        (tmp_path / p.key / "status.json").write_text(json.dumps({"state": "done", "wall_time_s": 1.0}))
-        (tmp_path / p.key / RUN / "summary.json").write_text("{}")
+        _finished(tmp_path, p)
     said = []
     statuses = run_points(points, tmp_path, echo=said.append)
     assert [s["state"] for s in statuses] == ["done", "done"]
     assert sum("skipped" in s for s in said) == 2 and not any("running" in s for s in said)
+
+
+def test_a_finished_point_run_with_another_scene_is_reported_and_kept(tmp_path):
+    sw = sweep_from_dict({"base": TINY, "grid": {"material.friction_wall": [0.1]}})
+    (point,) = resolve(sw.base, sw.points, 1)
+    d = _finished(tmp_path, point)
+    params = d / "params.yaml"
+    ran = yaml.safe_load(params.read_text())
+    ran["rest"]["max_T"] = 19.0  # as if the preset's default had been another when it ran
+    params.write_text(yaml.safe_dump(ran))
+    said = []
+    (status,) = run_points([point], tmp_path, echo=said.append)
+    assert status["state"] == "stale" and "rest.max_T" in status["error"]
+    assert any("differs from today's in rest.max_T" in s for s in said) and not any("running" in s for s in said)
+    assert yaml.safe_load(params.read_text())["rest"]["max_T"] == 19.0  # kept as it ran
 
 
 def test_concurrency_counts_each_points_ranks():
@@ -150,7 +184,7 @@ def test_slurm_executor_writes_a_job_array_and_runs_nothing(tmp_path):
     assert "mpirun" not in script.split("set -euo")[1]  # cfdemrun starts mpirun itself
     subprocess.run(["bash", "-n", str(out / "sweep.sbatch")], check=True)
     # each point's params.yaml is the full scene that 'cfdemrun run' reads back
-    walls = sorted(build_scene(load_yaml(out / k / "params.yaml")).material.friction_wall for k in keys)
+    walls = sorted(build_scene(load_scene_file(out / k / "params.yaml")[1]).material.friction_wall for k in keys)
     assert walls == [0.2, 0.4, 0.6]
     assert not any((out / k / RUN).exists() for k in keys)
     # a finished point drops out of the array
@@ -186,3 +220,30 @@ def test_real_sweep_runs_then_skips_and_tabulates(tmp_path):
     again = pd.read_csv(out / "summary.csv")
     assert len(again) == 2
     pd.testing.assert_frame_equal(again, table)
+
+
+@pytest.mark.engine
+def test_a_dam_break_mesh_sweep_and_a_bead_drag_law_sweep_run_through_the_same_command(tmp_path):
+    from cfdemrun.engines.cfdem import solver_path
+
+    dambreak = tmp_path / "dambreak.yaml"
+    dambreak.write_text(yaml.safe_dump({"name": "mesh", "base": {
+        "preset": "dambreak", "end_T": 1, "outputs": {"profiles_T": [0], "plots": False}},
+        "grid": {"mesh.cell": [0.05, 0.04]}}))
+    res = invoke("sweep", dambreak, "--out", tmp_path / "db", "--jobs", "1")
+    assert res.exit_code == 0, res.output
+    table = pd.read_csv(tmp_path / "db" / "summary.csv").set_index("mesh.cell")
+    assert set(table["state"]) == {"done"} and table["volume.max_rel_error"].lt(1e-5).all()
+    assert table["pressure.S1.peak_pstar"].notna().all()
+    if not solver_path().exists():
+        pytest.skip("build/bin/cfdemSolverVOF missing (scripts/build_solver.sh)")
+    bead = tmp_path / "bead.yaml"
+    bead.write_text(yaml.safe_dump({"name": "drag", "base": {"preset": "settle", "end_time": 0.05, "write_interval": 0.025},
+                                    "grid": {"drag_model": ["DiFelice", "SchillerNaumann"]}}))
+    res = invoke("sweep", bead, "--out", tmp_path / "bead", "--jobs", "1")
+    assert res.exit_code == 0, res.output
+    table = pd.read_csv(tmp_path / "bead" / "summary.csv").set_index("drag_model")
+    assert set(table["state"]) == {"done"} and table["terminal_velocity_rel_error"].abs().lt(0.03).all()
+    # Schiller-Naumann settles ~8 % faster than Di Felice
+    assert table.loc["SchillerNaumann", "terminal_velocity_measured_m_s"] > 1.04 * table.loc[
+        "DiFelice", "terminal_velocity_measured_m_s"]

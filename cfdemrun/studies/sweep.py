@@ -1,11 +1,15 @@
-"""Parameter sweeps: one run directory per point, validated up front, resumable, tabulated.
+"""Parameter sweeps over any scene family: one run directory per point, validated up front,
+resumable, tabulated.
 
-A sweep file holds ``base:`` (a scene mapping, optionally ``preset: NAME``), ``grid:``
-(``{dotted.key: [values]}``, crossed) and/or ``zip:`` (``{dotted.key: [values]}`` of equal
-lengths walked together, or a list of such groups, each crossed with the rest). Each point's
-directory is named by a short hash of its resolved scene, so a rerun finds the points it
-already finished (status.json state ``done``) and skips them. Every point is checked by the
-preflight (build_scene + make_plan) before any is launched.
+A sweep file holds ``base:`` (a scene mapping, optionally ``preset: NAME`` or ``family:``),
+``grid:`` (``{dotted.key: [values]}``, crossed) and/or ``zip:`` (``{dotted.key: [values]}`` of
+equal lengths walked together, or a list of such groups, each crossed with the rest). Each
+point's directory is named by a short hash of what the user set - the base file's fields and the
+point's values, each as the scene validated it - so a field added to a Scene with a default
+renames no finished point. A rerun skips the points it finished (status.json state ``done``);
+a finished point whose resolved scene differs from today's is reported as ``stale`` and kept,
+rerun only on request. Every point is checked by the preflight (build + plan) before any is
+launched.
 """
 from __future__ import annotations
 
@@ -22,25 +26,24 @@ from pathlib import Path
 
 import pandas as pd
 
+import yaml
+
 from cfdemrun.errors import RunError, SceneError
-from cfdemrun.families.granular import stages as api
-from cfdemrun.families.granular.plan import make_plan
-from cfdemrun.families.granular.scene import Scene, build_scene, load_preset
-from cfdemrun.families.granular.scene import load_yaml
+from cfdemrun.pipeline import FAMILIES, Family, family_of, headline, load_scene_file
 from cfdemrun.rundir import save_status
 from cfdemrun.scenefile import coerce_numbers, deep_merge, read_yaml_file
 
 STATUS = "status.json"
 PARAMS = "params.yaml"
-RUN = "run"  # api.run's directory inside a point's directory
+RUN = "run"  # the run directory inside a point's directory
 SUMMARY = "summary.csv"
-HEADLINE = ("final_runout", "final_height_ratio", "deposit_angle_deg")
+GRANULAR = FAMILIES["granular"]
 
 
 @dataclass
 class Sweep:
     name: str
-    base: dict
+    base: dict          # the base scene as the user wrote it (preset: and family: included)
     points: list[dict]  # dotted key -> value, one mapping per point
 
 
@@ -49,7 +52,8 @@ class Point:
     """One resolved point: its parameters, its scene (None when refused) and the problems."""
 
     params: dict
-    scene: Scene | None
+    scene: object | None
+    family: Family = GRANULAR
     key: str = ""
     problems: list[str] = field(default_factory=list)
     warnings: list[str] = field(default_factory=list)
@@ -107,9 +111,7 @@ def sweep_from_dict(data: dict, default_name: str = "sweep") -> Sweep:
     base = data.get("base") or {}
     if not isinstance(base, dict):
         raise SceneError(["base: expected a scene mapping"])
-    base = dict(base)
-    preset = base.pop("preset", None)
-    base = deep_merge(load_preset(preset), base) if preset else base
+    family_of(base)  # an unknown family or preset is refused here, before any point
     if "grid" not in data and "zip" not in data:
         raise SceneError(["sweep: needs grid: and/or zip: (a single run is 'cfdemrun run')"])
     return Sweep(str(data.get("name") or default_name), base, expand(data.get("grid"), data.get("zip")))
@@ -127,10 +129,34 @@ def set_dotted(data: dict, params: dict) -> dict:
     return data
 
 
-def point_key(scene: Scene) -> str:
-    """10 hex digits of SHA-1 over the resolved scene: order and spelling of values don't matter."""
-    text = json.dumps(scene.model_dump(mode="json"), sort_keys=True, separators=(",", ":"))
+def point_key(family: Family, base: dict, params: dict, scene) -> str:
+    """10 hex digits of SHA-1 over what the user set: the family, the preset, and each field the
+    base file or the point gave, valued as the validated scene holds it (so 0.5, 0.50 and 5e-1
+    are one point, and the order of keys does not matter)."""
+    resolved = scene.model_dump(mode="json")
+    user = {k: v for k, v in base.items() if k not in ("preset", "family")}
+    chosen = {path: _at(resolved, path, value) for path, value in [*_leaves(user), *params.items()]}
+    text = json.dumps({"family": family.name, "preset": base.get("preset"), "set": chosen},
+                      sort_keys=True, separators=(",", ":"), default=str)
     return hashlib.sha1(text.encode()).hexdigest()[:10]
+
+
+def _leaves(data: dict, prefix: str = ""):
+    for key, value in data.items():
+        path = f"{prefix}{key}"
+        if isinstance(value, dict) and value:
+            yield from _leaves(value, path + ".")
+        else:
+            yield path, value
+
+
+def _at(resolved: dict, path: str, default):
+    value = resolved
+    for part in path.split("."):
+        if not isinstance(value, dict) or part not in value:
+            return default
+        value = value[part]
+    return value
 
 
 def resolve(base: dict, params_list: list[dict], nranks: int) -> list[Point]:
@@ -139,9 +165,10 @@ def resolve(base: dict, params_list: list[dict], nranks: int) -> list[Point]:
     for params in params_list:
         p = Point(params, None)
         try:
-            p.scene = build_scene(set_dotted(base, params))
-            p.key = point_key(p.scene)
-            p.warnings = make_plan(p.scene, nranks).warnings
+            p.family, data = family_of(set_dotted(base, params))
+            p.scene = p.family.build(data)
+            p.key = point_key(p.family, base, params, p.scene)
+            p.warnings = getattr(p.family.plan(p.scene, nranks), "warnings", [])
         except SceneError as exc:
             p.problems = exc.problems
             p.key = p.key or hashlib.sha1(json.dumps(params, sort_keys=True, default=str).encode()).hexdigest()[:10]
@@ -164,7 +191,7 @@ def _load_json(path: Path) -> dict:
 
 
 def read_status(point_dir: Path) -> dict:
-    """The sweep's own status.json; api.run's (in run/) where only a batch job ran the point."""
+    """The sweep's own status.json; the run's own (in run/) where only a batch job ran the point."""
     own, run = _load_json(point_dir / STATUS), _load_json(point_dir / RUN / STATUS)
     if own.get("state") != "done" and run.get("state") == "done":
         return run
@@ -176,26 +203,46 @@ def is_done(point_dir: Path) -> bool:
     return read_status(point_dir).get("state") == "done" and (point_dir / RUN / "summary.json").exists()
 
 
+def _params_text(point: Point) -> str:
+    return ("# " + json.dumps(point.params, default=str) + "\n" + f"family: {point.family.name}\n"
+            + point.scene.to_yaml())
+
+
 def write_point(out: Path, point: Point) -> Path:
-    """The point's directory with params.yaml: the full scene, runnable by 'cfdemrun run'."""
+    """The point's directory with params.yaml: the full scene, runnable by 'cfdemrun run'. A
+    finished point's params.yaml stays as it was run."""
     d = out / point.key
     d.mkdir(parents=True, exist_ok=True)
-    text = "# " + json.dumps(point.params, default=str) + "\n" + point.scene.to_yaml()
-    if not (d / PARAMS).exists() or (d / PARAMS).read_text() != text:
+    text = _params_text(point)
+    if not is_done(d) and (not (d / PARAMS).exists() or (d / PARAMS).read_text() != text):
         (d / PARAMS).write_text(text)
     return d
 
 
+def stale_fields(point_dir: Path, point: Point) -> list[str]:
+    """The fields in which a finished point's scene differs from the scene it resolves to today
+    (a default changed, or a field was added); empty if it is the same scene."""
+    try:
+        ran = yaml.safe_load((point_dir / PARAMS).read_text()) or {}
+    except (OSError, yaml.YAMLError):
+        return ["params.yaml"]
+    ran.pop("family", None)
+    today = point.scene.model_dump(mode="json")
+    return sorted({path for path, _ in [*_leaves(ran), *_leaves(today)]
+                   if _at(ran, path, None) != _at(today, path, None)})
+
+
 def run_point(point_dir: str, nranks: int) -> dict:
-    """Worker: api.run into <point>/run; the outcome goes to <point>/status.json."""
+    """Worker: the point's family runs its scene into <point>/run; the outcome goes to
+    <point>/status.json."""
     d = Path(point_dir)
     status = {"state": "running", "np": nranks, "started_unix": time.time()}
     save_status(d, status)
     t0 = time.monotonic()
     try:
-        scene = build_scene(load_yaml(d / PARAMS))
-        result = api.run(scene, d / RUN, np=nranks, force=True, progress=False)
-        status.update(state="done", summary={k: result.summary.get(k) for k in HEADLINE},
+        family, data = load_scene_file(d / PARAMS)
+        result = family.run(family.build(data), d / RUN, np=nranks, force=True, progress=False)
+        status.update(state="done", summary=headline(family, result.summary),
                       particles=result.summary.get("particles"), fluid=result.summary.get("fluid"))
     except SceneError as exc:
         status.update(state="refused", error="; ".join(exc.problems), error_type="SceneError")
@@ -224,14 +271,29 @@ def parallel_points(nranks: int, cores: int | None = None) -> int:
 
 
 def run_points(points: list[Point], out: Path, nranks: int = 1, jobs: int | None = None,
-               echo=print) -> list[dict]:
-    """Run every point not yet done, ``jobs`` at a time; returns one status per point."""
+               echo=print, rerun_stale: bool = False) -> list[dict]:
+    """Run every point not yet done, ``jobs`` at a time; returns one status per point. A finished
+    point whose scene differs from today's is reported and kept (state 'stale'), or run again
+    with rerun_stale."""
     dirs = [write_point(out, p) for p in points]
-    todo = [d for d in dict.fromkeys(dirs) if not is_done(d)]  # a repeated point runs once
-    for d in dirs:
-        if d not in todo:
-            echo(f"  {d.name}: done before, skipped")
     statuses: dict[Path, dict] = {}
+    todo = []
+    for p, d in zip(points, dirs):
+        if d in todo or d in statuses:
+            continue  # a repeated point runs once
+        if not is_done(d):
+            todo.append(d)
+        elif changed := stale_fields(d, p):
+            if rerun_stale:
+                echo(f"  {d.name}: finished with another scene ({', '.join(changed)}), run again")
+                (d / PARAMS).write_text(_params_text(p))
+                todo.append(d)
+            else:
+                echo(f"  {d.name}: finished with a scene that differs from today's in {', '.join(changed)}; "
+                     "kept (--rerun-stale runs it again)")
+                statuses[d] = read_status(d) | {"state": "stale", "error": "scene differs in " + ", ".join(changed)}
+        else:
+            echo(f"  {d.name}: done before, skipped")
     if todo:
         workers = min(jobs or parallel_points(nranks), len(todo))
         echo(f"  running {len(todo)} point(s), {workers} at a time, {nranks} rank(s) each")
@@ -249,24 +311,25 @@ def run_points(points: list[Point], out: Path, nranks: int = 1, jobs: int | None
 def summary_row(point: Point, point_dir: Path, status: dict) -> dict:
     row = {"point": point.key, **point.params, "state": status.get("state", "pending")}
     summary_file = point_dir / RUN / "summary.json"
-    s = json.loads(summary_file.read_text()) if row["state"] == "done" and summary_file.exists() else {}
-    for k in HEADLINE:
-        row[k] = s.get(k)
-    row["particles_conserved"] = (s.get("particles") or {}).get("conserved")
+    s = json.loads(summary_file.read_text()) if row["state"] in ("done", "stale") and summary_file.exists() else {}
+    row |= headline(point.family, s)
+    if point.family is GRANULAR:
+        row["particles_conserved"] = (s.get("particles") or {}).get("conserved")
     wall = status.get("wall_time_s")
-    if not isinstance(wall, (int, float)):  # a batch job: api.run's per-stage timings
+    if not isinstance(wall, (int, float)):  # a batch job: the run's per-stage timings
         wall = sum((s.get("timings_s") or status.get("wall_time_s") or {}).values()) or None
     row["wall_time_s"] = wall
     row["error"] = status.get("error", "")
     return row
 
 
-def run_sweep(sweep: Sweep, out: Path, nranks: int = 1, jobs: int | None = None, echo=print) -> pd.DataFrame:
+def run_sweep(sweep: Sweep, out: Path, nranks: int = 1, jobs: int | None = None, echo=print,
+              rerun_stale: bool = False) -> pd.DataFrame:
     """Validate every point, run the ones not done, write summary.csv; returns the table."""
     points = resolve(sweep.base, sweep.points, nranks)
     refuse_bad(points)
     out.mkdir(parents=True, exist_ok=True)
-    statuses = run_points(points, out, nranks, jobs, echo)
+    statuses = run_points(points, out, nranks, jobs, echo, rerun_stale)
     table = pd.DataFrame([summary_row(p, out / p.key, s) for p, s in zip(points, statuses)])
     table.to_csv(out / SUMMARY, index=False)
     return table

@@ -13,7 +13,7 @@ import yaml
 from pydantic import Field, ValidationError, field_validator, model_validator
 
 from cfdemrun.errors import SceneError
-from cfdemrun.scenefile import Strict, coerce_numbers, deep_merge, format_validation_error, read_yaml_file
+from cfdemrun.scenefile import Strict, coerce_numbers, format_validation_error
 
 Pos = dict(gt=0)
 
@@ -239,13 +239,3 @@ def load_preset(name: str) -> dict:
     if not path.exists():
         raise SceneError([f"preset: unknown scene {name!r}"])
     return coerce_numbers(yaml.safe_load(path.read_text()) or {})
-
-
-def load_yaml(path: str | Path) -> dict:
-    """A scene file: either a full scene or 'preset: NAME' plus overrides."""
-    data = read_yaml_file(path, "scene file") or {}
-    if not isinstance(data, dict):
-        raise SceneError([f"scene file: {path} must hold a mapping of fields"])
-    data = coerce_numbers(data)
-    preset = data.pop("preset", None)
-    return deep_merge(load_preset(preset), data) if preset else data
