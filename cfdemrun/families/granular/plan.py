@@ -10,7 +10,7 @@ import itertools
 import math
 from dataclasses import asdict, dataclass, field
 
-from cfdemrun import physics
+from cfdemrun import machine, physics
 from cfdemrun.errors import SceneError
 
 from .fluid_plan import FluidPlan, exchanges_per_cfd_step, make_fluid_plan
@@ -430,9 +430,26 @@ def check_scene(scene: Scene, nranks: int) -> None:
         if scene.slide_mass_height < 4 * d:
             problems.append("geometry.column_length: the mass must be at least 4 diameters high")
     if not problems:
-        problems += _collision_resolution(scene, t_r)
+        problems += _collision_resolution(scene, t_r) + _fits_the_machine(scene)
     if problems:
         raise SceneError(problems)
+
+
+# A run may take this share of the machine's memory (LIGGGHTS, OpenFOAM and the OS need the rest).
+MEMORY_SHARE = 0.5
+
+
+def _fits_the_machine(scene: Scene) -> list[str]:
+    """The particles' memory (BYTES_PER_PARTICLE, measured) against this machine's."""
+    _, inserted, _ = insertion(scene)
+    limit = int(MEMORY_SHARE * machine.memory_mb() * 1e6 / BYTES_PER_PARTICLE)
+    if inserted <= limit:
+        return []
+    # the count goes as d^-3: the smallest diameter that fits this scene's geometry
+    d_min = scene.material.diameter * (inserted / limit) ** (1 / 3)
+    return [f"material.diameter: {scene.material.diameter:.3g} m needs {inserted:.3g} particles "
+            f"({inserted * BYTES_PER_PARTICLE / 1e6:.3g} MB); {limit:.3g} fit in half of this machine's "
+            f"{machine.memory_mb() / 1e3:.0f} GB (material.diameter >= {d_min:.2g} m for this geometry)"]
 
 
 def _collision_resolution(scene: Scene, t_r: float) -> list[str]:
