@@ -6,7 +6,7 @@ import re
 from pathlib import Path
 
 import yaml
-from pydantic import BaseModel, ConfigDict, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from cfdemrun.errors import SceneError
 
@@ -19,6 +19,11 @@ class Strict(BaseModel):
 
     def to_yaml(self) -> str:
         return yaml.safe_dump(self.model_dump(mode="json"), sort_keys=False)
+
+
+def name_field(default: str):
+    """A scene's name: it names the run directory, so letters, digits and . _ - only."""
+    return Field(default, min_length=1, max_length=80, pattern=r"^[A-Za-z0-9_.-]+$")
 
 
 _NAMES_ITS_FIELD = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z0-9_]+)*: ")

@@ -131,3 +131,16 @@ def test_void_fraction_floor_reports_the_clipped_volume(tmp_path):
     clipped = [float(m) for m in re.findall(r"void fraction floor 0\.95 clipped (\S+) m3", log)]
     bead = math.pi / 6 * (2e-4) ** 3
     assert clipped and 0 < clipped[-1] < bead
+
+
+@pytest.mark.parametrize("key, bad, built", [
+    ("dragModel", "Stokes", "2(DiFelice SchillerNaumann)"),
+    ("voidFractionModel", "voronoi", "3(bigParticle centre divided)"),
+])
+def test_an_unknown_model_is_refused_with_the_models_built(tmp_path, key, bad, built):
+    # the models are chosen by OpenFOAM's run-time selection: the error lists what is registered
+    case = render(SettleScene(end_time=0.001), tmp_path)
+    props = case / "constant" / "couplingProperties"
+    props.write_text(re.sub(rf"^{key}\s+\w+;", f"{key} {bad};", props.read_text(), flags=re.M))
+    log = _solver_failure(case)
+    assert f"Unknown {key} type {bad}" in log and built in log

@@ -1,10 +1,13 @@
-"""Reader for LIGGGHTS text dumps (custom and local): one frame per file, as numpy arrays."""
+"""Readers of LIGGGHTS text output: dumps (custom and local, one frame per file) and 'fix print'
+files, as numpy arrays."""
 from __future__ import annotations
 
 import re
 from pathlib import Path
 
 import numpy as np
+
+from cfdemrun.errors import RunError
 
 
 def read_frame(path: Path) -> tuple[int, dict[str, np.ndarray]]:
@@ -34,3 +37,13 @@ def frames(directory: Path, pattern: str = "*.txt") -> list[Path]:
         m = re.findall(r"\d+", p.stem)
         return int(m[-1]) if m else -1
     return sorted(Path(directory).glob(pattern), key=step_of)
+
+
+def read_print_file(path: Path, what: str) -> np.ndarray:
+    """The rows of a LIGGGHTS 'fix print' file ('#' header), one per step: a resumed or restarted
+    print repeats steps, so the first row of each step is kept."""
+    if not path.exists():
+        raise RunError(f"no {what} at {path}; see {path.parent / 'log.liggghts'}")
+    data = np.loadtxt(path, comments="#", ndmin=2)
+    _, keep = np.unique(data[:, 0], return_index=True)
+    return data[np.sort(keep)]

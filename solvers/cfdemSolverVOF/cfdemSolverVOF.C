@@ -44,7 +44,7 @@ int main(int argc, char *argv[])
     particleCloud cloud(mesh, voidfraction, Ksl, KslUs, timer);
     cloud.checkTimeStep();
     cloud.initialise();
-    fluidGate gate(mesh, cloud.dict(), mixture);
+    fluidGate gate(mesh, mixture);
     rhoEps == rho*voidfraction;
     #include "waterVolume.H"
 

@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from cfdemrun.errors import RunError
+from cfdemrun.io.dumps import read_print_file
 from cfdemrun.io.foam import read_internal_scalar, read_internal_vector, time_dirs
 from cfdemrun.io.logs import peak_memory, read_timing
 
@@ -76,13 +77,8 @@ def _suspension(scene: SuspensionScene, out: Path) -> dict:
 
 
 def read_trajectory(case_dir: Path) -> np.ndarray:
-    """Columns t [s], z [m], w [m/s] from the LIGGGHTS fix print file (duplicates dropped)."""
-    path = case_dir / TRAJECTORY
-    if not path.exists():
-        raise RunError(f"no particle trajectory at {path}; see {case_dir / 'log.liggghts'}")
-    data = np.loadtxt(path, comments="#", ndmin=2)
-    _, keep = np.unique(data[:, 0], return_index=True)
-    return data[np.sort(keep)]
+    """Columns t [s], z [m], w [m/s] of the bead."""
+    return read_print_file(case_dir / TRAJECTORY, "particle trajectory")
 
 
 def compare(scene: SettleScene, traj: np.ndarray) -> dict:
@@ -120,13 +116,8 @@ def compare(scene: SettleScene, traj: np.ndarray) -> dict:
 
 
 def read_stats(case_dir: Path) -> np.ndarray:
-    """Columns t, n, z_mean, z_max, v_max of the LIGGGHTS fix print file."""
-    path = case_dir / STATS
-    if not path.exists():
-        raise RunError(f"no particle statistics at {path}; see {case_dir / 'log.liggghts'}")
-    data = np.loadtxt(path, comments="#", ndmin=2)
-    _, keep = np.unique(data[:, 0], return_index=True)
-    return data[np.sort(keep)]
+    """Columns t, n, z_mean, z_max, v_max of the suspension."""
+    return read_print_file(case_dir / STATS, "particle statistics")
 
 
 def read_water_volume(case_dir: Path) -> np.ndarray:

@@ -11,7 +11,7 @@ from typing import Literal
 from pydantic import Field, ValidationError
 
 from cfdemrun.errors import SceneError
-from cfdemrun.scenefile import Strict, format_validation_error
+from cfdemrun.scenefile import Strict, format_validation_error, name_field
 
 
 class Tank(Strict):
@@ -88,7 +88,7 @@ class Outputs(Strict):
 
 
 class DamBreakScene(Strict):
-    name: str = Field("dambreak", min_length=1, max_length=80, pattern=r"^[A-Za-z0-9_.-]+$")
+    name: str = name_field("dambreak")
     tank: Tank = Tank()
     fluids: Fluids = Fluids()
     mesh: Mesh = Mesh()

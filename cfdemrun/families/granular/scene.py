@@ -13,7 +13,7 @@ import yaml
 from pydantic import Field, ValidationError, field_validator, model_validator
 
 from cfdemrun.errors import SceneError
-from cfdemrun.scenefile import Strict, coerce_numbers, format_validation_error
+from cfdemrun.scenefile import Strict, coerce_numbers, format_validation_error, name_field
 
 Pos = dict(gt=0)
 
@@ -163,7 +163,7 @@ class Fluid(Strict):
 
 
 class Scene(Strict):
-    name: str = Field("collapse", min_length=1, max_length=80, pattern=r"^[A-Za-z0-9_.-]+$")
+    name: str = name_field("collapse")
     material: Material = Material()
     geometry: Geometry = Geometry()
     gate: Gate = Gate()

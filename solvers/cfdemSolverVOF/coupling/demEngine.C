@@ -9,10 +9,7 @@
 #include "modify.h"
 #include "fix.h"
 
-#include <cctype>
 #include <cstdint>
-#include <cstdlib>
-#include <fstream>
 #include <sstream>
 
 namespace Foam
@@ -89,53 +86,7 @@ double demEngine::timeStep() const
 
 void demEngine::readEvents(const std::string& file, long quantum)
 {
-    std::ifstream in(file);
-    if (!in)
-    {
-        FatalErrorInFunction
-            << "Cannot read the DEM events file " << file.c_str()
-            << " (demEvents in constant/couplingProperties)"
-            << exit(FatalError);
-    }
-    eventsFile_ = file;
-
-    std::string text;
-    int lineNo = 0;
-    while (std::getline(in, text))
-    {
-        ++lineNo;
-        const std::size_t b = text.find_first_not_of(" \t\r");
-        const std::size_t e = text.find_last_not_of(" \t\r");
-        if (b == std::string::npos || text[b] == '#')
-        {
-            continue;
-        }
-        text = text.substr(b, e - b + 1);
-
-        const char* s = text.c_str();
-        char* end = nullptr;
-        const long step = std::strtol(s, &end, 10);
-        const std::size_t c = text.find_first_not_of(" \t", end - s);
-        const bool gap = std::isspace(static_cast<unsigned char>(*end));
-        if (end == s || !gap || c == std::string::npos)
-        {
-            FatalErrorInFunction
-                << file.c_str() << " line " << lineNo << ": expected"
-                << " 'STEP command', got '" << text.c_str() << "'"
-                << exit(FatalError);
-        }
-        // Where the DEM stops and the fluid is at the same time
-        if (step < 0 || step % quantum != 0)
-        {
-            FatalErrorInFunction
-                << file.c_str() << " line " << lineNo << ": event step "
-                << step << " is not a non-negative multiple of the DEM"
-                << " steps per CFD step (" << quantum << "), where the DEM"
-                << " and the fluid meet"
-                << exit(FatalError);
-        }
-        events_.push_back({step, text.substr(c), lineNo, false});
-    }
+    events_ = demEvents(file, quantum);
     Info<< "DEM events: " << events_.size() << " read from " << file.c_str()
         << endl;
 }
@@ -162,19 +113,15 @@ void demEngine::run(int nSteps)
 int demEngine::runEvents()
 {
     int n = 0;
-    for (event& ev : events_)
+    for (const demEvents::event* ev : events_.takeDue(step_))
     {
-        if (ev.done || ev.step > step_)
-        {
-            continue;
-        }
         Info<< "DEM event at step " << step_ << " ("
-            << eventsFile_.c_str() << ":" << ev.line << ", step " << ev.step
-            << "): " << ev.command.c_str() << endl;
-        lammps_command(lmp_, &ev.command[0]);
-        ev.done = true;
+            << events_.file().c_str() << ":" << ev->line << ", step "
+            << ev->step << "): " << ev->command.c_str() << endl;
+        std::string command(ev->command);
+        lammps_command(lmp_, &command[0]);
         ++n;
-        if (!leavesSetup(ev.command))
+        if (!leavesSetup(command))
         {
             setupDone_ = false;
         }
@@ -239,17 +186,6 @@ double demEngine::variable(const std::string& name) const
     const double v = *value;
     lammps_free(value);
     return v;
-}
-
-
-int demEngine::nEventsRun() const
-{
-    int n = 0;
-    for (const event& ev : events_)
-    {
-        n += ev.done;
-    }
-    return n;
 }
 
 

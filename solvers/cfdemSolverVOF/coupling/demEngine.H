@@ -17,15 +17,16 @@
     class:
         fix memo all property/atom cfdemSolverVOFmemo vector no no no 0 0 0 0 0 0 0 0 0 0
 
-    Counts the DEM steps (from the script's step: 0, or a restart's) and runs
-    the commands of an events file at their steps ("STEP command" per line),
-    e.g. to stop the gate's motion: unfix gate_move.
+    Counts the DEM steps (from the script's step: 0, or a restart's) and,
+    after each run, runs the commands of its schedule (demEvents) now due.
 \*---------------------------------------------------------------------------*/
 
 #ifndef demEngine_H
 #define demEngine_H
 
 #include <mpi.h>
+
+#include "demEvents.H"
 #include <string>
 #include <vector>
 
@@ -52,15 +53,7 @@ class demEngine
     //- DEM step: the script's after it is read (0, or a restart's), plus the steps run
     long step_;
 
-    struct event
-    {
-        long step;
-        std::string command;
-        int line;
-        bool done;
-    };
-    std::vector<event> events_;
-    std::string eventsFile_;
+    demEvents events_;
 
     //- Per-atom array of a fix property/atom; if there is none, stop or
     //  return nullptr
@@ -102,8 +95,8 @@ public:
 
     //- Value of a LIGGGHTS equal-style variable (collective)
     double variable(const std::string& name) const;
-    int nEvents() const { return int(events_.size()); }
-    int nEventsRun() const;
+    int nEvents() const { return events_.size(); }
+    int nEventsRun() const { return events_.nDone(); }
 
     //- Particles in the whole DEM (collective)
     long nGlobal() const;

@@ -23,15 +23,14 @@
     correction assumes a Gauss gradient for grad(nHat) (the templates') and
     a constant sigma.
 
-    constant/couplingProperties (optional; no gate without it):
-        fluidGate
-        {
-            x         0.0975;  // plane: faces with normal along x at this x
-            zBottom   0;       // lower edge at startTime
-            zTop      0.1;     // upper edge, fixed
-            velocity  1.0;     // upward speed of the plate [m/s]
-            startTime 0;       // the plate rests at zBottom until then
-        }
+    Its own dictionary, constant/fluidGateProperties (no file, or active
+    false: no gate):
+        active    true;
+        x         0.0975;  // plane: faces with normal along x at this x
+        zBottom   0;       // lower edge at startTime
+        zTop      0.1;     // upper edge, fixed
+        velocity  1.0;     // upward speed of the plate [m/s]
+        startTime 0;       // the plate rests at zBottom until then
     A face is blocked while its centre z lies in (zBottom(t), zTop).
 \*---------------------------------------------------------------------------*/
 
@@ -87,7 +86,6 @@ public:
     fluidGate
     (
         const fvMesh& mesh,
-        const dictionary& couplingDict,
         const immiscibleIncompressibleTwoPhaseMixture& mixture
     );
 

@@ -8,13 +8,12 @@ namespace Foam
 fluidGate::fluidGate
 (
     const fvMesh& mesh,
-    const dictionary& couplingDict,
     const immiscibleIncompressibleTwoPhaseMixture& mixture
 )
 :
     mesh_(mesh),
     mixture_(mixture),
-    active_(couplingDict.isDict("fluidGate")),
+    active_(false),
     x_(0),
     zBottom0_(0),
     zTop_(0),
@@ -27,11 +26,21 @@ fluidGate::fluidGate
     zBottom_(0),
     sigma_("sigma", dimMass/sqr(dimTime), Zero)
 {
+    IOobject io
+    (
+        "fluidGateProperties", mesh.time().constant(), mesh,
+        IOobject::READ_IF_PRESENT, IOobject::NO_WRITE
+    );
+    if (!io.typeHeaderOk<IOdictionary>(true))
+    {
+        return;
+    }
+    const IOdictionary d(io);
+    active_ = d.getOrDefault<bool>("active", true);
     if (!active_)
     {
         return;
     }
-    const dictionary& d = couplingDict.subDict("fluidGate");
     x_ = d.get<scalar>("x");
     zBottom0_ = d.get<scalar>("zBottom");
     zTop_ = d.get<scalar>("zTop");

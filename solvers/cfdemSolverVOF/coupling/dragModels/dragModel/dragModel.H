@@ -4,6 +4,8 @@
     beta is what goes implicitly into the fluid momentum equation
     (Ksl = sum beta / V_cell), so both sides see the same number.
 
+    Chosen at run time (couplingProperties: dragModel <name>;), one folder each
+    beside this one:
     DiFelice (default): Cd = (0.63 + 4.8/sqrt(Re))^2, Re = eps rho d |Ur|/mu,
         chi = 3.7 - 0.65 exp(-(1.5 - log10 Re)^2/2),
         F = Cd rho pi d^2/8 |Ur| Ur eps^(2 - chi)
@@ -18,6 +20,7 @@
 
 #include "dictionary.H"
 #include "autoPtr.H"
+#include "runTimeSelectionTables.H"
 
 namespace Foam
 {
@@ -26,12 +29,23 @@ class dragModel
 {
 public:
 
+    TypeName("dragModel");
+
+    declareRunTimeSelectionTable
+    (
+        autoPtr,
+        dragModel,
+        dictionary,
+        (const dictionary& dict),
+        (dict)
+    );
+
     virtual ~dragModel() = default;
 
     //- Select by name (dragModel <name>; default DiFelice)
     static autoPtr<dragModel> New(const dictionary& dict);
 
-    virtual word name() const = 0;
+    word name() const { return type(); }
 
     //- Drag coefficient beta [kg/s] for a sphere of diameter d in a fluid
     //  of density rho, viscosity mu, void fraction eps, slip speed magUr
@@ -39,22 +53,6 @@ public:
     (
         scalar d, scalar rho, scalar mu, scalar eps, scalar magUr
     ) const = 0;
-};
-
-
-class DiFeliceDrag : public dragModel
-{
-public:
-    word name() const override { return "DiFelice"; }
-    scalar beta(scalar, scalar, scalar, scalar, scalar) const override;
-};
-
-
-class SchillerNaumannDrag : public dragModel
-{
-public:
-    word name() const override { return "SchillerNaumann"; }
-    scalar beta(scalar, scalar, scalar, scalar, scalar) const override;
 };
 
 } // End namespace Foam

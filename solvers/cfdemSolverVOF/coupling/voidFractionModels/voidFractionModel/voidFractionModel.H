@@ -9,11 +9,9 @@
     fluid at the particle and returns the drag to the fluid: what the fluid
     loses, the particle gains.
 
-    centre       whole particle in the cell holding its centre
-    divided      particle split by sub-volumes over the cells it overlaps
-    bigParticle  smoothed over a sphere of radius smoothingRadius (a particle
-                 as large as or larger than a cell, or a lone particle that
-                 must not see its own cell as nearly solid)
+    The models are chosen at run time (couplingProperties: voidFractionModel
+    <name>; its coefficients in <name>Coeffs), one folder each beside this
+    one: centre, divided, bigParticle.
 \*---------------------------------------------------------------------------*/
 
 #ifndef voidFractionModel_H
@@ -24,11 +22,9 @@
 #include "dictionary.H"
 #include "DynamicList.H"
 #include "autoPtr.H"
+#include "runTimeSelectionTables.H"
 
 #include "cellLocator.H"
-
-#include <unordered_map>
-#include <vector>
 
 namespace Foam
 {
@@ -46,6 +42,17 @@ protected:
 
 public:
 
+    TypeName("voidFractionModel");
+
+    declareRunTimeSelectionTable
+    (
+        autoPtr,
+        voidFractionModel,
+        dictionary,
+        (const fvMesh& mesh, const cellLocator& locator, const dictionary& coeffs),
+        (mesh, locator, coeffs)
+    );
+
     voidFractionModel
     (
         const fvMesh& mesh,
@@ -56,7 +63,8 @@ public:
 
     virtual ~voidFractionModel() = default;
 
-    //- Select by name from couplingProperties (voidFractionModel <name>;)
+    //- Select by name from couplingProperties (voidFractionModel <name>;),
+    //  constructed with the sub-dictionary <name>Coeffs
     static autoPtr<voidFractionModel> New
     (
         const dictionary& dict,
@@ -84,77 +92,6 @@ public:
 
     //- How far from the centre the stencil looks for cells
     virtual scalar reach(scalar radius) const = 0;
-};
-
-
-class centreVoidFraction : public voidFractionModel
-{
-public:
-
-    centreVoidFraction
-    (
-        const fvMesh& mesh,
-        const cellLocator& locator,
-        const dictionary& coeffs
-    );
-
-    scalar stencil(const point&, scalar, label, DynamicList<label>&,
-        DynamicList<scalar>&) const override;
-
-    scalar reach(scalar) const override { return 0; }
-};
-
-
-class dividedVoidFraction : public voidFractionModel
-{
-    //- Sub-volume centres of a unit sphere (cubic lattice clipped to it)
-    List<vector> offsets_;
-
-public:
-
-    dividedVoidFraction
-    (
-        const fvMesh& mesh,
-        const cellLocator& locator,
-        const dictionary& coeffs
-    );
-
-    scalar stencil(const point&, scalar, label, DynamicList<label>&,
-        DynamicList<scalar>&) const override;
-
-    scalar reach(scalar radius) const override { return radius; }
-};
-
-
-class bigParticleVoidFraction : public voidFractionModel
-{
-    scalar smoothingRadius_;
-
-    // Cell centres binned on a uniform grid of spacing smoothingRadius
-    point origin_;
-    label nx_, ny_, nz_;
-    std::unordered_map<label, std::vector<label>> bins_;
-
-    label binIndex(label i, label j, label k) const
-    {
-        return i + nx_*(j + ny_*k);
-    }
-
-public:
-
-    bigParticleVoidFraction
-    (
-        const fvMesh& mesh,
-        const cellLocator& locator,
-        const dictionary& coeffs
-    );
-
-    scalar stencil(const point&, scalar, label, DynamicList<label>&,
-        DynamicList<scalar>&) const override;
-
-    void checkSize(scalar diameter, label centreCell) const override;
-
-    scalar reach(scalar) const override { return smoothingRadius_; }
 };
 
 } // End namespace Foam
