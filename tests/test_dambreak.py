@@ -4,6 +4,8 @@ import math
 import re
 import shutil
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from click.testing import CliRunner
@@ -132,6 +134,16 @@ def test_solver_watch_stops_on_nan_and_fatal_errors():
     assert "FOAM FATAL" in w.check("--> FOAM FATAL ERROR: cannot find file")
     assert w.check("DICPCG:  Solving for p_rgh, Initial residual = -nan, Final residual = -nan") is not None
     assert w.check("Reading field alpha.water") is None  # 'nan' inside words is not a NaN
+
+
+SHARED_REFDATA = Path(__file__).resolve().parents[1].parent / "shared" / "refdata"
+
+
+@pytest.mark.skipif(not SHARED_REFDATA.exists(), reason="shared/refdata not present beside the checkout")
+def test_the_measurements_are_found_beside_the_checkout():
+    # without them every comparison is skipped quietly: a moved module must not lose them
+    assert reference.REFDATA.resolve() == SHARED_REFDATA.resolve()
+    assert reference.measured_pressure() is not None
 
 
 def test_rmse_and_onset_helpers():

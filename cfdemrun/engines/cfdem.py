@@ -6,7 +6,8 @@ import os
 import shutil
 from pathlib import Path
 
-CHECKOUT_BUILD = Path(__file__).resolve().parents[2] / "build" / "bin" / "cfdemSolverVOF"
+CHECKOUT = Path(__file__).resolve().parents[2]  # the source tree, where cfdemrun/engines/ lies in one
+CHECKOUT_BUILD = CHECKOUT / "build" / "bin" / "cfdemSolverVOF"
 
 
 def solver_path() -> Path:

@@ -7,6 +7,7 @@ import subprocess
 import tempfile
 from pathlib import Path
 
+from .cfdem import CHECKOUT, solver_path
 from .process import engine_env
 
 FIX = "make setup   (or: apt-get install {pkg})"
@@ -48,7 +49,11 @@ def checks() -> list[dict]:
         add(f"{tool} (OpenFOAM)", path and foam_etc.exists(), f"{path} (etc: {foam_etc.parent})", "openfoam")
     lib = Path("/usr/include/liggghts/library_cfd_coupling.h")
     add("libliggghts-dev (coupling headers)", lib.exists(), str(lib), "libliggghts-dev")
-    src = Path(__file__).resolve().parent.parent / "build" / "openfoam-src" / ".ready"
+    src = CHECKOUT / "build" / "openfoam-src" / ".ready"
     rows.append({"name": "OpenFOAM headers + wmake", "ok": src.exists(),
                  "detail": str(src.parent) if src.exists() else "missing - fix: make setup (unpacks Debian's openfoam source package)"})
+    solver = solver_path()
+    rows.append({"name": "cfdemSolverVOF (coupled scenes)", "ok": os.access(solver, os.X_OK),
+                 "detail": str(solver) if os.access(solver, os.X_OK) else
+                 f"missing at {solver} - fix: make solver (or set CFDEMRUN_SOLVER)"})
     return rows

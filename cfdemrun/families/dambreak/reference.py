@@ -11,8 +11,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-REFDATA = Path(os.environ.get("CFDEMRUN_REFDATA",
-                              Path(__file__).resolve().parents[2] / ".." / "shared" / "refdata"))
+CHECKOUT = Path(__file__).resolve().parents[3]  # cfdemrun/families/dambreak/ in the source tree
+REFDATA = Path(os.environ.get("CFDEMRUN_REFDATA", CHECKOUT.parent / "shared" / "refdata"))
 PRESSURE = "lobovsky2014_tnl_sph/lobovsky2014_H300_pressure_single_run.csv"
 LEVELS = "lobovsky2014_tnl_sph/lobovsky2014_H300_water_levels.csv"
 PEAKS = "lobovsky2014_table2_peak_pressure_H300.csv"
