@@ -16,7 +16,7 @@ def cell_centres(case: Path) -> np.ndarray:
     c_file = case / "0" / "C"
     if not c_file.exists():
         run_engine(["postProcess", "-func", "writeCellCentres", "-time", "0"], case,
-                   case / "logs" / "writeCellCentres.log", "writeCellCentres", 1, show_progress=False)
+                   case / "log.writeCellCentres", "writeCellCentres", 1, show_progress=False)
     text = c_file.read_text()
     n = int(re.search(r"internalField\s+nonuniform\s+List<vector>\s*(\d+)", text).group(1))
     return read_internal_vector(c_file, n)

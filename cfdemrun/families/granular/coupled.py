@@ -93,12 +93,11 @@ def render_case(scene: Scene, plan: Plan, out: Path) -> Path:
 
 
 def _tool(case: Path, name: str, argv: list[str], walls: dict) -> None:
-    walls[name] = run_engine(argv, case, case / "logs" / f"{name}.log", name, 1, show_progress=False)
+    walls[name] = run_engine(argv, case, case / f"log.{name}", name, 1, show_progress=False)
 
 
 def mesh_case(scene: Scene, plan: Plan, case: Path) -> dict:
     """blockMesh, (topoSet + subsetMesh), 0.orig -> 0, setFields, (decomposePar)."""
-    (case / "logs").mkdir(exist_ok=True)
     walls: dict = {}
     _tool(case, "blockMesh", ["blockMesh"], walls)
     if scene.geometry.kind == "slide":

@@ -382,7 +382,7 @@ void particleCloud::locate()
 
     // Normalise each stencil over all ranks: a particle held here alone has
     // its whole stencil here; a shared one's sum comes back from its owner
-    std::vector<double>& sums = heldWeightSums_;
+    std::vector<double>& sums = heldSide_.weightSums;
     sums.assign(n, 0.0);
     for (label j = 0; j < n; ++j)
     {
@@ -391,9 +391,9 @@ void particleCloud::locate()
             sums[j] += now.raw[k];
         }
     }
-    ownedWeightSums_.assign(dem_.nLocal(), 0.0);
-    map_.reverse(map_.shared(), sums.data(), 1, ownedWeightSums_.data());
-    map_.forward(map_.shared(), ownedWeightSums_.data(), 1, sums.data());
+    ownedSide_.weightSums.assign(dem_.nLocal(), 0.0);
+    map_.reverse(map_.shared(), sums.data(), 1, ownedSide_.weightSums.data());
+    map_.forward(map_.shared(), ownedSide_.weightSums.data(), 1, sums.data());
 
     weights_.resize(now.raw.size());
     for (label j = 0; j < n; ++j)
@@ -490,12 +490,12 @@ void particleCloud::computeForces
     const label nHeld = map_.nHeld();
     const std::vector<int>& ownRow = map_.ownRow();
     const label nq = 16;
-    ownedSums_.assign(n*nq, 0.0);
-    heldSums_.resize(nHeld*nq);
+    ownedSide_.samples.assign(n*nq, 0.0);
+    heldSide_.samples.resize(nHeld*nq);
     for (label j = 0; j < nHeld; ++j)
     {
         scalar* q =
-            ownRow[j] >= 0 ? &ownedSums_[ownRow[j]*nq] : &heldSums_[j*nq];
+            ownRow[j] >= 0 ? &ownedSide_.samples[ownRow[j]*nq] : &heldSide_.samples[j*nq];
         if (ownRow[j] < 0)
         {
             std::fill_n(q, nq, 0.0);
@@ -529,20 +529,20 @@ void particleCloud::computeForces
     timer_.stop();
 
     timer_.start(phaseTimer::EXCHANGE);
-    map_.reverse(map_.all(), heldSums_.data(), nq, ownedSums_.data(), false);
+    map_.reverse(map_.all(), heldSide_.samples.data(), nq, ownedSide_.samples.data(), false);
     timer_.stop();
 
     timer_.start(phaseTimer::FORCES);
     const scalar couplingTime = couplingInterval_*dem_.timeStep();
     const vector g =
         mesh_.time().lookupObject<uniformDimensionedVectorField>("g").value();
-    ownedBeta_.assign(n, 0.0);
+    ownedSide_.beta.assign(n, 0.0);
     label outside = 0;
     for (label i = 0; i < n; ++i)
     {
         double* f = dem_.force(i);
         double* memo = dem_.hasMemo() ? dem_.memo(i) : nullptr;
-        const scalar* q = &ownedSums_[i*nq];
+        const scalar* q = &ownedSide_.samples[i*nq];
         f[0] = f[1] = f[2] = 0;
         for (label m = 4; memo && m < demEngine::memoSize; ++m)
         {
@@ -576,7 +576,7 @@ void particleCloud::computeForces
             // the same coefficient, so momentum stays conserved.
             beta /= 1 + beta*couplingTime/(particleDensity_*Vp);
         }
-        ownedBeta_[i] = beta;
+        ownedSide_.beta[i] = beta;
         const vector drag(beta*(Uf - Up));
         const vector F(drag - Vp*gp);
         const vector pressure(-Vp*(gp - rhoP*g));
@@ -603,8 +603,8 @@ void particleCloud::computeForces
         return;
     }
     timer_.start(phaseTimer::EXCHANGE);
-    heldBeta_.resize(nHeld);
-    map_.forward(map_.all(), ownedBeta_.data(), 1, heldBeta_.data(), false);
+    heldSide_.beta.resize(nHeld);
+    map_.forward(map_.all(), ownedSide_.beta.data(), 1, heldSide_.beta.data(), false);
     timer_.stop();
 
     timer_.start(phaseTimer::FORCES);
@@ -615,7 +615,7 @@ void particleCloud::computeForces
     {
         const double* row = heldRow(j);
         const vector Up(row[3], row[4], row[5]);
-        const scalar beta = ownRow[j] >= 0 ? ownedBeta_[ownRow[j]] : heldBeta_[j];
+        const scalar beta = ownRow[j] >= 0 ? ownedSide_.beta[ownRow[j]] : heldSide_.beta[j];
         for (label k = stencil_.start[j]; k < stencil_.start[j + 1]; ++k)
         {
             const label c = stencil_.cells[k];

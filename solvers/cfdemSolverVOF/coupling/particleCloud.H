@@ -132,14 +132,17 @@ class particleCloud
     //- Weights of stencil_.cells normalised over all ranks
     std::vector<scalar> weights_;
 
-    // Per-particle sums of the held copies, on the owner, and the drag
-    // coefficient the owner sends back
-    std::vector<double> heldWeightSums_;
-    std::vector<double> ownedWeightSums_;
-    std::vector<double> heldSums_;
-    std::vector<double> ownedSums_;
-    std::vector<double> ownedBeta_;
-    std::vector<double> heldBeta_;
+    //- What a particle's holders send its owner and the owner sends back,
+    //  one side each: the sum of the stencil weights, the fluid sampled over
+    //  the stencil, and the drag coefficient the owner computes from them
+    struct exchangeBuffer
+    {
+        std::vector<double> weightSums;
+        std::vector<double> samples;
+        std::vector<double> beta;
+    };
+    exchangeBuffer heldSide_;    // a row per held copy
+    exchangeBuffer ownedSide_;   // a row per owned particle
 
     scalar clippedTotal_;
 
