@@ -10,7 +10,7 @@ from pathlib import Path
 import click
 
 from cfdemrun.errors import RunError, SceneError
-from cfdemrun.families.granular import stages as api
+from cfdemrun.families.granular import stages as granular
 from cfdemrun.families.granular.plan import make_plan
 from cfdemrun.families.granular.scene import build_scene, load_preset
 from cfdemrun.scenefile import apply_sets
@@ -98,7 +98,7 @@ def _print_plan(scene, plan, opts: RunOptions) -> None:
 
 
 def _execute(data: dict, opts: RunOptions):
-    result = _plan_and_run(lambda: apply_sets(data, list(opts.sets)), build_scene, make_plan, api.run, opts)
+    result = _plan_and_run(lambda: apply_sets(data, list(opts.sets)), build_scene, make_plan, granular.run, opts)
     if result is None:
         return
     s = result.summary
@@ -211,7 +211,7 @@ def _preset(name: str) -> dict:
 @common_options
 def dambreak(cell, two_d, opts):
     """Dam break of Lobovsky et al. 2014 (SCENES.md scene 3): interFoam VOF only, no DEM."""
-    from cfdemrun.families.dambreak import stages as dambreak_api
+    from cfdemrun.families.dambreak import stages as dambreak
     from cfdemrun.families.dambreak.plan import make_plan as make_dambreak_plan
     from cfdemrun.families.dambreak.scene import build_scene as build_dambreak_scene
 
@@ -223,7 +223,7 @@ def dambreak(cell, two_d, opts):
             data.setdefault("tank", {})["dims"] = "2d" if two_d else "3d"
         return data
 
-    result = _plan_and_run(make_data, build_dambreak_scene, make_dambreak_plan, dambreak_api.run, opts)
+    result = _plan_and_run(make_data, build_dambreak_scene, make_dambreak_plan, dambreak.run, opts)
     if result is None:
         return
     s, s1 = result.summary, result.summary["pressure"]["S1"]

@@ -17,7 +17,7 @@ import pandas as pd
 
 from cfdemrun.engines.process import mpi_command, run_engine
 from cfdemrun.families.granular import geometry
-from cfdemrun.families.granular import stages as api
+from cfdemrun.families.granular import stages as granular
 from cfdemrun.families.granular.case import common_context
 from cfdemrun.families.granular.fluid_case import CFD_DIR
 from cfdemrun.families.granular.plan import make_plan
@@ -82,7 +82,7 @@ def bench_dem_speed(out: Path, echo=print, sets: tuple[str, ...] = ()) -> tuple[
     for n in RANKS:
         run = out / f"collapse_np{n}"
         echo(f"  dry collapse release to T = {RELEASE_T:g} on {n} rank(s)")
-        api.run(scene, run, np=n, force=True, progress=False)
+        granular.run(scene, run, np=n, force=True, progress=False)
         plan = make_plan(scene, n)
         rows.append({"run": "release", "grid": _release_grid(plan)} | loop_rate(run / "log.release"))
         echo(f"  LIGGGHTS alone, {PLAIN_STEPS} steps on the settled column, {n} rank(s)")
@@ -92,7 +92,7 @@ def bench_dem_speed(out: Path, echo=print, sets: tuple[str, ...] = ()) -> tuple[
         rows.append({"run": "plain", "grid": rows[-1]["grid"]} | loop_rate(run / "log.plain"))
         echo(f"  submerged collapse to T = {COUPLED_T:g} on {n} rank(s)")
         wet = out / f"collapse_submerged_np{n}"
-        api.run(wet_scene, wet, np=n, force=True, progress=False)
+        granular.run(wet_scene, wet, np=n, force=True, progress=False)
         rows.append({"run": "coupled", "grid": _release_grid(make_plan(wet_scene, n))} | loop_rate(wet / CFD_DIR / "log.liggghts"))
     table = pd.DataFrame(rows)
     plain = table[table["run"] == "plain"].set_index("ranks")["particle_steps_per_s_per_core"]

@@ -18,7 +18,7 @@ from pathlib import Path
 import pandas as pd
 
 from cfdemrun.engines.cfdem import solver_path
-from cfdemrun.families.granular import stages as api
+from cfdemrun.families.granular import stages as granular
 from cfdemrun.families.granular.fluid_case import CFD_DIR
 from cfdemrun.families.granular.plan import make_plan
 from cfdemrun.families.granular.scene import build_scene, load_preset
@@ -93,7 +93,7 @@ def bench_scaling(out: Path, echo=print, settled_from: Path | None = None) -> tu
             echo(f"  {name}: submerged collapse to T = {SCALING_T:g} on {n} rank(s), {exchanges} exchanges")
             if settled_from:
                 share_settled_column(settled_from / run.name, run)
-            result = api.run(scene, run, np=n, force=not settled_from, resume=bool(settled_from),
+            result = granular.run(scene, run, np=n, force=not settled_from, resume=bool(settled_from),
                              progress=False)
             rows.append({"size": name, "ranks": n, "particles": result.summary["particles"]["final"],
                          "cells": int(math.prod(plan.fluid.cells)), "exchanges": exchanges,

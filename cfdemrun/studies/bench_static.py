@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from cfdemrun.families.granular import stages as api
+from cfdemrun.families.granular import stages as granular
 from cfdemrun.families.granular.bed import bed_motion
 from cfdemrun.families.granular.scene import Scene, build_scene, load_preset
 from cfdemrun.scenefile import apply_sets
@@ -76,7 +76,7 @@ def bench_static_bed(out: Path, echo=print) -> tuple[pd.DataFrame, dict]:
         else:
             echo(f"  {name}: running ({nranks} rank(s))")
             start = time.monotonic()
-            result = api.run(static_bed_scene(*sets, dry=dry), run, np=nranks, force=True, progress=False)
+            result = granular.run(static_bed_scene(*sets, dry=dry), run, np=nranks, force=True, progress=False)
             wall = result.summary["timings_s"].get("release", time.monotonic() - start)
         motion = bed_motion(run)
         motion.insert(0, "variant", name)
