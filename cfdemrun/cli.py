@@ -188,6 +188,23 @@ def run_file(scene_file, opts):
 
 
 @main.command()
+@click.argument("run", type=click.Path(file_okay=False, exists=True, path_type=Path))
+@click.option("--T", "T", type=float, default=None, help="time in the run's units [default: the last snapshot]")
+@click.option("--out", "png", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="PNG to write [default: RUN/picture_T<T>.png]")
+def picture(run, T, png):
+    """The particles coloured by speed over the water, as ParaView shows them (pyvista, off-screen)."""
+    from cfdemrun.post.picture import picture as draw
+
+    T = 1e9 if T is None else T
+    try:
+        written = draw(run, T, png or run / f"picture_T{'end' if T == 1e9 else f'{T:g}'}.png")
+    except SceneError as exc:
+        _fail(exc)
+    click.echo(f"wrote {written}")
+
+
+@main.command()
 def doctor():
     """Versions of every engine, what is missing and the command that fixes it."""
     from cfdemrun.engines.doctor import checks

@@ -60,7 +60,8 @@ def test_runout_monotone_and_of_published_size(collapse_run):
 def test_outputs_written(collapse_run):
     out = collapse_run.path
     for name in ("summary.json", "runout.csv", "runout.png", "profiles.csv", "profiles.png",
-                 "velocity.csv", "forces_T2.csv", "plan.json", "scene.yaml", "log.settle", "log.release"):
+                 "velocity.csv", "forces_T2.csv", "plan.json", "scene.yaml", "log.settle", "log.release",
+                 "particles.pvd"):
         assert (out / name).exists(), name
     assert len(list((out / "vtk").glob("*.vtp"))) >= 4
     summary = json.loads((out / "summary.json").read_text())

@@ -56,3 +56,24 @@ def test_vtp_is_readable_by_pyvista(tmp_path):
     mesh = pv.read(tmp_path / "p.vtp")
     assert mesh.n_points == n
     assert np.allclose(mesh["velocity"][:, 2], -1) and np.allclose(mesh.points[:, 0], np.arange(n))
+
+
+def test_particles_pvd_is_a_time_series_pyvista_opens(tmp_path):
+    pv = pytest.importorskip("pyvista")
+    from cfdemrun.io.vtk import write_series
+
+    n, series = 4, []
+    for k, t in enumerate((0.0, 0.07, 0.14)):
+        frame = {"id": np.arange(1, n + 1), "type": np.ones(n), "x": np.arange(n) + k, "y": np.zeros(n),
+                 "z": np.ones(n), "vx": np.full(n, k), "vy": np.zeros(n), "vz": np.zeros(n),
+                 "radius": np.full(n, 4e-4), "fx": np.zeros(n), "fy": np.zeros(n), "fz": np.full(n, -1e-5)}
+        (tmp_path / "vtk").mkdir(exist_ok=True)
+        write_particles(tmp_path / "vtk" / f"p{k}.vtp", frame)
+        series.append((t, tmp_path / "vtk" / f"p{k}.vtp"))
+    write_series(tmp_path / "particles.pvd", series[::-1])  # any order in, time order out
+    reader = pv.get_reader(tmp_path / "particles.pvd")
+    assert reader.time_values == pytest.approx([0.0, 0.07, 0.14])
+    reader.set_active_time_value(0.14)
+    mesh = reader.read()[0]
+    assert {"radius", "velocity", "force", "type", "id"} <= set(mesh.point_data)
+    assert np.allclose(mesh["velocity"][:, 0], 2) and np.allclose(mesh["force"][:, 2], -1e-5)

@@ -5,7 +5,9 @@ import json
 import numpy as np
 import pandas as pd
 import pytest
+from click.testing import CliRunner
 
+from cfdemrun.cli import main
 from cfdemrun.families.granular import stages as api
 from cfdemrun.engines.cfdem import solver_path
 from cfdemrun.families.granular.scene import build_scene, load_preset
@@ -195,3 +197,29 @@ def test_diverging_coupled_run_is_stopped_within_one_coupling_interval(tmp_path,
     assert cfd_steps <= first_bad // 40 + 10, (cfd_steps, first_bad)
     assert json.loads((out / "status.json").read_text())["state"] != "done"
 
+
+
+def test_particles_open_in_pyvista_as_a_time_series_beside_the_fluid(runs, tmp_path):
+    """particles.pvd lists every snapshot with its time (seconds after the gate opens, as the
+    fluid case's), the grains carry radius, velocity, force and type, and `cfdemrun picture`
+    draws them over the water."""
+    pv = pytest.importorskip("pyvista")
+    res = runs["parallel"]
+    plan = json.loads((res.path / "plan.json").read_text())
+    reader = pv.get_reader(res.path / "particles.pvd")
+    snapshots = sorted((res.path / "vtk").glob("particles_T*.vtp"))
+    assert len(reader.time_values) == len(snapshots) >= 4
+    expected = sorted(float(p.stem.split("_T")[1]) * plan["time_unit"] for p in snapshots)
+    assert reader.time_values == pytest.approx(expected, abs=0.006 * plan["time_unit"])
+    reader.set_active_time_value(reader.time_values[-1])
+    grains = reader.read()[0]
+    assert {"radius", "velocity", "force", "type"} <= set(grains.point_data)
+    assert grains.n_points == res.summary["particles"]["final"]
+    # the total force on a grain: at the end most of them lie still, their contacts, weight and
+    # the fluid in balance, so the median is well below one grain's weight
+    weight = 2500 * np.pi / 6 * (2 * np.median(grains["radius"])) ** 3 * 9.81
+    assert np.isfinite(grains["force"]).all() and np.median(np.linalg.norm(grains["force"], axis=1)) < weight
+    png = tmp_path / "picture.png"
+    res_cli = CliRunner().invoke(main, ["picture", str(res.path), "--T", "2", "--out", str(png)])
+    assert res_cli.exit_code == 0, res_cli.output
+    assert png.stat().st_size > 10_000

@@ -58,10 +58,11 @@ def report(scene: Scene, plan: Plan, out: Path, status: dict):
     runout = runout_series(scene, plan, out)
     runout.to_csv(out / "runout.csv", index=False)
 
-    snaps = {}
+    snaps, snap_time = {}, {}
     for path in frames(out / "snapshots"):
         step, fr = read_frame(path)
-        snaps[round(step * plan.timestep / t_unit, 2)] = fr
+        T = round(step * plan.timestep / t_unit, 2)
+        snaps[T], snap_time[T] = fr, step * plan.timestep
     if not snaps:
         raise FileNotFoundError(f"no snapshots in {out / 'snapshots'}")
     T_final = max(snaps)
@@ -146,8 +147,13 @@ def report(scene: Scene, plan: Plan, out: Path, status: dict):
 
     if scene.outputs.vtk:
         (out / "vtk").mkdir(exist_ok=True)
+        series = []
         for T, fr in snaps.items():
-            vtk.write_particles(out / "vtk" / f"particles_T{T:05.2f}.vtp", fr)
+            vtp = out / "vtk" / f"particles_T{T:05.2f}.vtp"
+            vtk.write_particles(vtp, fr)
+            series.append((snap_time[T], vtp))
+        # one time series for ParaView (seconds after the gate opens: the fluid case's time too)
+        vtk.write_series(out / "particles.pvd", series)
     if scene.outputs.plots:
         _plots(scene, out, runout, profiles, velocity, force_tables, summary, cell)
     tables = {"runout": runout, "profiles": profiles, "velocity": velocity}
