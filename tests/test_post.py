@@ -77,3 +77,35 @@ def test_particles_pvd_is_a_time_series_pyvista_opens(tmp_path):
     mesh = reader.read()[0]
     assert {"radius", "velocity", "force", "type", "id"} <= set(mesh.point_data)
     assert np.allclose(mesh["velocity"][:, 0], 2) and np.allclose(mesh["force"][:, 2], -1e-5)
+
+
+@pytest.mark.parametrize("form", ["ascii", "binary", "ascii.gz", "binary.gz"])
+def test_fields_read_in_every_form_openfoam_writes(tmp_path, form):
+    """internalField of volScalarField and volVectorField files as OpenFOAM writes them with
+    writeFormat ascii or binary and writeCompression on (name.gz), nonuniform and uniform."""
+    import gzip
+
+    from foamlib import FoamFieldFile
+
+    from cfdemrun.io.foam import read_internal_scalar, read_internal_vector, time_dirs
+
+    fmt = form.split(".")[0]
+    d = tmp_path / "0.5"
+    d.mkdir()
+    vectors = np.arange(12.0).reshape(4, 3)
+    for name, cls, value in (("U", "volVectorField", vectors), ("alpha.water", "volScalarField", np.linspace(0, 1, 4)),
+                             ("p", "volScalarField", 2.5)):
+        f = FoamFieldFile(d / name)
+        f["FoamFile"] = {"version": 2.0, "format": fmt, "class": cls, "object": name}
+        f["dimensions"] = [0, 0, 0, 0, 0, 0, 0]
+        f.internal_field = value
+        f["boundaryField"] = {}
+        if form.endswith(".gz"):
+            (d / f"{name}.gz").write_bytes(gzip.compress((d / name).read_bytes()))
+            (d / name).unlink()
+    assert list(time_dirs(tmp_path, "U")) == [0.5]
+    assert np.allclose(read_internal_vector(d / "U", 4), vectors)
+    assert np.allclose(read_internal_scalar(d / "alpha.water"), np.linspace(0, 1, 4))
+    assert np.allclose(read_internal_scalar(d / "p", 4), 2.5)  # uniform: one value for every cell
+    with pytest.raises(ValueError, match="5 cells"):
+        read_internal_vector(d / "U", 5)

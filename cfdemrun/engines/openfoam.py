@@ -1,7 +1,6 @@
 """OpenFOAM's own utilities where a reader needs them: the cell centres of a case."""
 from __future__ import annotations
 
-import re
 from pathlib import Path
 
 import numpy as np
@@ -17,6 +16,4 @@ def cell_centres(case: Path) -> np.ndarray:
     if not c_file.exists():
         run_engine(["postProcess", "-func", "writeCellCentres", "-time", "0"], case,
                    case / "log.writeCellCentres", "writeCellCentres", 1, show_progress=False)
-    text = c_file.read_text()
-    n = int(re.search(r"internalField\s+nonuniform\s+List<vector>\s*(\d+)", text).group(1))
-    return read_internal_vector(c_file, n)
+    return read_internal_vector(c_file)

@@ -1,8 +1,9 @@
-"""A small reader of the OpenFOAM outputs the scenes need (ASCII, as the templates write them):
-probes and volFieldValue tables, time directories, internal fields.
+"""The OpenFOAM outputs the scenes read: fields of the time directories (by foamlib: ASCII or
+binary, plain or compressed), and the probes and volFieldValue tables of postProcessing/.
 
-Probe and volFieldValue files are whitespace tables with '#' headers; a resumed run adds a
-directory per start time, so those are joined in time order with overlaps dropped.
+Those tables are not OpenFOAM dictionaries but whitespace tables with '#' headers (foamlib does
+not read them); a resumed run adds a directory per start time, so they are joined in time order
+with overlaps dropped.
 """
 from __future__ import annotations
 
@@ -10,6 +11,7 @@ import re
 from pathlib import Path
 
 import numpy as np
+from foamlib import FoamFieldFile
 
 _PROBE = re.compile(r"^#\s*Probe\s+\d+\s+\(([^)]*)\)")
 
@@ -64,38 +66,40 @@ def read_volume(case: Path, name: str = "waterVolume") -> tuple[np.ndarray, np.n
     return data[:, 0], data[:, 1]
 
 
+def field_file(path: Path) -> Path:
+    """The field file as written: plain, or compressed (writeCompression on)."""
+    path = Path(path)
+    gz = path.with_name(path.name + ".gz")
+    return gz if not path.exists() and gz.exists() else path
+
+
 def time_dirs(case: Path, field: str) -> dict[float, Path]:
     """Written times holding `field` in the (reconstructed) case."""
-    return {float(d.name): d for d in case.iterdir() if d.is_dir() and _is_number(d.name) and (d / field).exists()}
+    return {float(d.name): d for d in case.iterdir()
+            if d.is_dir() and _is_number(d.name) and field_file(d / field).exists()}
 
 
-def read_internal_scalar(path: Path, n_cells: int) -> np.ndarray:
-    """internalField of an ASCII volScalarField, uniform or nonuniform."""
-    text = path.read_text()
-    m = re.search(r"internalField\s+uniform\s+([^;\s]+)\s*;", text)
-    if m:
-        return np.full(n_cells, float(m.group(1)))
-    m = re.search(r"internalField\s+nonuniform\s+List<scalar>\s*(\d+)\s*\(", text)
-    if not m:
-        raise ValueError(f"{path}: no ASCII internalField")
-    n = int(m.group(1))
-    values = np.array(text[m.end():].split(")", 1)[0].split(), dtype=float)
-    if n != n_cells or values.size != n:
-        raise ValueError(f"{path}: {values.size} values for {n_cells} cells")
-    return values
-
-
-def read_internal_vector(path: Path, n_cells: int) -> np.ndarray:
-    """internalField of an ASCII volVectorField [n, 3], uniform or nonuniform."""
-    text = path.read_text()
-    m = re.search(r"internalField\s+uniform\s+\(([^)]*)\)\s*;", text)
-    if m:
-        return np.tile(np.array(m.group(1).split(), dtype=float), (n_cells, 1))
-    m = re.search(r"internalField\s+nonuniform\s+List<vector>\s*(\d+)\s*\(", text)
-    if not m:
-        raise ValueError(f"{path}: no ASCII internalField")
-    body = text[m.end():].split("\n)", 1)[0]
-    values = np.array(body.replace("(", " ").replace(")", " ").split(), dtype=float).reshape(-1, 3)
-    if values.shape[0] != n_cells:
+def _internal_field(path: Path, n_cells: int | None, width: int) -> np.ndarray:
+    """The internalField of a volField file (ASCII or binary, plain or compressed), one row per cell."""
+    path = field_file(path)
+    try:
+        values = np.asarray(FoamFieldFile(path).internal_field, dtype=float)
+    except (OSError, ValueError, KeyError) as exc:
+        raise ValueError(f"{path}: no readable internalField ({exc})") from None
+    if values.ndim == (0 if width == 1 else 1):  # uniform
+        if n_cells is None:
+            raise ValueError(f"{path}: a uniform internalField, and the cell count is not known")
+        values = np.broadcast_to(values, (n_cells,) if width == 1 else (n_cells, width)).copy()
+    if n_cells is not None and values.shape[0] != n_cells:
         raise ValueError(f"{path}: {values.shape[0]} values for {n_cells} cells")
     return values
+
+
+def read_internal_scalar(path: Path, n_cells: int | None = None) -> np.ndarray:
+    """internalField of a volScalarField [n]."""
+    return _internal_field(path, n_cells, 1)
+
+
+def read_internal_vector(path: Path, n_cells: int | None = None) -> np.ndarray:
+    """internalField of a volVectorField [n, 3]."""
+    return _internal_field(path, n_cells, 3)

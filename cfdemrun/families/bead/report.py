@@ -11,7 +11,7 @@ import numpy as np
 
 from cfdemrun.errors import RunError
 from cfdemrun.io.dumps import read_print_file
-from cfdemrun.io.foam import read_internal_scalar, read_internal_vector, time_dirs
+from cfdemrun.io.foam import field_file, read_internal_scalar, read_internal_vector, time_dirs
 from cfdemrun.io.logs import peak_memory, read_timing
 
 from . import analytic
@@ -148,7 +148,7 @@ def fluid_at_rest(scene: SuspensionScene, case_dir: Path, bed_top: float) -> dic
     n = len(C)
     U = np.linalg.norm(read_internal_vector(d / "U", n), axis=1)
     alpha = read_internal_scalar(d / "alpha.water", n)
-    eps = read_internal_scalar(d / "voidfraction", n) if (d / "voidfraction").exists() else np.ones(n)
+    eps = read_internal_scalar(d / "voidfraction", n) if field_file(d / "voidfraction").exists() else np.ones(n)
     water = alpha > 0.5
     above = water & (C[:, 2] > bed_top + scene.smoothing_radius)
     if not above.any():

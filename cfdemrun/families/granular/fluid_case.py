@@ -5,6 +5,8 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+from cfdemrun.io.foam import field_file
+
 CFD_DIR = "cfd"
 RECONSTRUCTED = "(alpha.water U voidfraction)"
 
@@ -44,4 +46,4 @@ def water_volumes(out: Path) -> list[float]:
 
 def written_times(case: Path) -> dict[float, Path]:
     """Reconstructed time directories holding the fluid fields, by time [s]."""
-    return dict(sorted((t, d) for t, d in times(case).items() if (d / "alpha.water").exists()))
+    return dict(sorted((t, d) for t, d in times(case).items() if field_file(d / "alpha.water").exists()))

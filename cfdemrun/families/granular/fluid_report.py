@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 
 from cfdemrun.engines.openfoam import cell_centres
-from cfdemrun.io.foam import read_internal_scalar, read_internal_vector
+from cfdemrun.io.foam import field_file, read_internal_scalar, read_internal_vector
 from cfdemrun.io.logs import read_timing
 from cfdemrun.post import plots
 
@@ -36,7 +36,7 @@ class FluidFrames:
 
     def scalar(self, t: float, name: str) -> np.ndarray:
         path = self.times[t] / name
-        return read_internal_scalar(path, len(self.centres)) if path.exists() else np.ones(len(self.centres))
+        return read_internal_scalar(path, len(self.centres)) if field_file(path).exists() else np.ones(len(self.centres))
 
     def vector(self, t: float, name: str) -> np.ndarray:
         return read_internal_vector(self.times[t] / name, len(self.centres))
