@@ -210,6 +210,10 @@ def test_real_sweep_runs_then_skips_and_tabulates(tmp_path):
     # a slipperier floor lets the front run further
     assert run.loc[0.1, "final_runout"] > run.loc[0.6, "final_runout"] > 0.1
     assert run["final_height_ratio"].between(0.9, 1.05).all()
+    # one line per point while it ran - its stage and simulated time - and the overall count
+    progress = (out / "progress.log").read_text()
+    assert "0 of 2 point(s) finished" in progress and "2 of 2 point(s) finished" in progress
+    assert "1 running" in progress and "2 running" not in progress  # --jobs 1
     watched = [p for d in out.iterdir() if d.is_dir() for p in (d / "status.json", d / RUN / "log.release")]
     before = {p: p.stat().st_mtime_ns for p in watched}
 
@@ -247,3 +251,12 @@ def test_a_dam_break_mesh_sweep_and_a_bead_drag_law_sweep_run_through_the_same_c
     # Schiller-Naumann settles ~8 % faster than Di Felice
     assert table.loc["SchillerNaumann", "terminal_velocity_measured_m_s"] > 1.04 * table.loc[
         "DiFelice", "terminal_velocity_measured_m_s"]
+
+
+def test_a_running_points_line_shows_its_stage_simulated_time_and_eta(tmp_path):
+    from cfdemrun.studies.progress import PROGRESS, point_line
+
+    (tmp_path / PROGRESS).write_text(json.dumps({"stage": "release (DEM)", "fraction": 0.25, "elapsed_s": 30.0,
+                                                 "eta_s": 90.0, "sim_s": 0.35, "end_s": 1.4}))
+    assert point_line("abc", "running", tmp_path) == "abc  running: release (DEM) 25 %, t = 0.35 / 1.4 s, ETA 90 s"
+    assert point_line("abc", "done", tmp_path) == "abc  done"

@@ -1,6 +1,7 @@
 """Launches engines, streams their logs to files, shows progress and stops a diverging run."""
 from __future__ import annotations
 
+import json
 import math
 import os
 import re
@@ -15,6 +16,8 @@ from typing import Callable
 
 from cfdemrun.errors import RunError
 
+# The file a study's point reports its engines' progress to (set by the study's worker)
+PROGRESS_FILE = "CFDEMRUN_PROGRESS_FILE"
 THERMO = re.compile(r"^\s*(\d+)\s+(\d+)\s+(\S+)\s+(\S+)\s*$")
 
 
@@ -218,9 +221,10 @@ class Progress:
             self.rich.start()
 
     def update(self, done: int) -> None:
+        frac = min(max(done / self.total, 0.0), 1.0)
+        self._report(frac, done)
         if not self.enabled:
             return
-        frac = min(max(done / self.total, 0.0), 1.0)
         sim = f"  t = {done * self.dt:.4g} / {self.total * self.dt:.4g} s" if self.dt else ""
         if self.tty:
             self.rich.update(self.task, completed=done, description=self.label + sim)
@@ -234,3 +238,19 @@ class Progress:
     def close(self) -> None:
         if self.tty:
             self.rich.stop()
+
+    def _report(self, frac: float, done: int) -> None:
+        """Where $CFDEMRUN_PROGRESS_FILE names a file (a study's point), the stage's progress goes
+        there too, at most once a second, for the study to show."""
+        path = os.environ.get(PROGRESS_FILE)
+        now = time.monotonic()
+        if not path or now - getattr(self, "_last_report", -1e9) < 1.0:
+            return
+        self._last_report = now
+        elapsed = now - self.start
+        report = {"stage": self.label, "fraction": frac, "elapsed_s": elapsed,
+                  "eta_s": elapsed * (1 - frac) / frac if frac > 0 else None,
+                  "sim_s": done * self.dt if self.dt else None, "end_s": self.total * self.dt if self.dt else None}
+        tmp = Path(path + ".tmp")
+        tmp.write_text(json.dumps(report))
+        tmp.replace(path)

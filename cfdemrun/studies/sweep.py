@@ -19,7 +19,7 @@ import json
 import os
 import shlex
 import time
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field
 from multiprocessing import get_context
 from pathlib import Path
@@ -28,10 +28,13 @@ import pandas as pd
 
 import yaml
 
+from cfdemrun.engines.process import PROGRESS_FILE
 from cfdemrun.errors import RunError, SceneError
 from cfdemrun.pipeline import FAMILIES, Family, family_of, headline, load_scene_file
 from cfdemrun.rundir import save_status
 from cfdemrun.scenefile import coerce_numbers, deep_merge, read_yaml_file
+
+from .progress import PROGRESS, StudyProgress
 
 STATUS = "status.json"
 PARAMS = "params.yaml"
@@ -238,6 +241,8 @@ def run_point(point_dir: str, nranks: int) -> dict:
     d = Path(point_dir)
     status = {"state": "running", "np": nranks, "started_unix": time.time()}
     save_status(d, status)
+    (d / PROGRESS).unlink(missing_ok=True)
+    os.environ[PROGRESS_FILE] = str(d / PROGRESS)  # the engines report their stage's progress there
     t0 = time.monotonic()
     try:
         family, data = load_scene_file(d / PARAMS)
@@ -296,15 +301,28 @@ def run_points(points: list[Point], out: Path, nranks: int = 1, jobs: int | None
             echo(f"  {d.name}: done before, skipped")
     if todo:
         workers = min(jobs or parallel_points(nranks), len(todo))
-        echo(f"  running {len(todo)} point(s), {workers} at a time, {nranks} rank(s) each")
-        with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
-            futures = {pool.submit(run_point, str(d), nranks): d for d in todo}
-            for fut in as_completed(futures):
-                d = futures[fut]
-                statuses[d] = fut.result()
-                s = statuses[d]
-                echo(f"  {d.name}: {s['state']} in {s['wall_time_s']:.0f} s"
-                     + (f" ({s['error']})" if s.get("error") else ""))
+        echo(f"  running {len(todo)} point(s), {workers} at a time, {nranks} rank(s) each "
+             f"(progress: {out / 'progress.log'})")
+        states = {d: "pending" for d in todo}
+        shown = StudyProgress(out, todo)
+        try:
+            with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
+                futures = {pool.submit(run_point, str(d), nranks): d for d in todo}
+                waiting = set(futures)
+                while waiting:
+                    finished, waiting = wait(waiting, timeout=2.0, return_when=FIRST_COMPLETED)
+                    for fut in finished:
+                        d = futures[fut]
+                        statuses[d] = s = fut.result()
+                        states[d] = s["state"]
+                        echo(f"  {d.name}: {s['state']} in {s['wall_time_s']:.0f} s"
+                             + (f" ({s['error']})" if s.get("error") else ""))
+                    for fut in waiting:  # running: its worker has taken it (the pool queues ahead)
+                        if _load_json(futures[fut] / STATUS).get("state") == "running":
+                            states[futures[fut]] = "running"
+                    shown.refresh(states)
+        finally:
+            shown.close()
     return [statuses.get(d) or read_status(d) for d in dirs]
 
 
