@@ -1,5 +1,5 @@
 """What the engines' logs and timing files say: log parts set aside by resumed runs, the rest
-check, restarts reported complete, the solver's phase timings and peak memory."""
+check, restarts reported complete, the solver's phase timings, peak memory and water volume."""
 from __future__ import annotations
 
 import math
@@ -50,3 +50,13 @@ def reported_restarts(out: Path, log: Path) -> list[int]:
 def latest_release_restart(out: Path, log: Path) -> int:
     """Step of the newest release restart that LIGGGHTS reported complete (0: none)."""
     return next(iter(reported_restarts(out, log)), 0)
+
+
+_WATER_VOLUME = re.compile(r"^Water volume sum\(eps alpha1 V\) = (\S+)")
+
+
+def water_volumes(logs: list[Path]) -> list[float]:
+    """sum(eps alpha1 V) [m3] as cfdemSolverVOF prints it - at t = 0, then after every alpha
+    solve - over its logs in order (a resumed run's parts first)."""
+    return [float(m.group(1)) for log in logs
+            for line in log.read_text(errors="replace").splitlines() if (m := _WATER_VOLUME.match(line))]

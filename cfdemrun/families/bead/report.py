@@ -4,7 +4,6 @@ count, water volume sum(eps alpha1 V), the bed's settling and the water at rest 
 from __future__ import annotations
 
 import math
-import re
 from pathlib import Path
 
 import numpy as np
@@ -12,7 +11,7 @@ import numpy as np
 from cfdemrun.errors import RunError
 from cfdemrun.io.dumps import read_print_file
 from cfdemrun.io.foam import field_file, read_internal_scalar, read_internal_vector, time_dirs
-from cfdemrun.io.logs import peak_memory, read_timing
+from cfdemrun.io.logs import peak_memory, read_timing, water_volumes
 
 from . import analytic
 from .case import STATS, TRAJECTORY
@@ -20,9 +19,6 @@ from .plan import BeadPlan
 from .plot import trajectory_plot
 from .scene import BeadScene, SettleScene, SuspensionScene
 from .solve import SOLVER_LOG
-
-WATER_VOLUME = re.compile(r"^Water volume sum\(eps alpha1 V\) = (\S+)")
-
 
 def report(scene: BeadScene, plan: BeadPlan, out: Path) -> dict:
     """The summary of a finished case (also written as tables and a figure into out)."""
@@ -123,8 +119,7 @@ def read_stats(case_dir: Path) -> np.ndarray:
 def read_water_volume(case_dir: Path) -> np.ndarray:
     """sum(eps alpha1 V) [m3] as the solver prints it: at t = 0, then after each alpha solve."""
     log = case_dir / SOLVER_LOG
-    values = [float(m.group(1)) for line in log.read_text(errors="replace").splitlines()
-              if (m := WATER_VOLUME.match(line))]
+    values = water_volumes([log])
     if len(values) < 2:
         raise RunError(f"no 'Water volume' lines in {log}: solver too old?")
     return np.array(values)

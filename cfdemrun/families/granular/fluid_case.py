@@ -2,9 +2,9 @@
 solver logs hold: written times, water volumes, steps that clipped the void fraction."""
 from __future__ import annotations
 
-import re
 from pathlib import Path
 
+from cfdemrun.io import logs
 from cfdemrun.io.foam import field_file
 
 CFD_DIR = "cfd"
@@ -39,9 +39,7 @@ def clipped_steps(out: Path) -> int:
 
 def water_volumes(out: Path) -> list[float]:
     """sum(eps alpha1 V) of every CFD step the solver reported, in order, over resumed parts."""
-    pat = re.compile(r"^Water volume sum\(eps alpha1 V\) = (\S+)")
-    return [float(m.group(1)) for log in release_logs(out)
-            for line in log.read_text(errors="replace").splitlines() if (m := pat.match(line))]
+    return logs.water_volumes(release_logs(out))
 
 
 def written_times(case: Path) -> dict[float, Path]:
