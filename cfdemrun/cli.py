@@ -205,6 +205,24 @@ def picture(run, T, png):
 
 
 @main.command()
+@click.option("--quick/--full", default=True, show_default=True,
+              help="small sizes, a few minutes on 2 cores (CI), or the real sizes")
+@click.option("--out", type=click.Path(file_okay=False, path_type=Path), default=Path("validation"), show_default=True,
+              help="directory of the report (report.md, report.html, results.csv, figures)")
+def validate(quick, out):
+    """Every validation case against its reference and tolerance band; exit 1 if a check fails."""
+    from cfdemrun.studies.validate import validate as run_validation
+
+    table = _or_fail(run_validation, out, quick, echo=click.echo)
+    click.echo(f"report: {out / 'report.md'}, {out / 'report.html'}, {out / 'results.csv'}")
+    for r in table.itertuples():
+        click.echo(f"  {'PASS' if r.passed else 'FAIL'}  {r.case}: {r.quantity} {r.measured:.4g} "
+                   f"(band {r.low:.4g} - {r.high:.4g} {r.unit})" + (f" known: {r.known_failure}" if r.known_failure else ""))
+    failed = table[~table["passed"] & (table["known_failure"] == "")]
+    sys.exit(1 if len(failed) else 0)
+
+
+@main.command()
 def doctor():
     """Versions of every engine, what is missing and the command that fixes it."""
     from cfdemrun.engines.doctor import checks

@@ -1,0 +1,45 @@
+"""cfdemrun validate: every case against its reference and band, one report, failures first."""
+import pandas as pd
+import pytest
+from click.testing import CliRunner
+
+from cfdemrun.cli import main
+from cfdemrun.engines.cfdem import solver_path
+from cfdemrun.studies import validate as v
+
+from small_scenes import needs_liggghts
+
+
+@needs_liggghts
+@pytest.mark.engine
+@pytest.mark.skipif(not solver_path().exists(), reason="build/bin/cfdemSolverVOF missing (scripts/build_solver.sh)")
+def test_quick_validation_passes_every_case_and_writes_the_report(tmp_path):
+    res = CliRunner().invoke(main, ["validate", "--quick", "--out", str(tmp_path)])
+    assert res.exit_code == 0, res.output
+    table = pd.read_csv(tmp_path / "results.csv")
+    assert set(table["case"]) == {case.name for case in v.REGISTRY} and table["passed"].all()
+    # the DEM contact law against Hertz: restitution as set, contact time as the theory's
+    contact = table[table["case"] == "dem_contact"].set_index("quantity")
+    assert contact.loc["restitution", "measured"] == pytest.approx(0.9, rel=0.03)
+    report = (tmp_path / "report.md").read_text()
+    assert "6 of 6 checks pass" in report and "commit" in report
+    for figure in table["figure"]:
+        assert (tmp_path / figure).exists(), figure
+    assert "<table" in (tmp_path / "report.html").read_text()
+
+
+def test_a_failed_check_is_shown_first_and_red_and_fails_the_command(tmp_path, monkeypatch):
+    def fake(out, quick):
+        return [v.Check("fake", "inside", 1.0, 1.0, 0.9, 1.1, "-", "a formula"),
+                v.Check("fake", "outside", 2.0, 1.0, 0.9, 1.1, "-", "a formula"),
+                v.Check("fake", "known", 3.0, 1.0, 0.9, 1.1, "-", "a formula", known_failure="issue 99")]
+
+    monkeypatch.setattr(v, "REGISTRY", [v.Case("fake", "a case that fails", fake)])
+    res = CliRunner().invoke(main, ["validate", "--out", str(tmp_path)])
+    assert res.exit_code == 1, res.output
+    table = pd.read_csv(tmp_path / "results.csv", keep_default_na=False)
+    assert list(table["quantity"]) == ["known", "outside", "inside"]  # known failures, failures, passes
+    html = (tmp_path / "report.html").read_text()
+    assert html.count("color:red") == 2 and "known: issue 99" in html
+    monkeypatch.setattr(v, "REGISTRY", [v.Case("fake", "only a known failure", lambda out, quick: [fake(out, quick)[2]])])
+    assert CliRunner().invoke(main, ["validate", "--out", str(tmp_path / "k")]).exit_code == 0  # reported, not failed
