@@ -22,8 +22,8 @@ def test_quick_validation_passes_every_case_and_writes_the_report(tmp_path):
     contact = table[table["case"] == "dem_contact"].set_index("quantity")
     assert contact.loc["restitution", "measured"] == pytest.approx(0.9, rel=0.03)
     report = (tmp_path / "report.md").read_text()
-    assert "6 of 6 checks pass" in report and "commit" in report
-    for figure in table["figure"]:
+    assert f"{len(table)} of {len(table)} checks pass" in report and "commit" in report
+    for figure in table["figure"].dropna():
         assert (tmp_path / figure).exists(), figure
     assert "<table" in (tmp_path / "report.html").read_text()
 

@@ -24,9 +24,13 @@ from cfdemrun import physics
 from cfdemrun.engines.process import run_engine
 from cfdemrun.families.bead import stages as bead
 from cfdemrun.families.bead.scene import SettleScene
+from cfdemrun.families.dambreak import stages as dambreak
+from cfdemrun.families.dambreak.scene import build_scene as dambreak_scene
+from cfdemrun.families.granular import stages as granular
 from cfdemrun.families.granular.case import common_context
 from cfdemrun.families.granular.plan import make_plan
 from cfdemrun.families.granular.scene import build_scene, load_preset
+from cfdemrun.scenefile import apply_sets
 from cfdemrun.templates import environment
 
 CHECKOUT = Path(__file__).resolve().parents[2]
@@ -144,10 +148,41 @@ def bead_settling(out: Path, quick: bool) -> list[Check]:
     return checks
 
 
+# ---- conservation: water in the dam break, water and grains in a submerged collapse -----------------
+def dambreak_volume(out: Path, quick: bool) -> list[Check]:
+    """interFoam's water volume over the run, against the column's (MULES keeps it to round-off)."""
+    data = {"mesh": {"cell": 0.04 if quick else 0.01}, "end_T": 1.0 if quick else 7.0,
+            "outputs": {"profiles_T": [0], "plots": False}}
+    s = dambreak.run(dambreak_scene(data), out / "run", np=1, force=True, progress=False).summary
+    return [Check("dambreak_volume", "largest relative water volume error", s["volume"]["max_rel_error"], 0.0,
+                  0.0, 1e-6, "-", "the water column's volume (conservation)")]
+
+
+def submerged_conservation(out: Path, quick: bool) -> list[Check]:
+    """The small submerged collapse (2,451 beads, 36 x 16 cells) on 2 ranks: no grain lost, and
+    the water volume sum(eps alpha1 V) that the eps-weighted VOF transport conserves."""
+    sets = ["geometry.column_length=0.03", "geometry.column_height=0.015", "geometry.tank_length=0.09",
+            "numerics.settle_time=0.12", "end_T=2" if quick else "end_T=8", "outputs.profiles_T=[0,1,2]",
+            "outputs.velocity_T=[2]", "outputs.forces_T=[2]", "outputs.vtk=false", "outputs.plots=false",
+            "fluid.tank_height=0.04", "fluid.water_depth=0.025"]
+    scene = build_scene(apply_sets(load_preset("collapse_submerged"), sets))
+    s = granular.run(scene, out / "run", np=2, force=True, progress=False).summary
+    p = s["particles"]
+    return [
+        Check("submerged_conservation", "grains lost", p["initial"] - p["final"], 0, 0, 0, "-",
+              "every grain inserted stays (count)"),
+        Check("submerged_conservation", "relative change of the water volume", abs(s["fluid"]["water_volume"]["relative_change"]),
+              0.0, 0.0, 1e-9, "-", "sum(eps alpha1 V) at t = 0 (conservation)"),
+    ]
+
+
 REGISTRY = [
     Case("dem_contact", "DEM contact: two beads head on, restitution and contact time against Hertz", dem_contact),
     Case("bead_settling", "one bead from air into water: terminal velocity and height history, both drag laws",
          bead_settling),
+    Case("dambreak_volume", "dam break (interFoam): the water volume over the run", dambreak_volume),
+    Case("submerged_conservation", "submerged collapse (cfdemSolverVOF): grains and water volume kept",
+         submerged_conservation),
 ]
 
 
