@@ -179,7 +179,7 @@ def run_file(scene_file, opts):
     if family.name == "granular":
         _execute(data, opts)
         return
-    result = _plan_and_run(lambda: apply_sets(data, list(opts.sets)), family.build, family.plan, family.run, opts)
+    result = _run_family(family.name, lambda: apply_sets(data, list(opts.sets)), opts)
     if result is None:
         return
     click.echo(f"results: {result.path}")
@@ -196,9 +196,8 @@ def picture(run, T, png):
     """The particles coloured by speed over the water, as ParaView shows them (pyvista, off-screen)."""
     from cfdemrun.post.picture import picture as draw
 
-    T = 1e9 if T is None else T
     try:
-        written = draw(run, T, png or run / f"picture_T{'end' if T == 1e9 else f'{T:g}'}.png")
+        written = draw(run, T, png or run / f"picture_T{'end' if T is None else f'{T:g}'}.png")
     except SceneError as exc:
         _fail(exc)
     click.echo(f"wrote {written}")
@@ -246,10 +245,6 @@ def _preset(name: str) -> dict:
 @common_options
 def dambreak(cell, two_d, opts):
     """Dam break of Lobovsky et al. 2014 (SCENES.md scene 3): interFoam VOF only, no DEM."""
-    from cfdemrun.families.dambreak import stages as dambreak
-    from cfdemrun.families.dambreak.plan import make_plan as make_dambreak_plan
-    from cfdemrun.families.dambreak.scene import build_scene as build_dambreak_scene
-
     def make_data():
         data = apply_sets({}, list(opts.sets))
         if cell is not None:
@@ -258,7 +253,7 @@ def dambreak(cell, two_d, opts):
             data.setdefault("tank", {})["dims"] = "2d" if two_d else "3d"
         return data
 
-    result = _plan_and_run(make_data, build_dambreak_scene, make_dambreak_plan, dambreak.run, opts)
+    result = _run_family("dambreak", make_data, opts)
     if result is None:
         return
     s, s1 = result.summary, result.summary["pressure"]["S1"]
@@ -271,13 +266,16 @@ def dambreak(cell, two_d, opts):
                f"wall time {s['wall_time_s']:.0f} s")
 
 
-def _run_bead(name: str, opts: RunOptions):
-    from cfdemrun.families.bead import stages as bead
-    from cfdemrun.families.bead.plan import make_plan as make_bead_plan
-    from cfdemrun.families.bead.scene import build_scene as build_bead_scene
+def _run_family(family: str, make_data, opts: RunOptions):
+    """_plan_and_run with a family's build, plan and run (cfdemrun.pipeline)."""
+    from cfdemrun.pipeline import FAMILIES
 
-    return _plan_and_run(lambda: apply_sets({"name": name}, list(opts.sets)), build_bead_scene, make_bead_plan,
-                         bead.run, opts)
+    f = FAMILIES[family]
+    return _plan_and_run(make_data, f.build, f.plan, f.run, opts)
+
+
+def _run_bead(name: str, opts: RunOptions):
+    return _run_family("bead", lambda: apply_sets({"name": name}, list(opts.sets)), opts)
 
 
 @main.command()

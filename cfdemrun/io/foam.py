@@ -8,6 +8,7 @@ with overlaps dropped.
 from __future__ import annotations
 
 import re
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -73,10 +74,27 @@ def field_file(path: Path) -> Path:
     return gz if not path.exists() and gz.exists() else path
 
 
+def field_roots(case: Path) -> list[Path]:
+    """Where time directories live: the case, and each processor directory of a parallel run."""
+    return [case, *sorted(case.glob("processor[0-9]*"))]
+
+
+def time_directories(root: Path) -> dict[float, Path]:
+    """The time directories of a case (or of one of its processor directories), by time [s]."""
+    return {float(d.name): d for d in (root.iterdir() if root.is_dir() else []) if d.is_dir() and _is_number(d.name)}
+
+
+def drop_times_after(case: Path, t: float) -> None:
+    """Remove every time directory later than t, in the case and in its processor directories."""
+    for root in field_roots(case):
+        for time, d in time_directories(root).items():
+            if time > t:
+                shutil.rmtree(d)
+
+
 def time_dirs(case: Path, field: str) -> dict[float, Path]:
     """Written times holding `field` in the (reconstructed) case."""
-    return {float(d.name): d for d in case.iterdir()
-            if d.is_dir() and _is_number(d.name) and field_file(d / field).exists()}
+    return {t: d for t, d in time_directories(case).items() if field_file(d / field).exists()}
 
 
 def _internal_field(path: Path, n_cells: int | None, width: int) -> np.ndarray:

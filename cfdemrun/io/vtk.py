@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import base64
 import os
+import re
 from pathlib import Path
 
 import numpy as np
@@ -70,3 +71,9 @@ def write_series(path: Path, snapshots: list[tuple[float, Path]]) -> None:
 </Collection>
 </VTKFile>
 """)
+
+
+def read_series(path: Path) -> dict[float, Path]:
+    """The snapshots of a collection written by write_series: file by time [s]."""
+    rows = re.findall(r'timestep="([^"]+)"[^>]*file="([^"]+)"', Path(path).read_text())
+    return {float(t): Path(path).parent / f for t, f in rows}

@@ -5,27 +5,25 @@ cfd/case.foam."""
 from __future__ import annotations
 
 import json
-import re
 from pathlib import Path
 
 import numpy as np
 
 from cfdemrun.errors import SceneError
+from cfdemrun.io.vtk import read_series
 
 
 def _snapshots(run: Path) -> dict[float, Path]:
     """vtp files by time [s] from particles.pvd; a run written before it had one: from the file names (T)."""
-    pvd = run / "particles.pvd"
-    if pvd.exists():
-        rows = re.findall(r'timestep="([^"]+)"[^>]*file="([^"]+)"', pvd.read_text())
-        return {float(t): run / f for t, f in rows}
+    if (run / "particles.pvd").exists():
+        return read_series(run / "particles.pvd")
     plan = run / "plan.json"
     t_unit = json.loads(plan.read_text())["time_unit"] if plan.exists() else 1.0
     return {float(p.stem.split("_T")[1]) * t_unit: p for p in sorted((run / "vtk").glob("particles_T*.vtp"))}
 
 
-def picture(run: Path, T: float, png: Path, width: int = 1600, height: int = 600) -> Path:
-    """PNG of the run at the snapshot nearest to T (in units of the run's time scale)."""
+def picture(run: Path, T: float | None, png: Path, width: int = 1600, height: int = 600) -> Path:
+    """PNG of the run at the snapshot nearest to T (in units of the run's time scale; None: the last)."""
     try:
         import pyvista as pv
     except ImportError:
@@ -39,7 +37,7 @@ def picture(run: Path, T: float, png: Path, width: int = 1600, height: int = 600
     snaps = _snapshots(run)
     if not snaps:
         raise SceneError([f"picture: {run} has no particle snapshots (outputs.vtk was false?)"])
-    t = min(snaps, key=lambda s: abs(s - T * t_unit))
+    t = max(snaps) if T is None else min(snaps, key=lambda s: abs(s - T * t_unit))
     grains = pv.read(snaps[t])
     grains["speed [m/s]"] = np.linalg.norm(grains["velocity"], axis=1)
 

@@ -70,11 +70,12 @@ def dem_contact(out: Path, quick: bool) -> list[Check]:
     speed = math.sqrt(2 * physics.G * scene.height_scale)
     t_c = physics.hertz_contact_time(m.diameter, m.density, m.youngs_modulus, m.poisson_ratio, speed)
     dt = plan.timestep
+    # the presets' contact law without its rolling friction: a head-on impact does not roll
     ctx = common_context(scene, plan) | {
         "box": 4 * m.diameter, "start": m.diameter / 2 + 5 * dt * speed / 2, "speed": speed,
-        "diameter": m.diameter, "density": m.density, "youngs": m.youngs_modulus, "poisson": m.poisson_ratio,
-        "restitution": m.restitution, "friction": m.friction_particle, "dt": dt,
-        "contact_model": "model hertz tangential history", "steps": int(math.ceil(3 * t_c / dt)) + 40,
+        "diameter": m.diameter, "density": m.density, "restitution": m.restitution,
+        "friction": m.friction_particle, "contact_model": "model hertz tangential history",
+        "steps": int(math.ceil(3 * t_c / dt)) + 40,
     }
     out.mkdir(parents=True, exist_ok=True)
     (out / "in.impact").write_text(environment().get_template("liggghts/in.impact.j2").render(ctx))

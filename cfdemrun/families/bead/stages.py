@@ -10,6 +10,7 @@ import time
 from pathlib import Path
 
 from cfdemrun.errors import SceneError
+from cfdemrun.io.foam import drop_times_after
 from cfdemrun.rundir import Result, prepare_directory, save_status
 
 from . import solve
@@ -56,15 +57,7 @@ def run(scene: BeadScene, out: str | Path, np: int = 1, force: bool = False, res
 
 def _clear_solution(case: Path) -> None:
     """What an interrupted solve left: time directories after 0 and the particles' track."""
-    roots = [case, *sorted(case.glob("processor[0-9]*"))]
-    for root in roots:
-        for d in root.iterdir():
-            try:
-                t = float(d.name)
-            except ValueError:
-                continue
-            if t > 0 and d.is_dir():
-                shutil.rmtree(d)
+    drop_times_after(case, 0.0)
     for name in (TRAJECTORY, STATS, "postProcessing"):
         path = case / name
         if path.is_dir():

@@ -13,16 +13,17 @@ import shutil
 from pathlib import Path
 
 from cfdemrun.engines.cfdem import solver_path
-from cfdemrun.engines.openfoam import cell_centres
+from cfdemrun.engines.openfoam import cell_centres, utility
 from cfdemrun.engines.process import ThermoTail, Watch, mpi_command, run_engine
 from cfdemrun.engines.watch import FoamLogWatch
 from cfdemrun.errors import RunError
+from cfdemrun.io.foam import drop_times_after, field_roots, time_directories
 from cfdemrun.io.logs import reported_restarts
 from cfdemrun.physics import G
 from cfdemrun.templates import environment, render_templates
 
 from . import case as render
-from .fluid_case import CFD_DIR, RECONSTRUCTED, field_roots, times
+from .fluid_case import CFD_DIR, RECONSTRUCTED
 from .plan import Plan
 from .scene import Scene
 from .shape import incline_height
@@ -92,23 +93,19 @@ def render_case(scene: Scene, plan: Plan, out: Path) -> Path:
     return case
 
 
-def _tool(case: Path, name: str, argv: list[str], walls: dict) -> None:
-    walls[name] = run_engine(argv, case, case / f"log.{name}", name, 1, show_progress=False)
-
-
 def mesh_case(scene: Scene, plan: Plan, case: Path) -> dict:
     """blockMesh, (topoSet + subsetMesh), 0.orig -> 0, setFields, (decomposePar)."""
     walls: dict = {}
-    _tool(case, "blockMesh", ["blockMesh"], walls)
+    walls["blockMesh"] = utility(case, ["blockMesh"])
     if scene.geometry.kind == "slide":
-        _tool(case, "topoSet", ["topoSet"], walls)
-        _tool(case, "subsetMesh", ["subsetMesh", "fluid", "-patch", "walls", "-overwrite"], walls)
+        walls["topoSet"] = utility(case, ["topoSet"])
+        walls["subsetMesh"] = utility(case, ["subsetMesh", "fluid", "-patch", "walls", "-overwrite"])
     shutil.rmtree(case / "0", ignore_errors=True)
     shutil.copytree(case / "0.orig", case / "0")
-    _tool(case, "setFields", ["setFields"], walls)
+    walls["setFields"] = utility(case, ["setFields"])
     if plan.np > 1:
         _align_decomposition(scene, plan, case)
-        _tool(case, "decomposePar", ["decomposePar", "-force"], walls)
+        walls["decomposePar"] = utility(case, ["decomposePar", "-force"])
     return walls
 
 
@@ -153,7 +150,7 @@ def run_release(scene: Scene, plan: Plan, out: Path, progress: bool, dem_watch: 
     case, walls = prepare_release(scene, plan, out, start_step)
     walls["release"] = solve_release(plan, case, out / "log.release", progress, dem_watch)
     if plan.np > 1:
-        _tool(case, "reconstructPar", ["reconstructPar", "-newTimes", "-fields", RECONSTRUCTED], walls)
+        walls["reconstructPar"] = utility(case, ["reconstructPar", "-newTimes", "-fields", RECONSTRUCTED])
     return walls
 
 
@@ -173,7 +170,7 @@ def prepare_release(scene: Scene, plan: Plan, out: Path, start_step: int = 0) ->
         shutil.rmtree(case, ignore_errors=True)
         case = render_case(scene, plan, out)
         return case, mesh_case(scene, plan, case)
-    _drop_times_after(case, start_step * plan.timestep + 0.5 * plan.fluid.dt)
+    drop_times_after(case, start_step * plan.timestep + 0.5 * plan.fluid.dt)
     render_templates(template_dirs(scene), context(scene, plan), case)  # a later end (--resume extends)
     for old in (out / "log.release", case / "log.liggghts"):
         if old.exists():
@@ -206,13 +203,6 @@ def solve_release(plan: Plan, case: Path, log: Path, progress: bool, dem_watch: 
         dem.close()
 
 
-def _drop_times_after(case: Path, t: float) -> None:
-    for root in field_roots(case):
-        for time, d in times(root).items():
-            if time > t:
-                shutil.rmtree(d)
-
-
 def resume_step(plan: Plan, out: Path) -> int:
     """Newest DEM step whose restart LIGGGHTS reported complete and whose CFD fields were
     written on every rank (0: none, start the release again from the settled column)."""
@@ -222,7 +212,7 @@ def resume_step(plan: Plan, out: Path) -> int:
         return 0
     for step in reported_restarts(out, case / "log.liggghts"):
         t = step * plan.timestep
-        if all(any(abs(time - t) < 0.5 * plan.fluid.dt for time in times(r)) for r in roots):
+        if all(any(abs(time - t) < 0.5 * plan.fluid.dt for time in time_directories(r)) for r in roots):
             return step
     return 0
 

@@ -5,25 +5,10 @@ from __future__ import annotations
 from pathlib import Path
 
 from cfdemrun.io import logs
-from cfdemrun.io.foam import field_file
+from cfdemrun.io.foam import field_file, time_directories
 
 CFD_DIR = "cfd"
 RECONSTRUCTED = "(alpha.water U voidfraction)"
-
-
-def field_roots(case: Path) -> list[Path]:
-    """Where time directories live: the case, and each processor directory of a parallel run."""
-    return [case, *sorted(case.glob("processor[0-9]*"))]
-
-
-def times(root: Path) -> dict[float, Path]:
-    out = {}
-    for d in root.iterdir() if root.is_dir() else []:
-        try:
-            out[float(d.name)] = d
-        except ValueError:
-            continue
-    return out
 
 
 def release_logs(out: Path) -> list[Path]:
@@ -44,4 +29,4 @@ def water_volumes(out: Path) -> list[float]:
 
 def written_times(case: Path) -> dict[float, Path]:
     """Reconstructed time directories holding the fluid fields, by time [s]."""
-    return dict(sorted((t, d) for t, d in times(case).items() if field_file(d / "alpha.water").exists()))
+    return dict(sorted((t, d) for t, d in time_directories(case).items() if field_file(d / "alpha.water").exists()))
