@@ -31,7 +31,9 @@ demo: setup
 	@$(VENV)/bin/cfdemrun collapse --np $(NP) --out runs/collapse --resume
 
 # The import layers (pyproject.toml [tool.importlinter]) first: an upward import fails the suite.
+# The Slurm tests start their own one-node cluster from Debian's slurm-wlm (installed here).
 test: setup
+	@bash scripts/local_slurm.sh install
 	@$(VENV)/bin/lint-imports
 	@$(VENV)/bin/python -m pytest -q -ra
 

@@ -9,10 +9,9 @@ from pathlib import Path
 
 import click
 
+from cfdemrun.engines.slurm import BatchOptions
 from cfdemrun.errors import RunError, SceneError
-from cfdemrun.families.granular import stages as granular
-from cfdemrun.families.granular.plan import make_plan
-from cfdemrun.families.granular.scene import build_scene, load_preset
+from cfdemrun.families.granular.scene import load_preset
 from cfdemrun.scenefile import apply_sets
 
 
@@ -42,13 +41,32 @@ class RunOptions:
     as_json: bool
     force: bool
     resume: bool
+    executor: str = "local"
+    batch: BatchOptions = BatchOptions()
+
+
+def batch_options(f):
+    """--time, --partition, --account of a Slurm submission; the command receives one BatchOptions."""
+    @functools.wraps(f)
+    def command(*args, time_limit, partition, account, **kwargs):
+        return f(*args, batch=BatchOptions(time_limit, partition, account), **kwargs)
+
+    for option in reversed([
+        click.option("--time", "time_limit", default=None, metavar="D-HH:MM:SS",
+                     help="Slurm: the job's time limit [default: the partition's]"),
+        click.option("--partition", default=None, help="Slurm: the partition [default: the cluster's]"),
+        click.option("--account", default=None, help="Slurm: the account charged [default: yours]"),
+    ]):
+        command = option(command)
+    return command
 
 
 def common_options(f):
     """Adds the common options; the command receives them as one RunOptions named opts."""
     @functools.wraps(f)
-    def command(*args, nranks, out, sets, dry_run, as_json, force, resume, **kwargs):
-        return f(*args, opts=RunOptions(nranks, out, sets, dry_run, as_json, force, resume), **kwargs)
+    def command(*args, nranks, out, sets, dry_run, as_json, force, resume, executor, batch, **kwargs):
+        return f(*args, opts=RunOptions(nranks, out, sets, dry_run, as_json, force, resume, executor, batch),
+                 **kwargs)
 
     for option in reversed([
         click.option("--np", "nranks", type=click.IntRange(1, 1024), default=1, show_default=True, help="MPI ranks"),
@@ -60,23 +78,37 @@ def common_options(f):
         click.option("--json", "as_json", is_flag=True, help="with --dry-run: the whole scene and plan as JSON"),
         click.option("--force", is_flag=True, help="replace an existing run directory"),
         click.option("--resume", is_flag=True, help="continue an interrupted run from its last restart"),
+        click.option("--executor", type=click.Choice(["local", "slurm"]), default="local", show_default=True,
+                     help="run here, or submit one Slurm job with --np ranks into the same run directory"),
     ]):
         command = option(command)
-    return command
+    return batch_options(command)
 
 
-def _plan_and_run(make_data, build, plan_for, run, opts: RunOptions):
-    """What every scene command does: validate, plan (printed for --dry-run), run; errors
-    become exit codes (2 bad input, 3 solver failure, 130 interrupted)."""
+def _plan_and_run(make_data, family_name: str, opts: RunOptions):
+    """What every scene command does: validate, plan (printed for --dry-run), run here or submit
+    to Slurm; errors become exit codes (2 bad input, 3 solver failure, 130 interrupted). Returns
+    the Result of a local run, None otherwise."""
+    from cfdemrun.pipeline import FAMILIES
+
+    family = FAMILIES[family_name]
     out = opts.out
     try:
-        scene = build(make_data())
-        plan = plan_for(scene, opts.nranks)
+        scene = family.build(make_data())
+        plan = family.plan(scene, opts.nranks)
         if opts.dry_run:
             _print_plan(scene, plan, opts)
             return None
         out = out or Path("runs") / scene.name
-        return run(scene, out, np=opts.nranks, force=opts.force, resume=opts.resume)
+        if opts.executor == "slurm":
+            from cfdemrun.studies.batch import submit_scene
+
+            job, log = submit_scene(family, scene, out, opts.nranks, opts.force, opts.resume, opts.batch)
+            click.echo(f"submitted Slurm job {job}: {scene.name} on {opts.nranks} rank(s) into {out.resolve()}")
+            click.echo(f"  log {log}; state: squeue -j {job}; after a cancel or a time-out, submit again "
+                       "with --resume to continue")
+            return None
+        return family.run(scene, out, np=opts.nranks, force=opts.force, resume=opts.resume)
     except (SceneError, RunError) as exc:
         _fail(exc)
     except KeyboardInterrupt:
@@ -98,7 +130,7 @@ def _print_plan(scene, plan, opts: RunOptions) -> None:
 
 
 def _execute(data: dict, opts: RunOptions):
-    result = _plan_and_run(lambda: apply_sets(data, list(opts.sets)), build_scene, make_plan, granular.run, opts)
+    result = _plan_and_run(lambda: apply_sets(data, list(opts.sets)), "granular", opts)
     if result is None:
         return
     s = result.summary
@@ -179,7 +211,7 @@ def run_file(scene_file, opts):
     if family.name == "granular":
         _execute(data, opts)
         return
-    result = _run_family(family.name, lambda: apply_sets(data, list(opts.sets)), opts)
+    result = _plan_and_run(lambda: apply_sets(data, list(opts.sets)), family.name, opts)
     if result is None:
         return
     click.echo(f"results: {result.path}")
@@ -253,7 +285,7 @@ def dambreak(cell, two_d, opts):
             data.setdefault("tank", {})["dims"] = "2d" if two_d else "3d"
         return data
 
-    result = _run_family("dambreak", make_data, opts)
+    result = _plan_and_run(make_data, "dambreak", opts)
     if result is None:
         return
     s, s1 = result.summary, result.summary["pressure"]["S1"]
@@ -266,16 +298,8 @@ def dambreak(cell, two_d, opts):
                f"wall time {s['wall_time_s']:.0f} s")
 
 
-def _run_family(family: str, make_data, opts: RunOptions):
-    """_plan_and_run with a family's build, plan and run (cfdemrun.pipeline)."""
-    from cfdemrun.pipeline import FAMILIES
-
-    f = FAMILIES[family]
-    return _plan_and_run(make_data, f.build, f.plan, f.run, opts)
-
-
 def _run_bead(name: str, opts: RunOptions):
-    return _run_family("bead", lambda: apply_sets({"name": name}, list(opts.sets)), opts)
+    return _plan_and_run(lambda: apply_sets({"name": name}, list(opts.sets)), "bead", opts)
 
 
 @main.command()
@@ -318,27 +342,48 @@ def suspension(opts):
 @click.option("--jobs", type=click.IntRange(1, 1024), default=None,
               help="points at once [default: cores // --np]")
 @click.option("--executor", type=click.Choice(["local", "slurm"]), default="local", show_default=True,
-              help="run here, or write a Slurm job array (sweep.sbatch) and run nothing")
+              help="run here, or write a Slurm job array of the points not done (sweep.sbatch) and run nothing")
+@click.option("--submit", is_flag=True,
+              help="Slurm: submit the job array of the points neither done nor queued (implies --executor slurm)")
+@click.option("--collect", is_flag=True,
+              help="Slurm: each point's state (done, pending, running, failed and its log) and summary.csv")
 @click.option("--rerun-stale", is_flag=True,
               help="run again the finished points whose scene differs from today's (kept and reported otherwise)")
-def sweep(sweep_file, nranks, out, jobs, executor, rerun_stale):
+@batch_options
+def sweep(sweep_file, nranks, out, jobs, executor, submit, collect, rerun_stale, batch):
     """Run a parameter sweep (base scene + grid:/zip:); finished points are skipped on rerun."""
+    from cfdemrun.studies import batch as batch_mod
     from cfdemrun.studies import sweep as sweep_mod
 
     try:
         sw = sweep_mod.load_sweep(sweep_file)
-        out = out or Path("runs") / f"sweep-{sw.name}"
-        if executor == "slurm":
-            script = sweep_mod.slurm_script(sw, out, nranks)
-            click.echo(f"job array: {script}  (submit with: sbatch {script})")
+        out = (out or Path("runs") / f"sweep-{sw.name}").resolve()
+        if collect:
+            table = batch_mod.collect_sweep(sw, out, nranks)
+            for line in batch_mod.describe(table):
+                click.echo(line)
+        elif submit or executor == "slurm":
+            if not submit:
+                script, todo = batch_mod.array_script(sw, out, nranks, batch)
+                click.echo(f"job array of {len(todo)} point(s): {script}  (submit with: sbatch {script}, "
+                           "or cfdemrun sweep --submit)")
+                return
+            job, todo, queued = batch_mod.submit_sweep(sw, out, nranks, batch)
+            if queued:
+                click.echo(f"  {len(queued)} point(s) still queued or running, not submitted again")
+            click.echo(f"submitted Slurm job {job}: {len(todo)} point(s), {nranks} rank(s) each; "
+                       f"follow with: cfdemrun sweep {sweep_file} --out {out} --collect" if job
+                       else "nothing to submit: every point is done or queued")
             return
-        table = sweep_mod.run_sweep(sw, out, nranks, jobs, echo=click.echo, rerun_stale=rerun_stale)
+        else:
+            table = sweep_mod.run_sweep(sw, out, nranks, jobs, echo=click.echo, rerun_stale=rerun_stale)
     except (SceneError, RunError) as exc:
         _fail(exc)
     click.echo(f"summary: {out / sweep_mod.SUMMARY}")
     counts = table["state"].value_counts().to_dict()
     click.echo("  " + ", ".join(f"{n} {state}" for state, n in counts.items()))
-    if set(counts) - {"done"}:
+    unfinished = set(counts) - ({"done", "pending", "running", "not submitted"} if collect else {"done"})
+    if unfinished:
         sys.exit(RunError.exit_code)
 
 

@@ -17,7 +17,6 @@ import hashlib
 import itertools
 import json
 import os
-import shlex
 import time
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field
@@ -352,38 +351,3 @@ def run_sweep(sweep: Sweep, out: Path, nranks: int = 1, jobs: int | None = None,
     table.to_csv(out / SUMMARY, index=False)
     return table
 
-
-# ---- batch systems --------------------------------------------------------------------------
-def slurm_script(sweep: Sweep, out: Path, nranks: int = 1, time_limit: str = "02:00:00") -> Path:
-    """A job array, one task per point not yet done; submit with 'sbatch <out>/sweep.sbatch'.
-
-    cfdemrun starts its own 'mpirun -np N liggghts': the task gets N slots and runs
-    cfdemrun once (an outer mpirun would start N copies racing on one directory).
-    """
-    points = resolve(sweep.base, sweep.points, nranks)
-    refuse_bad(points)
-    out = out.resolve()
-    dirs = [write_point(out, p) for p in points]
-    todo = [d.name for d in dirs if not is_done(d)]
-    script = out / "sweep.sbatch"
-    if not todo:
-        script.write_text("#!/bin/bash\n# every point of this sweep is done\nexit 0\n")
-        return script
-    q = shlex.quote
-    script.write_text(f"""#!/bin/bash
-#SBATCH --job-name={q('cfdemrun-' + sweep.name)}
-#SBATCH --array=0-{len(todo) - 1}
-#SBATCH --ntasks={nranks}
-#SBATCH --cpus-per-task=1
-#SBATCH --time={time_limit}
-#SBATCH --output={q(str(out))}/slurm-%A_%a.out
-# {len(todo)} point(s) of sweep {sweep.name}; each runs: cfdemrun run DIR/params.yaml --out DIR/run --np {nranks}
-set -euo pipefail
-POINTS=({' '.join(todo)})
-DIR={q(str(out))}/${{POINTS[$SLURM_ARRAY_TASK_ID]}}
-RESUME=()
-if [ -f "$DIR/run/scene.yaml" ]; then RESUME=(--resume); fi
-cfdemrun run "$DIR/params.yaml" --out "$DIR/run" --np {nranks} "${{RESUME[@]}}"
-""")
-    script.chmod(0o755)
-    return script

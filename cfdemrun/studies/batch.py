@@ -1,0 +1,186 @@
+"""Scenes and sweeps on a Slurm cluster: the same run directories as here, one job per scene and a
+job array per sweep, each job running this cfdemrun with --resume so that a cancelled or timed-out
+job continues from its last restart when it is submitted again.
+
+Every submission is recorded in slurm.json (the scene's ``slurm/`` or the sweep's directory):
+its job id and, for an array, which point each task runs. The state of a point is what its run
+directory says (done, or failed with the error), else what Slurm says of its latest task.
+"""
+from __future__ import annotations
+
+import json
+import shlex
+import time
+from pathlib import Path
+
+import pandas as pd
+
+from cfdemrun.engines import slurm
+from cfdemrun.engines.slurm import ACTIVE, BatchOptions
+from cfdemrun.errors import SceneError
+from cfdemrun.pipeline import Family
+from cfdemrun.rundir import prepare_directory
+
+from .sweep import SUMMARY, Sweep, is_done, read_status, refuse_bad, resolve, summary_row, write_point
+
+JOBS = "slurm.json"
+SCENE_JOB_DIR = "slurm"  # inside a scene's run directory: job script, scene file, job logs
+
+
+# ---- the record of submissions --------------------------------------------------------------
+def _jobs(path: Path) -> list[dict]:
+    try:
+        return json.loads(path.read_text())["jobs"] if path.exists() else []
+    except (json.JSONDecodeError, KeyError):
+        return []
+
+
+def _record(path: Path, job: str, **fields) -> None:
+    jobs = _jobs(path) + [{"job": job, "submitted_unix": time.time(), **fields}]
+    path.write_text(json.dumps({"jobs": jobs}, indent=2))
+
+
+def _header(name: str, nranks: int, log: str, batch: BatchOptions, array: int | None = None) -> str:
+    lines = ["#!/bin/bash", f"#SBATCH --job-name={shlex.quote('cfdemrun-' + name)}"]
+    if array is not None:
+        lines.append(f"#SBATCH --array=0-{array - 1}")
+    lines += [f"#SBATCH --ntasks={nranks}", "#SBATCH --cpus-per-task=1", f"#SBATCH --output={log}",
+              *batch.directives(),
+              # cfdemrun starts 'mpirun -np N' itself, inside this allocation (OpenMPI takes its
+              # slots from Slurm); an srun or mpirun around cfdemrun would start N copies of it.
+              "set -euo pipefail"]
+    return "\n".join(lines) + "\n"
+
+
+def _preflight(batch: BatchOptions) -> None:
+    if batch.problems():
+        raise SceneError(batch.problems())
+    slurm.require()
+
+
+# ---- one scene ------------------------------------------------------------------------------
+def submit_scene(family: Family, scene, out: Path, nranks: int, force: bool, resume: bool,
+                 batch: BatchOptions) -> tuple[str, Path]:
+    """Claim the run directory here (the same rules as a local run), then submit one job that runs
+    the scene into it with --resume. Returns the job id and its log."""
+    _preflight(batch)
+    out = out.resolve()
+    jobdir = out / SCENE_JOB_DIR
+    active = {job: state for job, state in slurm.job_states([j["job"] for j in _jobs(jobdir / JOBS)]).items()
+              if state in ACTIVE}
+    if active:
+        job, state = next(iter(active.items()))
+        raise SceneError([f"out: {out} is being run by Slurm job {job} ({state}); wait for it or scancel {job}"])
+    if resume:
+        if not (out / "scene.yaml").exists():
+            raise SceneError([f"--resume: {out} holds no cfdemrun run (no scene.yaml)"])
+    else:
+        prepare_directory(scene, out, force, resume=False)
+    jobdir.mkdir(exist_ok=True)
+    scene_file = jobdir / "scene.yaml"
+    scene_file.write_text(f"family: {family.name}\n" + scene.to_yaml())
+    q = shlex.quote
+    script = jobdir / "job.sbatch"
+    script.write_text(_header(scene.name, nranks, q(str(jobdir)) + "/slurm-%j.out", batch)
+                      + f"exec {slurm.cfdemrun_command()} run {q(str(scene_file))} --out {q(str(out))} "
+                        f"--np {nranks} --resume\n")
+    script.chmod(0o755)
+    job = slurm.submit(script)
+    _record(jobdir / JOBS, job, np=nranks)
+    return job, jobdir / f"slurm-{job}.out"
+
+
+# ---- a sweep --------------------------------------------------------------------------------
+def _latest_tasks(out: Path) -> dict[str, str]:
+    """point key -> the Slurm task of the latest submission that ran it ('12_3')."""
+    tasks = {}
+    for sub in _jobs(out / JOBS):
+        tasks |= {key: f"{sub['job']}_{i}" for i, key in enumerate(sub.get("points", []))}
+    return tasks
+
+
+def _task_log(out: Path, task: str) -> Path:
+    return out / f"slurm-{task}.out"
+
+
+def array_script(sweep: Sweep, out: Path, nranks: int, batch: BatchOptions,
+                 skip: set[str] = frozenset()) -> tuple[Path, list[str]]:
+    """The job array of the points neither done nor in ``skip``, one task per point, in
+    ``out/sweep.sbatch``; returns the script and the points in task order."""
+    if batch.problems():
+        raise SceneError(batch.problems())
+    points = resolve(sweep.base, sweep.points, nranks)
+    refuse_bad(points)
+    out = out.resolve()
+    dirs = [write_point(out, p) for p in points]
+    todo = list(dict.fromkeys(d.name for d in dirs if not is_done(d) and d.name not in skip))
+    script = out / "sweep.sbatch"
+    if not todo:
+        script.write_text("#!/bin/bash\n# every point of this sweep is done or queued\nexit 0\n")
+        return script, todo
+    q = shlex.quote
+    script.write_text(
+        _header(sweep.name, nranks, q(str(out)) + "/slurm-%A_%a.out", batch, array=len(todo))
+        + f"# {len(todo)} point(s) of sweep {sweep.name}; task i runs point POINTS[i] into DIR/run\n"
+        + f"POINTS=({' '.join(todo)})\n"
+        + f"DIR={q(str(out))}/${{POINTS[$SLURM_ARRAY_TASK_ID]}}\n"
+        + "RESUME=()\n"
+        + 'if [ -f "$DIR/run/scene.yaml" ]; then RESUME=(--resume); fi\n'
+        + f'exec {slurm.cfdemrun_command()} run "$DIR/params.yaml" --out "$DIR/run" --np {nranks} "${{RESUME[@]}}"\n')
+    script.chmod(0o755)
+    return script, todo
+
+
+def submit_sweep(sweep: Sweep, out: Path, nranks: int, batch: BatchOptions) -> tuple[str | None, list[str], list[str]]:
+    """Submit the points that are neither done nor queued or running; returns the job id (None
+    when there was nothing to submit), the points submitted, and the points still queued."""
+    _preflight(batch)
+    out.mkdir(parents=True, exist_ok=True)
+    tasks = _latest_tasks(out)
+    states = slurm.job_states(sorted({t.split("_")[0] for t in tasks.values()}))
+    queued = sorted(key for key, task in tasks.items() if states.get(task) in ACTIVE)
+    script, todo = array_script(sweep, out, nranks, batch, skip=set(queued))
+    if not todo:
+        return None, todo, queued
+    job = slurm.submit(script)
+    _record(out / JOBS, job, points=todo, np=nranks)
+    return job, todo, queued
+
+
+def collect_sweep(sweep: Sweep, out: Path, nranks: int) -> pd.DataFrame:
+    """Every point's state (done, pending, running, failed with its log, not submitted) as the
+    sweep's table; written to summary.csv like a local sweep's."""
+    points = resolve(sweep.base, sweep.points, nranks)
+    refuse_bad(points)
+    tasks = _latest_tasks(out)
+    states = slurm.job_states(sorted({t.split("_")[0] for t in tasks.values()}))
+    rows = []
+    for p in points:
+        d = out / p.key
+        status = dict(read_status(d))
+        if not is_done(d):
+            status |= _batch_state(out, d, tasks.get(p.key), states)
+        rows.append(summary_row(p, d, status))
+    table = pd.DataFrame(rows)
+    table.to_csv(out / SUMMARY, index=False)
+    return table
+
+
+def _batch_state(out: Path, point_dir: Path, task: str | None, states: dict[str, str]) -> dict:
+    if task is None:
+        return {"state": "not submitted", "error": ""}
+    state = states.get(task)
+    if state in ACTIVE:
+        return {"state": "running" if state != "PENDING" else "pending", "error": ""}
+    log = _task_log(out, task)
+    run_status = read_status(point_dir)
+    why = run_status.get("error") or (f"Slurm {task} {state}" if state else f"Slurm {task} ended unfinished")
+    tail = [line for line in log.read_text(errors="replace").splitlines() if line.strip()][-1:] if log.exists() else []
+    return {"state": "failed", "error": f"{why}; log {log}" + (f": {tail[0].strip()}" if tail else "")}
+
+
+def describe(table: pd.DataFrame) -> list[str]:
+    """One line per point for the terminal: its key, state and, when failed, why."""
+    return [f"  {r['point']}: {r['state']}" + (f" ({r['error']})" if r["state"] == "failed" and r["error"] else "")
+            for _, r in table.iterrows()]
+
