@@ -17,12 +17,19 @@ def test_quick_validation_passes_every_case_and_writes_the_report(tmp_path):
     res = CliRunner().invoke(main, ["validate", "--quick", "--out", str(tmp_path)])
     assert res.exit_code == 0, res.output
     table = pd.read_csv(tmp_path / "results.csv")
-    assert set(table["case"]) == {case.name for case in v.REGISTRY} and table["passed"].all()
+    assert set(table["case"]) == {case.name for case in v.REGISTRY if case.quick} and table["passed"].all()
+    # a suspension settles hindered: slower the denser, with Richardson-Zaki's exponent
+    hindered = table[table["case"] == "hindered_settling"]
+    speeds = hindered[hindered["quantity"].str.startswith("settling speed")]["measured"]
+    assert len(speeds) == 3 and speeds.is_monotonic_decreasing
+    n = hindered[hindered["quantity"].str.startswith("Richardson-Zaki")].iloc[0]
+    assert n["low"] < n["measured"] < n["high"]
     # the DEM contact law against Hertz: restitution as set, contact time as the theory's
     contact = table[table["case"] == "dem_contact"].set_index("quantity")
     assert contact.loc["restitution", "measured"] == pytest.approx(0.9, rel=0.03)
     report = (tmp_path / "report.md").read_text()
     assert f"{len(table)} of {len(table)} checks pass" in report and "commit" in report
+    assert "run by --full only: dambreak_lobovsky" in report and "hindered_settling: PASS (4/4)" in report
     for figure in table["figure"].dropna():
         assert (tmp_path / figure).exists(), figure
     assert "<table" in (tmp_path / "report.html").read_text()

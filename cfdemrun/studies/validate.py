@@ -23,13 +23,18 @@ import pandas as pd
 from cfdemrun import physics
 from cfdemrun.engines.process import run_engine
 from cfdemrun.families.bead import stages as bead
-from cfdemrun.families.bead.scene import SettleScene
+from cfdemrun.families.bead import analytic as bead_analytic
+from cfdemrun.families.bead.plot import trajectory_plot
+from cfdemrun.families.bead.report import read_stats
+from cfdemrun.families.bead.scene import SettleScene, SuspensionScene
+from cfdemrun.families.dambreak import reference as dambreak_reference
 from cfdemrun.families.dambreak import stages as dambreak
 from cfdemrun.families.dambreak.scene import build_scene as dambreak_scene
 from cfdemrun.families.granular import stages as granular
 from cfdemrun.families.granular.case import common_context
 from cfdemrun.families.granular.plan import make_plan
 from cfdemrun.families.granular.scene import build_scene, load_preset
+from cfdemrun.post.reference import LUBE_RUNOUT_COEFF
 from cfdemrun.scenefile import apply_sets
 from cfdemrun.templates import environment
 
@@ -59,6 +64,7 @@ class Case:
     name: str
     what: str
     run: Callable[[Path, bool], list[Check]]   # (its directory, quick) -> its checks
+    quick: bool = True                         # False: too costly for --quick (run by --full only)
 
 
 # ---- DEM contact: a head-on impact of two beads against Hertz theory ------------------------------
@@ -138,14 +144,217 @@ def bead_settling(out: Path, quick: bool) -> list[Check]:
         run_dir = out / law
         s = bead.run(scene, run_dir, np=1, force=True, progress=False).summary
         figure = f"bead_{law}.png"
-        shutil.copy(run_dir / "trajectory.png", out / figure)
         v_t = s["terminal_velocity_analytic_m_s"]
-        checks.append(Check("bead_settling", f"terminal velocity, {law}", s["terminal_velocity_measured_m_s"], v_t,
-                            0.97 * v_t, 1.03 * v_t, "m/s", f"{law} drag law, single sphere (analytic.py)", figure))
-        scale = scene.release_height
-        checks.append(Check("bead_settling", f"height RMSE / release height, {law}", s["height_rmse_m"] / scale, 0.0,
-                            0.0, 0.02, "-", "the same force model integrated (analytic.fall), until the floor",
-                            figure))
+        pair = [Check("bead_settling", f"terminal velocity, {law}", s["terminal_velocity_measured_m_s"], v_t,
+                      0.97 * v_t, 1.03 * v_t, "m/s", f"{law} drag law, single sphere (analytic.py)", figure),
+                Check("bead_settling", f"height RMSE / release height, {law}", s["height_rmse_m"] / scene.release_height,
+                      0.0, 0.0, 0.02, "-", "the same force model integrated (analytic.fall), until the floor", figure)]
+        trajectory_plot(out / figure, np.loadtxt(run_dir / "trajectory.csv", delimiter=",", skiprows=1),
+                        scene.water_depth, v_t, f"cfdemSolverVOF, {law}", band=(pair[0].low, pair[0].high),
+                        title="; ".join(f"{c.quantity} {c.measured:.4g} {'PASS' if c.passed else 'FAIL'}" for c in pair))
+        checks += pair
+    return checks
+
+
+# ---- dry collapse: the deposit against the published laws ------------------------------------------
+# (L_inf - l0) / l0 = lambda a below a ~ 1.8, with lambda as published for quasi-2D channels
+# (refdata granular_collapse_scaling_laws.csv): Lube et al. 2005 1.2 (another quote: 1.6),
+# Lajeunesse et al. 2005 1.8 for glass beads, Bougouin & Lacaze 2018 2.7 +/- 0.3. The laws
+# disagree by a factor of 2.5 (material, wall friction, release): the band is their spread.
+RUNOUT_LAMBDA = (1.2, 3.0)
+# Angle of repose of glass beads: 22 deg (Lajeunesse 2005), 23.5 repose / 25.5 avalanche (Mangeney
+# 2010); the band adds 2 deg either side for the fit of a flank a few grains high.
+REPOSE_DEG = (22.0, 25.5)
+# Flow duration: 3 sqrt(h0/g) (Lube 2004/2005), 2.5 sqrt(2 h0/g) = 3.54 sqrt(h0/g) (Staron & Hinch
+# 2005, DEM); taken as when the front reaches 95 % of its final runout.
+DURATION_T = (3.0, 2.5 * math.sqrt(2.0))
+
+
+def dry_collapse(out: Path, quick: bool) -> list[Check]:
+    """The collapse preset (a = 0.5) until at rest: quick, the small 3 x 1.5 cm column (2.4 k
+    beads); full, the thesis's 9.75 x 4.9 cm (25 k beads)."""
+    sets = ["outputs.vtk=false", "outputs.plots=false"]
+    if quick:
+        sets += ["geometry.column_length=0.03", "geometry.column_height=0.015", "geometry.tank_length=0.09",
+                 "numerics.settle_time=0.12", "outputs.profiles_T=[0,2,4]"]
+    scene = build_scene(apply_sets(load_preset("collapse"), sets))
+    s = granular.run(scene, out / "run", np=2, force=True, progress=False).summary
+    a = s["aspect_ratio"]
+    runout = pd.read_csv(out / "run" / "runout.csv")
+    final = float(runout["runout"].iloc[-1])
+    duration = float(runout["T"][runout["runout"] >= 0.95 * final].iloc[0])
+    lo, hi = RUNOUT_LAMBDA
+    figure = "dry_collapse.png"
+    checks = [
+        Check("dry_collapse", f"final runout (L - l0)/l0 at a = {a:.2f}", final, LUBE_RUNOUT_COEFF * a, lo * a, hi * a,
+              "-", "lambda a, lambda 1.2 (Lube 2005) to 3.0 (Bougouin & Lacaze 2018, 2.7 +/- 0.3)", figure),
+        Check("dry_collapse", "final height / h0", s["final_height_ratio"], 1.0, 0.95, 1.05, "-",
+              "H_inf = h0 below a ~ 0.7-1.15 (Lube 2005, Lajeunesse 2005)", figure),
+        Check("dry_collapse", "deposit flank angle", s["deposit_angle_deg"], REPOSE_DEG[0], REPOSE_DEG[0] - 2,
+              REPOSE_DEG[1] + 2, "deg", "repose angle of glass beads 22-25.5 deg (Lajeunesse 2005, Mangeney 2010)",
+              figure),
+        Check("dry_collapse", "flow duration (front at 95 % of its final runout)", duration, DURATION_T[0],
+              0.8 * DURATION_T[0], 1.25 * DURATION_T[1], "T", "3 sqrt(h0/g) (Lube 2005), 2.5 sqrt(2 h0/g) "
+              "(Staron & Hinch 2005)", figure),
+        Check("dry_collapse", "grains lost", s["particles"]["initial"] - s["particles"]["final"], 0, 0, 0, "-",
+              "every grain inserted stays (count)"),
+    ]
+    _runout_plot(out / figure, runout, checks[:1] + checks[3:4], a, duration)
+    return checks
+
+
+def _runout_plot(path: Path, runout: pd.DataFrame, checks: list[Check], a: float, duration: float) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    ax.plot(runout["T"], runout["runout"], label="cfdemrun (LIGGGHTS)")
+    band = checks[0]
+    ax.axhspan(band.low, band.high, color="C1", alpha=0.15, label=f"published final runout, lambda a, a = {a:.2f}")
+    ax.axhline(band.reference, color="C1", lw=0.8, ls="--", label="Lube 2005: 1.2 a")
+    ax.axvspan(checks[1].low, checks[1].high, color="C2", alpha=0.1, label="published flow duration")
+    ax.axvline(duration, color="C2", lw=0.8, label="front at 95 % of its final runout")
+    ax.set_xlabel("T = t / sqrt(h0 / g)")
+    ax.set_ylabel("(L - l0) / l0")
+    ax.legend(fontsize=7, loc="lower right")
+    ax.set_title("dry collapse: " + "; ".join(f"{c.quantity.split(' (')[0]} {c.measured:.3g} "
+                                              f"{'PASS' if c.passed else 'FAIL'}" for c in checks), fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+# ---- hindered settling: a suspension's settling speed against Richardson-Zaki ---------------------
+# u_s = u_0 (1 - phi)^n. For the 0.2 mm glass bead in water, Re_t = 4.2 and Ar = 118:
+# n = 4.45 Re^-0.1 = 3.85 (Richardson & Zaki 1954, unbounded; Khan & Richardson 1989 give the
+# same), 4.46 (Garside & Al-Dibouni 1977), 4.89 with Richardson-Zaki's wall term 18 d/D for the
+# 3 mm column. The band is their spread widened by 10 % either side.
+RZ_N = {"Richardson-Zaki 1954, unbounded": 3.85, "Garside & Al-Dibouni 1977": 4.46,
+        "Richardson-Zaki 1954, d/D = 0.067": 4.89}
+SOLID_FRACTIONS = {True: (0.05, 0.15, 0.3), False: (0.05, 0.1, 0.15, 0.2, 0.3)}
+# the column: 3 x 3 mm, the suspension from 0.25 to 3.75 mm, water to 4.5 mm, 5 mm high
+SUSPENSION_BOX, SUSPENSION_FILL, SUSPENSION_WATER = (3e-3, 3e-3, 5e-3), (0.25e-3, 3.75e-3), 4.5e-3
+
+
+def hindered_settling(out: Path, quick: bool) -> list[Check]:
+    """Beads of 0.2 mm at several solid fractions in a closed water column: the mean settling speed
+    of the beads in the middle of the layer, before the bed or the clear water reach it, against
+    (1) the speed that the solver's own force model gives a uniform suspension (drag at the
+    suspension's void fraction, buoyancy of the mixture, zero net volume flux: a verification) and
+    (2) Richardson-Zaki's exponent fitted over the fractions (a validation)."""
+    rows = []
+    for phi in SOLID_FRACTIONS[quick]:
+        lo, hi = SUSPENSION_FILL
+        n = int(round(phi * SUSPENSION_BOX[0] * SUSPENSION_BOX[1] * (hi - lo) / physics.sphere_volume(2e-4)))
+        scene = SuspensionScene(box=SUSPENSION_BOX, water_depth=SUSPENSION_WATER, fill_z=SUSPENSION_FILL,
+                                n_particles=n, end_time=0.1, write_interval=0.05)
+        run_dir = out / f"phi_{phi:g}"
+        bead.run(scene, run_dir, np=1, force=True, progress=False)
+        stats = read_stats(run_dir)
+        # the beads placed (random insertion places fewer than asked near phi = 0.3)
+        phi = stats[0, 1] * physics.sphere_volume(scene.diameter) / (scene.box[0] * scene.box[1] * (hi - lo))
+        rows.append({"phi": phi, "beads": int(stats[0, 1]), **_settling_speed(scene, stats, phi)})
+    table = pd.DataFrame(rows)
+    scene = SuspensionScene()
+    v_t = bead_analytic.terminal_velocity(scene.drag_model, scene.diameter, scene.density, scene.water)
+    table["u_model_m_s"] = [bead_analytic.suspension_velocity(scene.drag_model, scene.diameter, scene.density,
+                                                              scene.water, phi) for phi in table["phi"]]
+    # ln u = ln u_0 + n ln(1 - phi), least squares; sigma of n from the residuals
+    x, y = np.log(1 - table["phi"]), np.log(table["u_m_s"])
+    n_fit, ln_u0 = np.polyfit(x, y, 1)
+    sigma = _slope_sigma(x, y)
+    table["u0_fit_m_s"], table["n_fit"], table["n_sigma"] = math.exp(ln_u0), n_fit, sigma
+    table.to_csv(out / "hindered_settling.csv", index=False)
+    figure = "hindered_settling.png"
+    low, high = 0.9 * min(RZ_N.values()), 1.1 * max(RZ_N.values())
+    checks = [Check("hindered_settling", f"Richardson-Zaki exponent n (fit over {len(table)} fractions, "
+                    f"+/- {sigma:.2f})", float(n_fit), RZ_N["Richardson-Zaki 1954, unbounded"], low, high, "-",
+                    "; ".join(f"{k}: {v}" for k, v in RZ_N.items()) + "; band their spread +/- 10 %", figure)]
+    for r in table.itertuples():
+        checks.append(Check("hindered_settling", f"settling speed at phi = {r.phi:.3f}", r.u_m_s, r.u_model_m_s,
+                            0.9 * r.u_model_m_s, 1.1 * r.u_model_m_s, "m/s",
+                            "the force model for a uniform suspension (DiFelice at eps = 1 - phi, mixture "
+                            "buoyancy, zero net flux): bead.analytic.suspension_velocity", figure))
+    _hindered_plot(out / figure, table, v_t, checks[0])
+    return checks
+
+
+def _settling_speed(scene: SuspensionScene, stats: np.ndarray, phi: float) -> dict:
+    """-mean vz of the beads in the layer's middle slab (case.STATS) over the window where the slab
+    lies inside the uniform suspension: from 20 ms (several relaxation times, and the backflow set
+    up) until 80 % of the time the clear water above or the bed below needs to reach it."""
+    t, vz = stats[:, 0], stats[:, 5]
+    lo, hi = scene.fill_z
+    slab = (lo + 0.4 * (hi - lo), lo + 0.6 * (hi - lo))
+    first = (t >= 0.02) & (t <= 0.04)
+    u = -float(vz[first].mean())
+    bed_rise = u * phi / (BED_PACKING - phi)
+    end = 0.8 * min((hi - slab[1]) / u, slab[0] / bed_rise, t[-1] / 0.8)
+    window = (t >= 0.02) & (t <= end)
+    return {"u_m_s": -float(vz[window].mean()), "u_std_m_s": float(vz[window].std()), "window_end_s": end}
+
+
+BED_PACKING = 0.6  # the bed that grows from the floor (random packing of the beads)
+
+
+def _slope_sigma(x, y) -> float:
+    """Standard error of the least-squares slope (three points or more)."""
+    x, y = np.asarray(x), np.asarray(y)
+    slope, icept = np.polyfit(x, y, 1)
+    resid = y - (slope * x + icept)
+    return math.sqrt(resid @ resid / (len(x) - 2) / ((x - x.mean()) @ (x - x.mean())))
+
+
+def _hindered_plot(path: Path, table: pd.DataFrame, v_t: float, check: Check) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 3.8))
+    eps = np.linspace(0.65, 1.0, 50)
+    ax.fill_between(1 - eps, eps ** check.low, eps ** check.high, color="C1", alpha=0.15,
+                    label=f"Richardson-Zaki band, n = {check.low:.2f} - {check.high:.2f}")
+    for name, n in RZ_N.items():
+        ax.plot(1 - eps, eps ** n, lw=0.8, ls="--", label=f"{name}: n = {n}")
+    ax.plot(table["phi"], table["u_model_m_s"] / v_t, "s", mfc="none", color="k", label="the force model, uniform")
+    ax.plot(table["phi"], table["u_m_s"] / v_t, "o", color="C0", label="cfdemSolverVOF")
+    u0 = float(table["u0_fit_m_s"].iloc[0])
+    ax.plot(1 - eps, u0 / v_t * eps ** check.measured, color="C0", lw=1,
+            label=f"fit: u0 = {u0 * 1e3:.1f} mm/s, n = {check.measured:.2f} +/- {float(table['n_sigma'].iloc[0]):.2f}")
+    ax.set_xlabel("solid fraction phi")
+    ax.set_ylabel("u_s / u_t (u_t single bead, Di Felice)")
+    ax.legend(fontsize=7)
+    ax.set_title(f"hindered settling: n = {check.measured:.2f} {'PASS' if check.passed else 'FAIL'} "
+                 f"(band {check.low:.2f} - {check.high:.2f})", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+# ---- dam break against Lobovsky et al. 2014 (full only: the band holds from 5 mm cells) --------------
+LEVEL_RMSE_MAX = 0.05  # h / H: a twentieth of the column's height, over T = 0-7
+
+
+def dambreak_lobovsky(out: Path, quick: bool) -> list[Check]:
+    """The 2D dam break at 5 mm cells on 2 ranks to T = 7: the sensor-1 peak pressure against the
+    2.5-97.5 % band of Lobovsky's 100 repeats, and the water levels at the four probes against the
+    measured ones (RMSE over the campaigns). The band needs the measurements in
+    shared/refdata (CFDEMRUN_REFDATA): without them the checks fail, naming the missing file."""
+    s = dambreak.run(dambreak_scene({"mesh": {"cell": 0.005}}), out / "run", np=2, force=True, progress=False).summary
+    for figure in ("pressure.png", "water_levels.png"):
+        shutil.copy(out / "run" / figure, out / figure)
+    s1 = s["pressure"]["S1"]
+    missing = "" if s.get("refdata") else f"the measurements are missing ({dambreak_reference.REFDATA})"
+    lo, hi = s1.get("band_2.5_97.5") or (math.nan, math.nan)
+    checks = [Check("dambreak_lobovsky", "sensor-1 peak p / (rho g H)", s1["peak_pstar"], s1.get("band_median", math.nan),
+                    lo, hi, "-", "Lobovsky et al. 2014 table 2, H = 300 mm: 2.5-97.5 % of 100 runs" + (
+                        f"; {missing}" if missing else ""), "pressure.png")]
+    for probe, row in s["water_levels"].items():
+        checks.append(Check("dambreak_lobovsky", f"water level RMSE at {probe} (x = {row['x_m']} m), h / H",
+                            row.get("rmse_hstar_mean") or math.nan, 0.0, 0.0, LEVEL_RMSE_MAX, "-",
+                            "Lobovsky et al. 2014 wave probes, mean RMSE over the measured campaigns, T = 0-7"
+                            + (f"; {missing}" if missing else ""), "water_levels.png"))
     return checks
 
 
@@ -181,6 +390,12 @@ REGISTRY = [
     Case("dem_contact", "DEM contact: two beads head on, restitution and contact time against Hertz", dem_contact),
     Case("bead_settling", "one bead from air into water: terminal velocity and height history, both drag laws",
          bead_settling),
+    Case("dry_collapse", "dry collapse (LIGGGHTS) until at rest: runout, height, flank angle and duration "
+         "against the published laws", dry_collapse),
+    Case("hindered_settling", "hindered settling (cfdemSolverVOF): a suspension's speed at several solid fractions "
+         "against the force model and Richardson-Zaki", hindered_settling),
+    Case("dambreak_lobovsky", "dam break (interFoam, 5 mm cells): wall pressure and water levels against "
+         "Lobovsky et al. 2014", dambreak_lobovsky, quick=False),
     Case("dambreak_volume", "dam break (interFoam): the water volume over the run", dambreak_volume),
     Case("submerged_conservation", "submerged collapse (cfdemSolverVOF): grains and water volume kept",
          submerged_conservation),
@@ -192,7 +407,11 @@ def validate(out: Path, quick: bool = True, echo=print) -> pd.DataFrame:
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     checks: list[Check] = []
+    skipped = [case for case in REGISTRY if quick and not case.quick]
     for case in REGISTRY:
+        if case in skipped:
+            echo(f"  {case.name}: --full only")
+            continue
         t0 = time.monotonic()
         echo(f"  {case.name}: {case.what}")
         found = case.run(out / case.name, quick)
@@ -206,7 +425,7 @@ def validate(out: Path, quick: bool = True, echo=print) -> pd.DataFrame:
     table["order"] = np.where(~table["passed"], np.where(table["known_failure"] != "", 0, 1), 2)
     table = table.sort_values(["order", "case"], kind="stable").drop(columns="order")
     table.to_csv(out / "results.csv", index=False)
-    _write_reports(out, table, quick)
+    _write_reports(out, table, quick, skipped)
     return table
 
 
@@ -226,10 +445,15 @@ def _fmt(x: float) -> str:
     return "nan" if x != x else f"{x:.4g}"
 
 
-def _write_reports(out: Path, table: pd.DataFrame, quick: bool) -> None:
+def _write_reports(out: Path, table: pd.DataFrame, quick: bool, skipped: list[Case]) -> None:
     mode = "--quick" if quick else "--full"
     head = (f"cfdemrun validate {mode}: {int(table['passed'].sum())} of {len(table)} checks pass; "
             f"{time.strftime('%Y-%m-%d %H:%M')}, commit {_commit()}, {_machine()}")
+    if skipped:
+        head += "; run by --full only: " + ", ".join(case.name for case in skipped)
+    cases = [f"{c}: {'PASS' if g['passed'].all() else 'FAIL'} ({int(g['passed'].sum())}/{len(g)})"
+             for c, g in table.groupby("case", sort=False)]
+    head += "\n\n" + " | ".join(cases)
     rows = ["| | case | quantity | measured | reference | band | unit |", "|---|---|---|---|---|---|---|"]
     for r in table.itertuples():
         mark = "PASS" if r.passed else ("FAIL (known: " + r.known_failure + ")" if r.known_failure else "FAIL")
@@ -249,6 +473,6 @@ def _write_reports(out: Path, table: pd.DataFrame, quick: bool) -> None:
                    for f in figures)
     (out / "report.html").write_text(
         f"<!doctype html><html><head><meta charset='utf-8'><title>cfdemrun validation</title></head><body>"
-        f"<h1>Validation</h1><p>{html.escape(head)}</p><table border='1' cellpadding='4'>"
+        f"<h1>Validation</h1><p>{html.escape(head).replace(chr(10) * 2, '</p><p>')}</p><table border='1' cellpadding='4'>"
         f"<tr><th></th><th>case</th><th>quantity</th><th>measured</th><th>reference</th><th>band</th><th>unit</th></tr>"
         f"{cells}</table>{imgs}</body></html>\n")

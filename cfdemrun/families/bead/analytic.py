@@ -92,3 +92,17 @@ def fall(law: str, d: float, rho_p: float, z0: float, surface: float, water: Flu
             t += h
         zs[i], ws[i] = z, w
     return zs, ws
+
+
+def suspension_velocity(law: str, d: float, rho_p: float, fluid: Fluid, phi: float) -> float:
+    """Settling speed of a uniform suspension at solid fraction phi in a closed column, by the
+    solver's force model: the drag at the void fraction eps = 1 - phi balances the weight less the
+    buoyancy of the mixture (the pressure gradient carries the mixture, model A), eps (rho_p -
+    rho_f) g V_p; zero net volume flux makes the slip u_s / eps."""
+    eps = 1.0 - phi
+    weight = eps * (rho_p - fluid.rho) * G * math.pi * d**3 / 6
+    lo, hi = 0.0, 1.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if beta(law, d, fluid, mid, eps) * mid < weight else (lo, mid)
+    return eps * 0.5 * (lo + hi)

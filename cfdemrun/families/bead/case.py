@@ -12,7 +12,7 @@ from .scene import BeadScene, SettleScene, SuspensionScene
 
 TEMPLATE_DIRS = {"settle": ["cfdem/settle"], "suspension": ["cfdem/settle", "cfdem/suspension"]}
 TRAJECTORY = "particle_trajectory.dat"   # settle: t, z, w of the bead (LIGGGHTS fix print)
-STATS = "particle_stats.dat"             # suspension: t, n, z_mean, z_max, v_max
+STATS = "particle_stats.dat"             # suspension: t, n, z_mean, z_max, v_max, vz and count in the layer's middle slab
 
 
 def context(scene: BeadScene, plan: BeadPlan) -> dict:
@@ -62,6 +62,7 @@ def context(scene: BeadScene, plan: BeadPlan) -> dict:
             "seeds": list(scene.seeds),
             "p_ref_point": [scene.cell / 2, scene.cell / 2, scene.box[2] - scene.cell / 2],  # a cell centre in the air
             "stats_file": STATS,
+            "mid_z": [scene.fill_z[0] + f * (scene.fill_z[1] - scene.fill_z[0]) for f in (0.4, 0.6)],
         }
     return ctx
 

@@ -112,7 +112,7 @@ def compare(scene: SettleScene, traj: np.ndarray) -> dict:
 
 
 def read_stats(case_dir: Path) -> np.ndarray:
-    """Columns t, n, z_mean, z_max, v_max of the suspension."""
+    """Columns t, n, z_mean, z_max, v_max, vz_mid, n_mid of the suspension (case.STATS)."""
     return read_print_file(case_dir / STATS, "particle statistics")
 
 
