@@ -358,6 +358,22 @@ def dambreak_lobovsky(out: Path, quick: bool) -> list[Check]:
     return checks
 
 
+# ---- still water over a settled bed -------------------------------------------------------------
+def still_water(out: Path, quick: bool) -> list[Check]:
+    """200 beads settle from a suspension to a bed in a closed column: once they rest, the water
+    above the bed must be at rest too (spurious currents of the void fraction's gradient and the
+    free surface), with every bead and all the water kept."""
+    scene = SuspensionScene()
+    s = bead.run(scene, out / "run", np=1, force=True, progress=False).summary
+    return [
+        Check("still_water", "largest water speed above the bed / terminal velocity", s["fluid_max_U_above_bed_over_v_t"],
+              0.0, 0.0, 0.01, "-", "water at rest over a bed at rest (1 % of the beads' terminal velocity)"),
+        Check("still_water", "beads lost", scene.n_particles - s["particles_last"], 0, 0, 0, "-", "count"),
+        Check("still_water", "relative change of the water volume", abs(s["water_volume_rel_change"]), 0.0, 0.0, 1e-9,
+              "-", "sum(eps alpha1 V) at t = 0 (conservation)"),
+    ]
+
+
 # ---- conservation: water in the dam break, water and grains in a submerged collapse -----------------
 def dambreak_volume(out: Path, quick: bool) -> list[Check]:
     """interFoam's water volume over the run, against the column's (MULES keeps it to round-off)."""
@@ -377,10 +393,17 @@ def submerged_conservation(out: Path, quick: bool) -> list[Check]:
             "fluid.tank_height=0.04", "fluid.water_depth=0.025"]
     scene = build_scene(apply_sets(load_preset("collapse_submerged"), sets))
     s = granular.run(scene, out / "run", np=2, force=True, progress=False).summary
-    p = s["particles"]
+    p, regime = s["particles"], s["regime"]
     return [
         Check("submerged_conservation", "grains lost", p["initial"] - p["final"], 0, 0, 0, "-",
               "every grain inserted stays (count)"),
+        # Courrech du Pont et al. 2003 for 0.8 mm glass beads falling in water at 20 C
+        # (refdata granular_fluid_regime_numbers.csv, water 998.2 kg/m3, 1.002e-3 Pa s; the scene
+        # has 1000 and 1e-3): St 5.38, r 1.58, the inertial regime (St > 10 free fall, r < 4)
+        Check("submerged_conservation", f"Stokes number St (regime: {regime['regime']})", regime["St"], 5.38382,
+              0.98 * 5.38382, 1.02 * 5.38382, "-", "Courrech du Pont et al. 2003, as tabulated in refdata"),
+        Check("submerged_conservation", "density ratio r", regime["r"], 1.58256, 0.99 * 1.58256, 1.01 * 1.58256, "-",
+              "Courrech du Pont et al. 2003, as tabulated in refdata"),
         Check("submerged_conservation", "relative change of the water volume", abs(s["fluid"]["water_volume"]["relative_change"]),
               0.0, 0.0, 1e-9, "-", "sum(eps alpha1 V) at t = 0 (conservation)"),
     ]
@@ -394,10 +417,13 @@ REGISTRY = [
          "against the published laws", dry_collapse),
     Case("hindered_settling", "hindered settling (cfdemSolverVOF): a suspension's speed at several solid fractions "
          "against the force model and Richardson-Zaki", hindered_settling),
+    Case("still_water", "still water over a settled bed (cfdemSolverVOF): no spurious currents, beads and water kept",
+         still_water),
     Case("dambreak_lobovsky", "dam break (interFoam, 5 mm cells): wall pressure and water levels against "
          "Lobovsky et al. 2014", dambreak_lobovsky, quick=False),
     Case("dambreak_volume", "dam break (interFoam): the water volume over the run", dambreak_volume),
-    Case("submerged_conservation", "submerged collapse (cfdemSolverVOF): grains and water volume kept",
+    Case("submerged_conservation", "submerged collapse (cfdemSolverVOF): grains and water volume kept, its regime "
+         "numbers",
          submerged_conservation),
 ]
 
