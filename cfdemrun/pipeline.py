@@ -46,7 +46,8 @@ FAMILIES = {
         "dambreak", {"dambreak": dict}, dambreak_scene, dambreak_plan, dambreak_stages.run,
         ("pressure.S1.peak_pstar", "pressure.S1.peak_T", "volume.max_rel_error")),
     "bead": Family(
-        "bead", {"settle": lambda: {"name": "settle"}, "suspension": lambda: {"name": "suspension"}},
+        "bead", {"settle": lambda: {"name": "settle"}, "suspension": lambda: {"name": "suspension"},
+                 "fluidise": lambda: {"name": "fluidise"}},
         bead_scene, bead_plan, bead_stages.run,
         ("terminal_velocity_measured_m_s", "terminal_velocity_rel_error", "particles_last",
          "water_volume_rel_change")),

@@ -26,7 +26,7 @@ from cfdemrun.families.bead import stages as bead
 from cfdemrun.families.bead import analytic as bead_analytic
 from cfdemrun.families.bead.plot import trajectory_plot
 from cfdemrun.families.bead.report import read_stats
-from cfdemrun.families.bead.scene import SettleScene, SuspensionScene
+from cfdemrun.families.bead.scene import FluidisedBedScene, SettleScene, SuspensionScene
 from cfdemrun.families.dambreak import reference as dambreak_reference
 from cfdemrun.families.dambreak import stages as dambreak
 from cfdemrun.families.dambreak.scene import build_scene as dambreak_scene
@@ -358,6 +358,90 @@ def dambreak_lobovsky(out: Path, quick: bool) -> list[Check]:
     return checks
 
 
+# ---- fluidisation: water pushed up through a bed ----------------------------------------------------
+DENSE_DRAG = ("Di Felice's voidage function gives a packed bed about 0.4 of Ergun's drag (eps^-chi = 19 "
+              "against Ergun's 50 x Stokes at eps = 0.45); cfdemSolverVOF has no Ergun / Gidaspow drag yet")
+
+
+def ergun(u: float, eps: float, height: float, d: float, fluid) -> float:
+    """Ergun's pressure drop [Pa] over a packed bed of spheres at superficial velocity u."""
+    return height * (150 * fluid.mu * u * (1 - eps) ** 2 / (eps ** 3 * d ** 2)
+                     + 1.75 * fluid.rho * u ** 2 * (1 - eps) / (eps ** 3 * d))
+
+
+def wen_yu_umf(d: float, rho_p: float, fluid) -> float:
+    """Minimum fluidisation velocity of Wen & Yu (1966): Re_mf = sqrt(33.7^2 + 0.0408 Ar) - 33.7."""
+    ar = d ** 3 * fluid.rho * (rho_p - fluid.rho) * physics.G / fluid.mu ** 2
+    return (math.sqrt(33.7 ** 2 + 0.0408 * ar) - 33.7) * fluid.mu / (fluid.rho * d)
+
+
+def fluidisation(out: Path, quick: bool) -> list[Check]:
+    """A bed of ~1,200 beads of 0.2 mm (1.05 mm high in a 3 x 3 mm column, on a grid), water pushed
+    up through it in steps: the pressure drop across the bed against Ergun while it stays packed and
+    against its buoyant weight once fluidised, and the minimum fluidisation velocity (where the
+    packed bed's pressure drop, fitted through zero, reaches the weight) against Ergun and Wen-Yu."""
+    scene = FluidisedBedScene()
+    s = bead.run(scene, out / "run", np=1, force=True, progress=False).summary
+    steps = pd.DataFrame(s["steps"])
+    weight, eps0, h0 = s["bed_buoyant_weight_Pa"], s["bed_void_fraction_settled"], s["bed_height_settled_m"]
+    d, water = scene.diameter, scene.water
+    packed = steps[steps["dp_Pa"] < 0.9 * weight]
+    u_mf = weight * float((packed["u_m_s"] ** 2).sum() / (packed["u_m_s"] * packed["dp_Pa"]).sum()) \
+        if len(packed) else math.nan
+    # Ergun's u_mf for the settled bed: where its pressure drop reaches the weight (bisection)
+    lo, hi = 0.0, 1.0
+    for _ in range(100):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if ergun(mid, eps0, h0, d, water) < weight else (lo, mid)
+    u_ergun, u_wy = 0.5 * (lo + hi), wen_yu_umf(d, scene.density, water)
+    steps["ergun_Pa"] = [ergun(r.u_m_s, r.bed_void_fraction, r.bed_height_m, d, water) for r in steps.itertuples()]
+    steps.to_csv(out / "fluidisation.csv", index=False)
+    figure = "fluidisation.png"
+    checks = []
+    for r in steps.itertuples():
+        if r.u_m_s <= 0.7 * u_mf:
+            checks.append(Check("fluidisation", f"packed-bed pressure drop at u = {r.u_m_s * 1e3:g} mm/s", r.dp_Pa,
+                                r.ergun_Pa, 0.9 * r.ergun_Pa, 1.1 * r.ergun_Pa, "Pa",
+                                f"Ergun 1952 at the bed's eps = {r.bed_void_fraction:.3f}, height "
+                                f"{r.bed_height_m * 1e3:.2f} mm", figure, known_failure=DENSE_DRAG))
+        elif r.u_m_s >= 1.5 * u_mf:
+            checks.append(Check("fluidisation", f"fluidised-bed pressure drop at u = {r.u_m_s * 1e3:g} mm/s", r.dp_Pa,
+                                weight, 0.95 * weight, 1.05 * weight, "Pa",
+                                f"the bed's buoyant weight per area, {s['particles_first']} beads", figure))
+    checks.append(Check("fluidisation", "minimum fluidisation velocity", u_mf, u_ergun, 0.8 * min(u_ergun, u_wy),
+                        1.2 * max(u_ergun, u_wy), "m/s", f"Ergun at the settled bed (eps = {eps0:.3f}): "
+                        f"{u_ergun * 1e3:.3g} mm/s; Wen & Yu 1966: {u_wy * 1e3:.3g} mm/s; band +/- 20 %", figure,
+                        known_failure=DENSE_DRAG))
+    _fluidisation_plot(out / figure, steps, weight, u_mf, u_ergun, u_wy, checks)
+    return checks
+
+
+def _fluidisation_plot(path: Path, steps: pd.DataFrame, weight: float, u_mf: float, u_ergun: float, u_wy: float,
+                       checks: list[Check]) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 3.8))
+    u = steps["u_m_s"] * 1e3
+    ax.plot(u, steps["dp_Pa"], "o-", label="cfdemSolverVOF (Di Felice drag)")
+    ax.plot(u, steps["ergun_Pa"], "s--", mfc="none", color="k", label="Ergun at the bed's void fraction")
+    ax.axhspan(0.95 * weight, 1.05 * weight, color="C1", alpha=0.2, label="buoyant weight of the bed +/- 5 %")
+    ax.axvline(u_mf * 1e3, color="C0", lw=0.8, label=f"u_mf measured {u_mf * 1e3:.2f} mm/s")
+    ax.axvline(u_ergun * 1e3, color="k", lw=0.8, ls=":", label=f"u_mf Ergun {u_ergun * 1e3:.2f} mm/s")
+    ax.axvline(u_wy * 1e3, color="C2", lw=0.8, ls=":", label=f"u_mf Wen-Yu {u_wy * 1e3:.2f} mm/s")
+    ax.set_ylim(0, 2 * weight)
+    ax.set_xlabel("superficial velocity [mm/s]")
+    ax.set_ylabel("pressure drop across the bed [Pa]")
+    ax.legend(fontsize=7)
+    passed = sum(c.passed for c in checks)
+    ax.set_title(f"fluidisation: {passed} of {len(checks)} checks PASS (known failures: Di Felice in a packed bed)",
+                 fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 # ---- still water over a settled bed -------------------------------------------------------------
 def still_water(out: Path, quick: bool) -> list[Check]:
     """200 beads settle from a suspension to a bed in a closed column: once they rest, the water
@@ -417,6 +501,8 @@ REGISTRY = [
          "against the published laws", dry_collapse),
     Case("hindered_settling", "hindered settling (cfdemSolverVOF): a suspension's speed at several solid fractions "
          "against the force model and Richardson-Zaki", hindered_settling),
+    Case("fluidisation", "fluidisation (cfdemSolverVOF): pressure drop through a bed against Ergun and its weight, "
+         "u_mf against Ergun and Wen-Yu", fluidisation, quick=False),
     Case("still_water", "still water over a settled bed (cfdemSolverVOF): no spurious currents, beads and water kept",
          still_water),
     Case("dambreak_lobovsky", "dam break (interFoam, 5 mm cells): wall pressure and water levels against "

@@ -1,5 +1,6 @@
 """The bead scenes' OpenFOAM case and LIGGGHTS script, rendered from case_templates/cfdem/settle
-(the suspension replaces a few of its files with case_templates/cfdem/suspension's)."""
+(the suspension replaces a few of its files with case_templates/cfdem/suspension's, the fluidised
+bed a few more with case_templates/cfdem/fluidise's)."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -8,9 +9,10 @@ from cfdemrun.physics import G
 from cfdemrun.templates import render_templates
 
 from .plan import BeadPlan
-from .scene import BeadScene, SettleScene, SuspensionScene
+from .scene import BeadScene, FluidisedBedScene, SettleScene, SuspensionScene
 
-TEMPLATE_DIRS = {"settle": ["cfdem/settle"], "suspension": ["cfdem/settle", "cfdem/suspension"]}
+TEMPLATE_DIRS = {"settle": ["cfdem/settle"], "suspension": ["cfdem/settle", "cfdem/suspension"],
+                 "fluidise": ["cfdem/settle", "cfdem/suspension", "cfdem/fluidise"]}
 TRAJECTORY = "particle_trajectory.dat"   # settle: t, z, w of the bead (LIGGGHTS fix print)
 STATS = "particle_stats.dat"             # suspension: t, n, z_mean, z_max, v_max, vz and count in the layer's middle slab
 
@@ -63,7 +65,11 @@ def context(scene: BeadScene, plan: BeadPlan) -> dict:
             "p_ref_point": [scene.cell / 2, scene.cell / 2, scene.box[2] - scene.cell / 2],  # a cell centre in the air
             "stats_file": STATS,
             "mid_z": [scene.fill_z[0] + f * (scene.fill_z[1] - scene.fill_z[0]) for f in (0.4, 0.6)],
+            "floor_z": getattr(scene, "grid_z", 0.0),
         }
+    if isinstance(scene, FluidisedBedScene):
+        ctx |= {"inflow": scene.inflow_table(), "probe_every": 1,
+                "probes": [[scene.box[0] / 2 + scene.cell / 2, scene.box[1] / 2 + scene.cell / 2, z] for z in scene.probe_z]}
     return ctx
 
 

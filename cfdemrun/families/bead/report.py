@@ -10,20 +10,24 @@ import numpy as np
 
 from cfdemrun.errors import RunError
 from cfdemrun.io.dumps import read_print_file
-from cfdemrun.io.foam import field_file, read_internal_scalar, read_internal_vector, time_dirs
+from cfdemrun.io.foam import field_file, read_internal_scalar, read_internal_vector, read_probes, time_dirs
 from cfdemrun.io.logs import peak_memory, read_timing, water_volumes
+from cfdemrun.physics import G
 
 from . import analytic
 from .case import STATS, TRAJECTORY
 from .plan import BeadPlan
 from .plot import trajectory_plot
-from .scene import BeadScene, SettleScene, SuspensionScene
+from .scene import BeadScene, FluidisedBedScene, SettleScene, SuspensionScene
 from .solve import SOLVER_LOG
 
 def report(scene: BeadScene, plan: BeadPlan, out: Path) -> dict:
     """The summary of a finished case (also written as tables and a figure into out)."""
     summary = {"scene": scene.name, "nranks": plan.np}
-    summary |= _settle(scene, plan, out) if isinstance(scene, SettleScene) else _suspension(scene, out)
+    if isinstance(scene, FluidisedBedScene):
+        summary |= _fluidise(scene, out)
+    else:
+        summary |= _settle(scene, plan, out) if isinstance(scene, SettleScene) else _suspension(scene, out)
     summary["timing"] = read_timing(out)
     summary["memory"] = peak_memory(out / SOLVER_LOG)
     return summary
@@ -69,6 +73,41 @@ def _suspension(scene: SuspensionScene, out: Path) -> dict:
         "bed_top_m": bed_top,
         **{f"fluid_{k}": v for k, v in rest.items()},
         "fluid_max_U_above_bed_over_v_t": rest["max_U_water_above_bed_m_s"] / v_t,
+    }
+
+
+def _fluidise(scene: FluidisedBedScene, out: Path) -> dict:
+    """Per inflow step: the pressure drop p_rgh(below) - p_rgh(above) averaged over the step's
+    second half (fluidisation.csv), the bed's height and its mean void fraction; and the bed before
+    the flow: its height, and the buoyant weight per area it puts on the grid. A bed of height H
+    on the grid has its beads' mean height at grid_z + H / 2."""
+    t, p, _ = read_probes(out, "bedPressure", "p_rgh")
+    stats = read_stats(out)
+    dp = p[:, 0] - p[:, 1]
+    area = scene.box[0] * scene.box[1]
+    n = float(stats[0, 1])
+    v_p = math.pi / 6 * scene.diameter ** 3
+    weight = n * v_p * (scene.density - scene.water.rho) * G / area
+    rows, start = [], scene.settle_time
+    for u in scene.velocities:
+        half = (t >= start + scene.step_time / 2) & (t <= start + scene.step_time)
+        at = (stats[:, 0] >= start + scene.step_time / 2) & (stats[:, 0] <= start + scene.step_time)
+        top = 2 * (float(np.mean(stats[at, 2])) - scene.grid_z)
+        rows.append({"u_m_s": u, "dp_Pa": float(np.mean(dp[half])), "dp_std_Pa": float(np.std(dp[half])),
+                     "bed_height_m": top, "bed_void_fraction": 1 - n * v_p / (area * top)})
+        start += scene.step_time
+    settled = (stats[:, 0] >= scene.settle_time - 0.02) & (stats[:, 0] <= scene.settle_time)
+    rest = (t >= scene.settle_time - 0.02) & (t <= scene.settle_time)
+    bed_top = 2 * (float(np.mean(stats[settled, 2])) - scene.grid_z)
+    with open(out / "fluidisation.csv", "w") as f:
+        f.write("u_m_s,dp_Pa,dp_std_Pa,bed_height_m,bed_void_fraction\n")
+        for r in rows:
+            f.write(",".join(repr(r[k]) for k in ("u_m_s", "dp_Pa", "dp_std_Pa", "bed_height_m", "bed_void_fraction")) + "\n")
+    return {
+        "particles_first": int(stats[0, 1]), "particles_last": int(stats[-1, 1]),
+        "bed_height_settled_m": bed_top, "bed_void_fraction_settled": 1 - n * v_p / (area * bed_top),
+        "bed_buoyant_weight_Pa": weight, "dp_settled_Pa": float(np.mean(dp[rest])) if rest.any() else None,
+        "steps": rows,
     }
 
 

@@ -8,7 +8,7 @@ fits the machine) follow the field checks, every problem on its own line naming 
 from __future__ import annotations
 
 import math
-from typing import Literal
+from typing import ClassVar, Literal
 
 from pydantic import Field, ValidationError, model_validator
 
@@ -154,13 +154,67 @@ class SuspensionScene(BeadScene):
         if not self.diameter < lo < hi <= self.water_depth - self.diameter:
             problems.append(f"fill_z: {self.fill_z} must lie in the water, above the floor: "
                             f"{self.diameter:g} < low < high <= {self.water_depth - self.diameter:g} m")
-        if not self.water_depth < self.box[2] - self.cell:
+        if self.closed and not self.water_depth < self.box[2] - self.cell:
             problems.append(f"water_depth: leave an air layer of at least one cell under the lid "
                             f"(water_depth < {self.box[2] - self.cell:g} m)")
         return problems
 
+    closed: ClassVar[bool] = True  # a closed column (no inflow): the water needs air above it
 
-SCENES = {"settle": SettleScene, "suspension": SuspensionScene}
+
+class FluidisedBedScene(SuspensionScene):
+    """A bed of beads, settled from a suspension with the water at rest onto a grid, then water
+    pushed up through it from the floor at a sequence of superficial velocities, each held for step_time;
+    the column is full of water and open at the top."""
+
+    name: Literal["fluidise"] = "fluidise"
+    box: tuple[float, float, float] = (3e-3, 3e-3, 6e-3)
+    water_depth: float = Field(6e-3, gt=0, le=1.0, description="the whole column: no air")
+    n_particles: int = Field(1300, ge=1, le=100_000)
+    fill_z: tuple[float, float] = Field((1.25e-3, 3.25e-3), description="the suspension the bed settles from [m]")
+    # The beads rest on a grid that lets the water through, high enough that neither the beads nor
+    # their drag (spread over smoothing_radius) reach the lower pressure probe.
+    grid_z: float = Field(1e-3, ge=0, le=1.0, description="height of the grid the bed rests on [m]")
+    settle_time: float = Field(0.25, gt=0, le=10.0, description="the beads settle with the water at rest [s]")
+    velocities: tuple[float, ...] = Field((2e-4, 4e-4, 6e-4, 5e-3, 7e-3), min_length=1, max_length=20,
+                                          description="superficial inflow velocities, each held for step_time [m/s]")
+    step_time: float = Field(0.08, gt=0, le=10.0)
+    probe_z: tuple[float, float] = Field((0.125e-3, 4.625e-3), description="p_rgh probes below and above the bed [m]")
+    end_time: float = Field(0.65, gt=0, le=100.0)
+
+    closed: ClassVar[bool] = False
+
+    def _problems(self) -> list[str]:
+        problems = super()._problems()
+        if problems[:1] and problems[0].startswith("box:"):
+            return problems
+        if abs(self.water_depth - self.box[2]) > 1e-12:
+            problems.append(f"water_depth: the fluidised column is full of water ({self.box[2]:g} m)")
+        need = self.settle_time + len(self.velocities) * self.step_time
+        if self.end_time < need - 1e-12:
+            problems.append(f"end_time: {self.end_time:g} s is shorter than the settling and the velocity steps "
+                            f"({need:g} s)")
+        if any(v <= 0 or v > 1.0 for v in self.velocities):
+            problems.append("velocities: each in 0 < u <= 1 m/s")
+        if not self.grid_z + self.diameter < self.fill_z[0]:
+            problems.append(f"fill_z: the suspension must start above the grid (grid_z + diameter = "
+                            f"{self.grid_z + self.diameter:g} m)")
+        lo, hi = self.probe_z
+        if not 0 < lo < hi < self.box[2]:
+            problems.append(f"probe_z: ({lo:g}, {hi:g}) must be two heights in the column, 0 < below < above "
+                            f"< {self.box[2]:g} m")
+        return problems
+
+    def inflow_table(self) -> list[tuple[float, float]]:
+        """(time, superficial velocity): zero while the bed settles, then steps (1 ms ramps)."""
+        table, t = [(0.0, 0.0), (self.settle_time, 0.0)], self.settle_time
+        for u in self.velocities:
+            table += [(t + 1e-3, u), (t + self.step_time, u)]
+            t += self.step_time
+        return table
+
+
+SCENES = {"settle": SettleScene, "suspension": SuspensionScene, "fluidise": FluidisedBedScene}
 
 
 def build_scene(data: dict) -> BeadScene:
