@@ -5,6 +5,15 @@ import pytest
 
 needs_liggghts = pytest.mark.skipif(shutil.which("liggghts") is None, reason="liggghts not installed (make setup)")
 
+# The tiny dry collapse of the sweep and Slurm tests: ~600 beads, a few seconds.
+TINY = {
+    "preset": "collapse",
+    "geometry": {"column_length": 0.016, "column_height": 0.008, "tank_length": 0.048},
+    "numerics": {"settle_time": 0.1},
+    "end_T": 2,
+    "outputs": {"profiles_T": [0, 2], "velocity_T": [1, 2], "forces_T": [2], "vtk": False, "plots": False},
+}
+
 # A small a = 0.5 collapse: 3 cm x 1.5 cm column, 4-diameter periodic slab (~2.7 k beads).
 SMALL_COLLAPSE = [
     "geometry.column_length=0.03", "geometry.column_height=0.015", "geometry.tank_length=0.09",

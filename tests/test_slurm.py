@@ -15,16 +15,9 @@ from cfdemrun.cli import main
 from cfdemrun.engines.slurm import ACTIVE, job_states
 from cfdemrun.studies.sweep import RUN, load_sweep, resolve
 
-from small_scenes import needs_liggghts
+from small_scenes import TINY, needs_liggghts
 
 SCRIPT = Path(__file__).resolve().parents[1] / "scripts" / "local_slurm.sh"
-TINY = {
-    "preset": "collapse",
-    "geometry": {"column_length": 0.016, "column_height": 0.008, "tank_length": 0.048},
-    "numerics": {"settle_time": 0.1},
-    "end_T": 2,
-    "outputs": {"profiles_T": [0, 2], "velocity_T": [1, 2], "forces_T": [2], "vtk": False, "plots": False},
-}
 TINY_SETS = ["geometry.column_length=0.016", "geometry.column_height=0.008", "geometry.tank_length=0.048",
              "numerics.settle_time=0.1", "outputs.profiles_T=[0,2]", "outputs.velocity_T=[1,2]",
              "outputs.forces_T=[2]", "outputs.vtk=false", "outputs.plots=false"]

@@ -16,15 +16,7 @@ from cfdemrun.studies.bench import pareto, recommend
 from cfdemrun.studies.sweep import (RUN, expand, is_done, load_sweep, parallel_points, point_key, resolve, run_points,
                                     sweep_from_dict, write_point)
 
-from small_scenes import needs_liggghts
-
-TINY = {
-    "preset": "collapse",
-    "geometry": {"column_length": 0.016, "column_height": 0.008, "tank_length": 0.048},
-    "numerics": {"settle_time": 0.1},
-    "end_T": 2,
-    "outputs": {"profiles_T": [0, 2], "velocity_T": [1, 2], "forces_T": [2], "vtk": False, "plots": False},
-}
+from small_scenes import TINY, needs_liggghts
 
 
 def write_sweep(tmp_path, **body):
