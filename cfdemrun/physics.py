@@ -4,6 +4,18 @@ import math
 G = 9.81
 
 
+def increasing_root(f, target: float, hi: float = 1.0) -> float:
+    """The x >= 0 where the increasing function f reaches target, by bisection (hi doubled until
+    it brackets the root)."""
+    lo = 0.0
+    while f(hi) < target:
+        hi *= 2
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if f(mid) < target else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
 def sphere_volume(d: float) -> float:
     return math.pi * d**3 / 6.0
 

@@ -52,10 +52,9 @@ def _header(name: str, nranks: int, log: str, batch: BatchOptions, array: int | 
     return "\n".join(lines) + "\n"
 
 
-def _preflight(batch: BatchOptions) -> None:
+def _refuse_bad(batch: BatchOptions) -> None:
     if batch.problems():
         raise SceneError(batch.problems())
-    slurm.require()
 
 
 # ---- one scene ------------------------------------------------------------------------------
@@ -63,7 +62,8 @@ def submit_scene(family: Family, scene, out: Path, nranks: int, force: bool, res
                  batch: BatchOptions) -> tuple[str, Path]:
     """Claim the run directory here (the same rules as a local run), then submit one job that runs
     the scene into it with --resume. Returns the job id and its log."""
-    _preflight(batch)
+    _refuse_bad(batch)
+    slurm.require()
     out = out.resolve()
     jobdir = out / SCENE_JOB_DIR
     active = {job: state for job, state in slurm.job_states([j["job"] for j in _jobs(jobdir / JOBS)]).items()
@@ -91,24 +91,20 @@ def submit_scene(family: Family, scene, out: Path, nranks: int, force: bool, res
 
 
 # ---- a sweep --------------------------------------------------------------------------------
-def _latest_tasks(out: Path) -> dict[str, str]:
-    """point key -> the Slurm task of the latest submission that ran it ('12_3')."""
+def _task_states(out: Path) -> tuple[dict[str, str], dict[str, str]]:
+    """point key -> the Slurm task of the latest submission that ran it ('12_3'), and what Slurm
+    says of those tasks."""
     tasks = {}
     for sub in _jobs(out / JOBS):
         tasks |= {key: f"{sub['job']}_{i}" for i, key in enumerate(sub.get("points", []))}
-    return tasks
-
-
-def _task_log(out: Path, task: str) -> Path:
-    return out / f"slurm-{task}.out"
+    return tasks, slurm.job_states(sorted({t.split("_")[0] for t in tasks.values()}))
 
 
 def array_script(sweep: Sweep, out: Path, nranks: int, batch: BatchOptions,
                  skip: set[str] = frozenset()) -> tuple[Path, list[str]]:
     """The job array of the points neither done nor in ``skip``, one task per point, in
     ``out/sweep.sbatch``; returns the script and the points in task order."""
-    if batch.problems():
-        raise SceneError(batch.problems())
+    _refuse_bad(batch)
     points = resolve(sweep.base, sweep.points, nranks)
     refuse_bad(points)
     out = out.resolve()
@@ -134,10 +130,10 @@ def array_script(sweep: Sweep, out: Path, nranks: int, batch: BatchOptions,
 def submit_sweep(sweep: Sweep, out: Path, nranks: int, batch: BatchOptions) -> tuple[str | None, list[str], list[str]]:
     """Submit the points that are neither done nor queued or running; returns the job id (None
     when there was nothing to submit), the points submitted, and the points still queued."""
-    _preflight(batch)
+    _refuse_bad(batch)
+    slurm.require()
     out.mkdir(parents=True, exist_ok=True)
-    tasks = _latest_tasks(out)
-    states = slurm.job_states(sorted({t.split("_")[0] for t in tasks.values()}))
+    tasks, states = _task_states(out)
     queued = sorted(key for key, task in tasks.items() if states.get(task) in ACTIVE)
     script, todo = array_script(sweep, out, nranks, batch, skip=set(queued))
     if not todo:
@@ -152,29 +148,29 @@ def collect_sweep(sweep: Sweep, out: Path, nranks: int) -> pd.DataFrame:
     sweep's table; written to summary.csv like a local sweep's."""
     points = resolve(sweep.base, sweep.points, nranks)
     refuse_bad(points)
-    tasks = _latest_tasks(out)
-    states = slurm.job_states(sorted({t.split("_")[0] for t in tasks.values()}))
+    tasks, states = _task_states(out)
     rows = []
     for p in points:
         d = out / p.key
         status = dict(read_status(d))
         if not is_done(d):
-            status |= _batch_state(out, d, tasks.get(p.key), states)
+            status |= _batch_state(out, status, tasks.get(p.key), states)
         rows.append(summary_row(p, d, status))
     table = pd.DataFrame(rows)
     table.to_csv(out / SUMMARY, index=False)
     return table
 
 
-def _batch_state(out: Path, point_dir: Path, task: str | None, states: dict[str, str]) -> dict:
+def _batch_state(out: Path, status: dict, task: str | None, states: dict[str, str]) -> dict:
+    """The state of a point not done: queued or running as Slurm has it, or failed (the run's own
+    error, else Slurm's final state) with the last line of the task's log."""
     if task is None:
         return {"state": "not submitted", "error": ""}
     state = states.get(task)
     if state in ACTIVE:
         return {"state": "running" if state != "PENDING" else "pending", "error": ""}
-    log = _task_log(out, task)
-    run_status = read_status(point_dir)
-    why = run_status.get("error") or (f"Slurm {task} {state}" if state else f"Slurm {task} ended unfinished")
+    log = out / f"slurm-{task}.out"
+    why = status.get("error") or (f"Slurm {task} {state}" if state else f"Slurm {task} ended unfinished")
     tail = [line for line in log.read_text(errors="replace").splitlines() if line.strip()][-1:] if log.exists() else []
     return {"state": "failed", "error": f"{why}; log {log}" + (f": {tail[0].strip()}" if tail else "")}
 

@@ -67,6 +67,25 @@ class Case:
     quick: bool = True                         # False: too costly for --quick (run by --full only)
 
 
+def _pyplot():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _save(plt, fig, path: Path) -> None:
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _verdicts(checks: list[Check], digits: int = 4) -> str:
+    """'restitution 0.9025 PASS; contact time 0.0001025 PASS': a figure's title."""
+    return "; ".join(f"{c.quantity} {c.measured:.{digits}g} {'PASS' if c.passed else 'FAIL'}" for c in checks)
+
+
 # ---- DEM contact: a head-on impact of two beads against Hertz theory ------------------------------
 def dem_contact(out: Path, quick: bool) -> list[Check]:
     """The collapse preset's beads and contact settings (Hertz with tangential history, e = 0.9),
@@ -99,7 +118,7 @@ def dem_contact(out: Path, quick: bool) -> list[Check]:
         Check("dem_contact", "contact time", contact, t_c, 0.95 * t_c, 1.05 * t_c, "s",
               f"Hertz theory for two equal spheres at the impact speed {speed:.3g} m/s", figure),
     ]
-    title = "; ".join(f"{c.quantity} {c.measured:.4g} {'PASS' if c.passed else 'FAIL'}" for c in checks)
+    title = _verdicts(checks)
     _contact_plot(out / figure, t, rel, speed, m.restitution, touching, t_c, title)
     return checks
 
@@ -116,10 +135,7 @@ def _crossing(t, gap, d, last: bool) -> float:
 
 
 def _contact_plot(path: Path, t, rel, speed, e, touching, t_c, title: str) -> None:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = _pyplot()
     fig, ax = plt.subplots(figsize=(6, 3.5))
     ax.plot(t * 1e6, rel / speed, label="LIGGGHTS: (v2 - v1) / v0")
     ax.axhline(e, color="k", ls="--", lw=0.8, label=f"restitution set, e = {e:g}")
@@ -129,9 +145,7 @@ def _contact_plot(path: Path, t, rel, speed, e, touching, t_c, title: str) -> No
     ax.set_ylabel("relative velocity / impact speed")
     ax.legend(fontsize=8)
     ax.set_title(f"two-bead head-on impact: {title}", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(plt, fig, path)
 
 
 # ---- one bead from air into water, both drag laws --------------------------------------------------
@@ -151,7 +165,7 @@ def bead_settling(out: Path, quick: bool) -> list[Check]:
                       0.0, 0.0, 0.02, "-", "the same force model integrated (analytic.fall), until the floor", figure)]
         trajectory_plot(out / figure, np.loadtxt(run_dir / "trajectory.csv", delimiter=",", skiprows=1),
                         scene.water_depth, v_t, f"cfdemSolverVOF, {law}", band=(pair[0].low, pair[0].high),
-                        title="; ".join(f"{c.quantity} {c.measured:.4g} {'PASS' if c.passed else 'FAIL'}" for c in pair))
+                        title=_verdicts(pair))
         checks += pair
     return checks
 
@@ -204,10 +218,7 @@ def dry_collapse(out: Path, quick: bool) -> list[Check]:
 
 
 def _runout_plot(path: Path, runout: pd.DataFrame, checks: list[Check], a: float, duration: float) -> None:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = _pyplot()
     fig, ax = plt.subplots(figsize=(6, 3.5))
     ax.plot(runout["T"], runout["runout"], label="cfdemrun (LIGGGHTS)")
     band = checks[0]
@@ -220,9 +231,7 @@ def _runout_plot(path: Path, runout: pd.DataFrame, checks: list[Check], a: float
     ax.legend(fontsize=7, loc="lower right")
     ax.set_title("dry collapse: " + "; ".join(f"{c.quantity.split(' (')[0]} {c.measured:.3g} "
                                               f"{'PASS' if c.passed else 'FAIL'}" for c in checks), fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(plt, fig, path)
 
 
 # ---- hindered settling: a suspension's settling speed against Richardson-Zaki ---------------------
@@ -233,6 +242,7 @@ def _runout_plot(path: Path, runout: pd.DataFrame, checks: list[Check], a: float
 RZ_N = {"Richardson-Zaki 1954, unbounded": 3.85, "Garside & Al-Dibouni 1977": 4.46,
         "Richardson-Zaki 1954, d/D = 0.067": 4.89}
 SOLID_FRACTIONS = {True: (0.05, 0.15, 0.3), False: (0.05, 0.1, 0.15, 0.2, 0.3)}
+BED_PACKING = 0.6  # the bed that grows from the floor (random packing of the beads)
 # the column: 3 x 3 mm, the suspension from 0.25 to 3.75 mm, water to 4.5 mm, 5 mm high
 SUSPENSION_BOX, SUSPENSION_FILL, SUSPENSION_WATER = (3e-3, 3e-3, 5e-3), (0.25e-3, 3.75e-3), 4.5e-3
 
@@ -244,16 +254,17 @@ def hindered_settling(out: Path, quick: bool) -> list[Check]:
     suspension's void fraction, buoyancy of the mixture, zero net volume flux: a verification) and
     (2) Richardson-Zaki's exponent fitted over the fractions (a validation)."""
     rows = []
-    for phi in SOLID_FRACTIONS[quick]:
-        lo, hi = SUSPENSION_FILL
-        n = int(round(phi * SUSPENSION_BOX[0] * SUSPENSION_BOX[1] * (hi - lo) / physics.sphere_volume(2e-4)))
+    lo, hi = SUSPENSION_FILL
+    layer = SUSPENSION_BOX[0] * SUSPENSION_BOX[1] * (hi - lo)
+    bead_volume = physics.sphere_volume(SuspensionScene().diameter)
+    for asked in SOLID_FRACTIONS[quick]:
         scene = SuspensionScene(box=SUSPENSION_BOX, water_depth=SUSPENSION_WATER, fill_z=SUSPENSION_FILL,
-                                n_particles=n, end_time=0.1, write_interval=0.05)
-        run_dir = out / f"phi_{phi:g}"
+                                n_particles=int(round(asked * layer / bead_volume)), end_time=0.1, write_interval=0.05)
+        run_dir = out / f"phi_{asked:g}"
         bead.run(scene, run_dir, np=1, force=True, progress=False)
         stats = read_stats(run_dir)
         # the beads placed (random insertion places fewer than asked near phi = 0.3)
-        phi = stats[0, 1] * physics.sphere_volume(scene.diameter) / (scene.box[0] * scene.box[1] * (hi - lo))
+        phi = stats[0, 1] * bead_volume / layer
         rows.append({"phi": phi, "beads": int(stats[0, 1]), **_settling_speed(scene, stats, phi)})
     table = pd.DataFrame(rows)
     scene = SuspensionScene()
@@ -262,8 +273,7 @@ def hindered_settling(out: Path, quick: bool) -> list[Check]:
                                                               scene.water, phi) for phi in table["phi"]]
     # ln u = ln u_0 + n ln(1 - phi), least squares; sigma of n from the residuals
     x, y = np.log(1 - table["phi"]), np.log(table["u_m_s"])
-    n_fit, ln_u0 = np.polyfit(x, y, 1)
-    sigma = _slope_sigma(x, y)
+    n_fit, ln_u0, sigma = _fit_line(x, y)
     table["u0_fit_m_s"], table["n_fit"], table["n_sigma"] = math.exp(ln_u0), n_fit, sigma
     table.to_csv(out / "hindered_settling.csv", index=False)
     figure = "hindered_settling.png"
@@ -295,22 +305,17 @@ def _settling_speed(scene: SuspensionScene, stats: np.ndarray, phi: float) -> di
     return {"u_m_s": -float(vz[window].mean()), "u_std_m_s": float(vz[window].std()), "window_end_s": end}
 
 
-BED_PACKING = 0.6  # the bed that grows from the floor (random packing of the beads)
 
-
-def _slope_sigma(x, y) -> float:
-    """Standard error of the least-squares slope (three points or more)."""
+def _fit_line(x, y) -> tuple[float, float, float]:
+    """Least-squares slope, intercept and the slope's standard error (three points or more)."""
     x, y = np.asarray(x), np.asarray(y)
     slope, icept = np.polyfit(x, y, 1)
     resid = y - (slope * x + icept)
-    return math.sqrt(resid @ resid / (len(x) - 2) / ((x - x.mean()) @ (x - x.mean())))
+    return float(slope), float(icept), math.sqrt(resid @ resid / (len(x) - 2) / ((x - x.mean()) @ (x - x.mean())))
 
 
 def _hindered_plot(path: Path, table: pd.DataFrame, v_t: float, check: Check) -> None:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = _pyplot()
     fig, ax = plt.subplots(figsize=(6, 3.8))
     eps = np.linspace(0.65, 1.0, 50)
     ax.fill_between(1 - eps, eps ** check.low, eps ** check.high, color="C1", alpha=0.15,
@@ -327,9 +332,7 @@ def _hindered_plot(path: Path, table: pd.DataFrame, v_t: float, check: Check) ->
     ax.legend(fontsize=7)
     ax.set_title(f"hindered settling: n = {check.measured:.2f} {'PASS' if check.passed else 'FAIL'} "
                  f"(band {check.low:.2f} - {check.high:.2f})", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(plt, fig, path)
 
 
 # ---- dam break against Lobovsky et al. 2014 (full only: the band holds from 5 mm cells) --------------
@@ -388,12 +391,9 @@ def fluidisation(out: Path, quick: bool) -> list[Check]:
     packed = steps[steps["dp_Pa"] < 0.9 * weight]
     u_mf = weight * float((packed["u_m_s"] ** 2).sum() / (packed["u_m_s"] * packed["dp_Pa"]).sum()) \
         if len(packed) else math.nan
-    # Ergun's u_mf for the settled bed: where its pressure drop reaches the weight (bisection)
-    lo, hi = 0.0, 1.0
-    for _ in range(100):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if ergun(mid, eps0, h0, d, water) < weight else (lo, mid)
-    u_ergun, u_wy = 0.5 * (lo + hi), wen_yu_umf(d, scene.density, water)
+    # Ergun's u_mf for the settled bed: where its pressure drop reaches the weight
+    u_ergun = physics.increasing_root(lambda u: ergun(u, eps0, h0, d, water), weight)
+    u_wy = wen_yu_umf(d, scene.density, water)
     steps["ergun_Pa"] = [ergun(r.u_m_s, r.bed_void_fraction, r.bed_height_m, d, water) for r in steps.itertuples()]
     steps.to_csv(out / "fluidisation.csv", index=False)
     figure = "fluidisation.png"
@@ -418,10 +418,7 @@ def fluidisation(out: Path, quick: bool) -> list[Check]:
 
 def _fluidisation_plot(path: Path, steps: pd.DataFrame, weight: float, u_mf: float, u_ergun: float, u_wy: float,
                        checks: list[Check]) -> None:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = _pyplot()
     fig, ax = plt.subplots(figsize=(6, 3.8))
     u = steps["u_m_s"] * 1e3
     ax.plot(u, steps["dp_Pa"], "o-", label="cfdemSolverVOF (Di Felice drag)")
@@ -437,9 +434,7 @@ def _fluidisation_plot(path: Path, steps: pd.DataFrame, weight: float, u_mf: flo
     passed = sum(c.passed for c in checks)
     ax.set_title(f"fluidisation: {passed} of {len(checks)} checks PASS (known failures: Di Felice in a packed bed)",
                  fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(plt, fig, path)
 
 
 # ---- still water over a settled bed -------------------------------------------------------------

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-G = 9.81
+from cfdemrun.physics import G, increasing_root
 
 
 @dataclass(frozen=True)
@@ -43,17 +43,7 @@ def beta(law: str, d: float, fluid: Fluid, slip: float, eps: float = 1.0) -> flo
 def terminal_velocity(law: str, d: float, rho_p: float, fluid: Fluid) -> float:
     """Settling speed where drag balances gravity minus buoyancy (bisection)."""
     weight = (rho_p - fluid.rho) * G * math.pi * d**3 / 6
-
-    def excess(v: float) -> float:
-        return beta(law, d, fluid, v) * v - weight
-
-    lo, hi = 0.0, 1.0
-    while excess(hi) < 0:
-        hi *= 2
-    for _ in range(200):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if excess(mid) < 0 else (lo, mid)
-    return 0.5 * (lo + hi)
+    return increasing_root(lambda v: beta(law, d, fluid, v) * v, weight)
 
 
 def relaxation_time(law: str, d: float, rho_p: float, fluid: Fluid) -> float:
@@ -101,8 +91,4 @@ def suspension_velocity(law: str, d: float, rho_p: float, fluid: Fluid, phi: flo
     rho_f) g V_p; zero net volume flux makes the slip u_s / eps."""
     eps = 1.0 - phi
     weight = eps * (rho_p - fluid.rho) * G * math.pi * d**3 / 6
-    lo, hi = 0.0, 1.0
-    for _ in range(200):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if beta(law, d, fluid, mid, eps) * mid < weight else (lo, mid)
-    return eps * 0.5 * (lo + hi)
+    return eps * increasing_root(lambda slip: beta(law, d, fluid, slip, eps) * slip, weight)

@@ -99,10 +99,9 @@ def _fluidise(scene: FluidisedBedScene, out: Path) -> dict:
     settled = (stats[:, 0] >= scene.settle_time - 0.02) & (stats[:, 0] <= scene.settle_time)
     rest = (t >= scene.settle_time - 0.02) & (t <= scene.settle_time)
     bed_top = 2 * (float(np.mean(stats[settled, 2])) - scene.grid_z)
-    with open(out / "fluidisation.csv", "w") as f:
-        f.write("u_m_s,dp_Pa,dp_std_Pa,bed_height_m,bed_void_fraction\n")
-        for r in rows:
-            f.write(",".join(repr(r[k]) for k in ("u_m_s", "dp_Pa", "dp_std_Pa", "bed_height_m", "bed_void_fraction")) + "\n")
+    columns = list(rows[0])
+    np.savetxt(out / "fluidisation.csv", [[r[k] for k in columns] for r in rows], delimiter=",",
+               header=",".join(columns), comments="", fmt="%.12g")
     return {
         "particles_first": int(stats[0, 1]), "particles_last": int(stats[-1, 1]),
         "bed_height_settled_m": bed_top, "bed_void_fraction_settled": 1 - n * v_p / (area * bed_top),
