@@ -134,7 +134,7 @@ def test_void_fraction_floor_reports_the_clipped_volume(tmp_path):
 
 
 @pytest.mark.parametrize("key, bad, built", [
-    ("dragModel", "Stokes", "2(DiFelice SchillerNaumann)"),
+    ("dragModel", "Stokes", "3(DiFelice Gidaspow SchillerNaumann)"),
     ("voidFractionModel", "voronoi", "3(bigParticle centre divided)"),
 ])
 def test_an_unknown_model_is_refused_with_the_models_built(tmp_path, key, bad, built):

@@ -21,8 +21,8 @@ def runout_plot(path: Path, runout: pd.DataFrame, label: str, reference: float |
     if reference is not None:
         ax.axhline(reference, color="k", ls="--", lw=1, label=reference_label)
     if regimes:
-        for T in regimes:
-            ax.axvline(T, color="grey", ls=":", lw=1)
+        for k, T in enumerate(regimes):
+            ax.axvline(T, color="grey", ls=":", lw=1, label="" if k else "regimes: fitted front speed")
         ymax = ax.get_ylim()[1]
         for x, txt in ((regimes[0] / 2, "accel."), (sum(regimes) / 2, "steady"),
                        (regimes[1] + 0.6, "decel.")):

@@ -15,3 +15,9 @@ def collapse_runout(aspect: float) -> float:
 def collapse_final_height_ratio(aspect: float) -> float:
     """H_inf / h0 (Lube 2005)."""
     return 1.0 if aspect < 1.15 else aspect ** 0.4 / aspect
+
+
+# The thesis's regime boundaries (end of the acceleration, start of the deceleration) in T, read off
+# its runout curves: dry collapse 2.4.1, dry slide 2.4.2, submerged collapse 4.4.2 (none given for
+# the submerged slide). Keyed by (geometry kind, submerged).
+THESIS_REGIMES_T = {("collapse", False): (1.0, 3.0), ("slide", False): (1.5, 3.5), ("collapse", True): (0.1, 8.0)}

@@ -213,11 +213,61 @@ def dry_collapse(out: Path, quick: bool) -> list[Check]:
         Check("dry_collapse", "grains lost", s["particles"]["initial"] - s["particles"]["final"], 0, 0, 0, "-",
               "every grain inserted stays (count)"),
     ]
-    _runout_plot(out / figure, runout, checks[:1] + checks[3:4], a, duration)
+    if not quick:
+        checks += _regime_checks("dry_collapse", s["front_regimes"], figure)
+    _runout_plot(out / figure, runout, checks[:1] + checks[3:4], a, duration, None if quick else s["front_regimes"])
     return checks
 
 
-def _runout_plot(path: Path, runout: pd.DataFrame, checks: list[Check], a: float, duration: float) -> None:
+# The thesis states its regime boundaries as "T < 1", "T > 3" read off its runout curves: an
+# agreement within half a unit of T is as close as such a reading goes. They belong to its
+# geometry, so they are checked on the full-size scenes only.
+REGIME_DT = 0.5
+
+
+def _regime_checks(case: str, regimes: dict, figure: str) -> list[Check]:
+    """The front's fitted regime boundaries (post.regimes) against the thesis's."""
+    accel, decel = regimes["thesis_T"]
+    source = "the thesis's runout curve, +/- {:g} T; measured: trapezoid fit of the front speed".format(REGIME_DT)
+    return [Check(case, "end of the acceleration (fitted front speed)", regimes["accel_end_T"], accel,
+                  accel - REGIME_DT, accel + REGIME_DT, "T", source, figure),
+            Check(case, "start of the deceleration (fitted front speed)", regimes["decel_start_T"], decel,
+                  decel - REGIME_DT, decel + REGIME_DT, "T", source, figure)]
+
+
+def dry_slide(out: Path, quick: bool) -> list[Check]:
+    """The slide preset (9.2 k beads on the 45 degree incline) until at rest: the runout curve, the
+    regime boundaries of its front against the thesis's, every grain kept."""
+    scene = build_scene(apply_sets(load_preset("slide"), ["outputs.vtk=false", "outputs.plots=false"]))
+    s = granular.run(scene, out / "run", np=2, force=True, progress=False).summary
+    figure = "dry_slide.png"
+    checks = _regime_checks("dry_slide", s["front_regimes"], figure) + [
+        Check("dry_slide", "grains lost", s["particles"]["initial"] - s["particles"]["final"], 0, 0, 0, "-",
+              "every grain inserted stays (count)")]
+    runout = pd.read_csv(out / "run" / "runout.csv")
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    ax.plot(runout["T"], runout["runout"], label="cfdemrun (LIGGGHTS)")
+    _regime_lines(ax, s["front_regimes"])
+    ax.set_xlabel("T = t / sqrt(h_g / g)")
+    ax.set_ylabel("(l - l_g) / l_g")
+    ax.legend(fontsize=7, loc="lower right")
+    ax.set_title(f"dry slide: final runout {s['final_runout']:.3g}, at rest from T = {s['rest']['time_of_rest_T']:.3g}; "
+                 f"regime boundaries {sum(c.passed for c in checks[:2])} of 2 PASS", fontsize=8)
+    _save(plt, fig, out / figure)
+    return checks
+
+
+def _regime_lines(ax, regimes: dict) -> None:
+    """The fitted regime boundaries (solid) and the thesis's with their band (shaded)."""
+    for k, (fitted, thesis) in enumerate(zip((regimes["accel_end_T"], regimes["decel_start_T"]), regimes["thesis_T"])):
+        ax.axvspan(thesis - REGIME_DT, thesis + REGIME_DT, color="C3", alpha=0.1,
+                   label="" if k else "thesis's regime boundaries +/- band")
+        ax.axvline(fitted, color="C3", lw=0.8, label="" if k else "fitted: end of acceleration, start of deceleration")
+
+
+def _runout_plot(path: Path, runout: pd.DataFrame, checks: list[Check], a: float, duration: float,
+                 regimes: dict | None) -> None:
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(6, 3.5))
     ax.plot(runout["T"], runout["runout"], label="cfdemrun (LIGGGHTS)")
@@ -226,6 +276,8 @@ def _runout_plot(path: Path, runout: pd.DataFrame, checks: list[Check], a: float
     ax.axhline(band.reference, color="C1", lw=0.8, ls="--", label="Lube 2005: 1.2 a")
     ax.axvspan(checks[1].low, checks[1].high, color="C2", alpha=0.1, label="published flow duration")
     ax.axvline(duration, color="C2", lw=0.8, label="front at 95 % of its final runout")
+    if regimes and regimes["thesis_T"]:
+        _regime_lines(ax, regimes)
     ax.set_xlabel("T = t / sqrt(h0 / g)")
     ax.set_ylabel("(L - l0) / l0")
     ax.legend(fontsize=7, loc="lower right")
@@ -358,12 +410,57 @@ def dambreak_lobovsky(out: Path, quick: bool) -> list[Check]:
                             row.get("rmse_hstar_mean") or math.nan, 0.0, 0.0, LEVEL_RMSE_MAX, "-",
                             "Lobovsky et al. 2014 wave probes, mean RMSE over the measured campaigns, T = 0-7"
                             + (f"; {missing}" if missing else ""), "water_levels.png"))
+    checks += _surge_front(out, s, missing)
+    return checks
+
+
+# The experiment's gate takes 0.069 s (T = 0.39) to clear the water, the simulated dam vanishes at
+# T = 0: the two clocks differ by up to that much, so an arrival counts within half of it.
+ARRIVAL_DT = 0.2
+
+
+def _surge_front(out: Path, s: dict, missing: str) -> list[Check]:
+    """The surge front's arrival at the wave probes downstream of the gate (level above 1 % of H)
+    and at the wall (sensor-1 impact onset), simulated against measured."""
+    level = dambreak_reference.ARRIVAL_HSTAR
+    gate_x, wall_x, height = s["front"]["gate_x_m"], s["front"]["wall_x_m"], s["front"]["H_m"]
+    checks = [Check("dambreak_lobovsky", f"surge front arrival at {probe} (x = {row['x_m']} m, level > {level:g} H)",
+                    row["arrival_T"] or math.nan, row.get("measured_arrival_T") or math.nan,
+                    (row.get("measured_arrival_T") or math.nan) - ARRIVAL_DT,
+                    (row.get("measured_arrival_T") or math.nan) + ARRIVAL_DT, "T",
+                    "Lobovsky et al. 2014 wave probes, mean of the campaigns; +/- half the gate's opening time"
+                    + (f"; {missing}" if missing else ""), "surge_front.png")
+              for probe, row in s["water_levels"].items() if row["x_m"] > gate_x]
+    s1 = s["pressure"]["S1"]
+    wall = s1.get("measured_onset_T") or math.nan
+    checks.append(Check("dambreak_lobovsky", f"surge front arrival at the wall (sensor-1 p* > "
+                        f"{dambreak_reference.ONSET_PSTAR:g})", s1["onset_T"] or math.nan, wall, wall - ARRIVAL_DT,
+                        wall + ARRIVAL_DT, "T", "Lobovsky et al. 2014, the measured single run; +/- half the gate's "
+                        "opening time" + (f"; {missing}" if missing else ""), "surge_front.png"))
+    front = pd.read_csv(out / "run" / "front.csv")
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    ax.plot(front["T"], front["front_star"], label="interFoam, 5 mm cells: alpha = 0.5 on the floor")
+    xs = [row["x_m"] for row in s["water_levels"].values() if row["x_m"] > gate_x] + [wall_x]
+    ax.errorbar([c.reference for c in checks], np.array(xs) / height, xerr=ARRIVAL_DT, fmt="ks", ms=4,
+                label="Lobovsky 2014: arrival at the probes and the wall, +/- band")
+    ax.plot([c.measured for c in checks], np.array(xs) / height, "C0o", mfc="none", label="simulated arrival")
+    ax.set_xlabel("T = t sqrt(g / H)")
+    ax.set_ylabel("surge front x / H")
+    ax.legend(fontsize=7, loc="lower right")
+    ax.set_title(_verdicts(checks[-1:], 3).replace("surge front arrival at the wall", "wall arrival")
+                 + f"; probes {sum(c.passed for c in checks[:-1])}/{len(checks) - 1} PASS", fontsize=8)
+    _save(plt, fig, out / "surge_front.png")
     return checks
 
 
 # ---- fluidisation: water pushed up through a bed ----------------------------------------------------
-DENSE_DRAG = ("Di Felice's voidage function gives a packed bed about 0.4 of Ergun's drag (eps^-chi = 19 "
-              "against Ergun's 50 x Stokes at eps = 0.45); cfdemSolverVOF has no Ergun / Gidaspow drag yet")
+# The references are written in Ergun's packed-bed law, which the solver's Gidaspow drag (Ergun below
+# eps = 0.8) shares: that run checks the coupling (void fraction, exchange, pressure). Di Felice, the
+# thesis's law and the coupled scenes' default, runs beside it for what it gives a dense bed.
+FLUIDISATION_LAWS = ("Gidaspow", "DiFelice")
+DENSE_DRAG = ("Di Felice's voidage function eps^-chi with the fluid's eps grad p gives a packed bed of eps "
+              "0.475 about 0.65 of Ergun's drag (the 0.2 mm beads at Re 0.1)")
 
 
 def ergun(u: float, eps: float, height: float, d: float, fluid) -> float:
@@ -379,12 +476,23 @@ def wen_yu_umf(d: float, rho_p: float, fluid) -> float:
 
 
 def fluidisation(out: Path, quick: bool) -> list[Check]:
-    """A bed of ~1,200 beads of 0.2 mm (1.05 mm high in a 3 x 3 mm column, on a grid), water pushed
-    up through it in steps: the pressure drop across the bed against Ergun while it stays packed and
-    against its buoyant weight once fluidised, and the minimum fluidisation velocity (where the
-    packed bed's pressure drop, fitted through zero, reaches the weight) against Ergun and Wen-Yu."""
-    scene = FluidisedBedScene()
-    s = bead.run(scene, out / "run", np=1, force=True, progress=False).summary
+    """A bed of 2,700 beads of 0.2 mm (1.05 mm high in a 4.5 x 4.5 mm column, on a grid), water pushed
+    up through it in steps, once per drag law: the pressure drop across the bed against Ergun while
+    it stays packed and against its buoyant weight once fluidised, and the minimum fluidisation
+    velocity (where the packed bed's pressure drop, fitted through zero, reaches the weight) against
+    Ergun and Wen-Yu."""
+    checks, runs = [], {}
+    for law in FLUIDISATION_LAWS:
+        scene = FluidisedBedScene(drag_model=law)
+        s = bead.run(scene, out / law, np=1, force=True, progress=False).summary
+        found, runs[law] = _fluidisation_checks(scene, s, law)
+        checks += found
+    runs["Gidaspow"].to_csv(out / "fluidisation.csv", index=False)
+    _fluidisation_plot(out / "fluidisation.png", runs, checks)
+    return checks
+
+
+def _fluidisation_checks(scene: FluidisedBedScene, s: dict, law: str) -> tuple[list[Check], pd.DataFrame]:
     steps = pd.DataFrame(s["steps"])
     weight, eps0, h0 = s["bed_buoyant_weight_Pa"], s["bed_void_fraction_settled"], s["bed_height_settled_m"]
     d, water = scene.diameter, scene.water
@@ -395,42 +503,44 @@ def fluidisation(out: Path, quick: bool) -> list[Check]:
     u_ergun = physics.increasing_root(lambda u: ergun(u, eps0, h0, d, water), weight)
     u_wy = wen_yu_umf(d, scene.density, water)
     steps["ergun_Pa"] = [ergun(r.u_m_s, r.bed_void_fraction, r.bed_height_m, d, water) for r in steps.itertuples()]
-    steps.to_csv(out / "fluidisation.csv", index=False)
+    steps.attrs.update(weight=weight, u_mf=u_mf, u_ergun=u_ergun, u_wy=u_wy)
+    known = DENSE_DRAG if law == "DiFelice" else ""
     figure = "fluidisation.png"
     checks = []
     for r in steps.itertuples():
         if r.u_m_s <= 0.7 * u_mf:
-            checks.append(Check("fluidisation", f"packed-bed pressure drop at u = {r.u_m_s * 1e3:g} mm/s", r.dp_Pa,
-                                r.ergun_Pa, 0.9 * r.ergun_Pa, 1.1 * r.ergun_Pa, "Pa",
+            checks.append(Check("fluidisation", f"packed-bed pressure drop at u = {r.u_m_s * 1e3:g} mm/s ({law})",
+                                r.dp_Pa, r.ergun_Pa, 0.9 * r.ergun_Pa, 1.1 * r.ergun_Pa, "Pa",
                                 f"Ergun 1952 at the bed's eps = {r.bed_void_fraction:.3f}, height "
-                                f"{r.bed_height_m * 1e3:.2f} mm", figure, known_failure=DENSE_DRAG))
+                                f"{r.bed_height_m * 1e3:.2f} mm", figure, known_failure=known))
         elif r.u_m_s >= 1.5 * u_mf:
-            checks.append(Check("fluidisation", f"fluidised-bed pressure drop at u = {r.u_m_s * 1e3:g} mm/s", r.dp_Pa,
-                                weight, 0.95 * weight, 1.05 * weight, "Pa",
+            checks.append(Check("fluidisation", f"fluidised-bed pressure drop at u = {r.u_m_s * 1e3:g} mm/s ({law})",
+                                r.dp_Pa, weight, 0.95 * weight, 1.05 * weight, "Pa",
                                 f"the bed's buoyant weight per area, {s['particles_first']} beads", figure))
-    checks.append(Check("fluidisation", "minimum fluidisation velocity", u_mf, u_ergun, 0.8 * min(u_ergun, u_wy),
-                        1.2 * max(u_ergun, u_wy), "m/s", f"Ergun at the settled bed (eps = {eps0:.3f}): "
-                        f"{u_ergun * 1e3:.3g} mm/s; Wen & Yu 1966: {u_wy * 1e3:.3g} mm/s; band +/- 20 %", figure,
-                        known_failure=DENSE_DRAG))
-    _fluidisation_plot(out / figure, steps, weight, u_mf, u_ergun, u_wy, checks)
-    return checks
+    checks.append(Check("fluidisation", f"minimum fluidisation velocity ({law})", u_mf, u_ergun,
+                        0.8 * min(u_ergun, u_wy), 1.2 * max(u_ergun, u_wy), "m/s",
+                        f"Ergun at the settled bed (eps = {eps0:.3f}): {u_ergun * 1e3:.3g} mm/s; Wen & Yu 1966: "
+                        f"{u_wy * 1e3:.3g} mm/s; band +/- 20 %", figure, known_failure=known))
+    return checks, steps
 
 
-def _fluidisation_plot(path: Path, steps: pd.DataFrame, weight: float, u_mf: float, u_ergun: float, u_wy: float,
-                       checks: list[Check]) -> None:
+def _fluidisation_plot(path: Path, runs: dict[str, pd.DataFrame], checks: list[Check]) -> None:
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(6, 3.8))
-    u = steps["u_m_s"] * 1e3
-    ax.plot(u, steps["dp_Pa"], "o-", label="cfdemSolverVOF (Di Felice drag)")
-    ax.plot(u, steps["ergun_Pa"], "s--", mfc="none", color="k", label="Ergun at the bed's void fraction")
-    ax.axhspan(0.95 * weight, 1.05 * weight, color="C1", alpha=0.2, label="buoyant weight of the bed +/- 5 %")
-    ax.axvline(u_mf * 1e3, color="C0", lw=0.8, label=f"u_mf measured {u_mf * 1e3:.2f} mm/s")
-    ax.axvline(u_ergun * 1e3, color="k", lw=0.8, ls=":", label=f"u_mf Ergun {u_ergun * 1e3:.2f} mm/s")
-    ax.axvline(u_wy * 1e3, color="C2", lw=0.8, ls=":", label=f"u_mf Wen-Yu {u_wy * 1e3:.2f} mm/s")
-    ax.set_ylim(0, 2 * weight)
+    ref = runs["Gidaspow"]
+    a = ref.attrs
+    for k, (law, steps) in enumerate(runs.items()):
+        ax.plot(steps["u_m_s"] * 1e3, steps["dp_Pa"], "o-", color=f"C{k}", label=f"cfdemSolverVOF, {law} drag")
+        ax.axvline(steps.attrs["u_mf"] * 1e3, color=f"C{k}", lw=0.8,
+                   label=f"u_mf measured, {law}: {steps.attrs['u_mf'] * 1e3:.2f} mm/s")
+    ax.plot(ref["u_m_s"] * 1e3, ref["ergun_Pa"], "s--", mfc="none", color="k", label="Ergun at the bed's void fraction")
+    ax.axhspan(0.95 * a["weight"], 1.05 * a["weight"], color="C1", alpha=0.2, label="buoyant weight of the bed +/- 5 %")
+    ax.axvline(a["u_ergun"] * 1e3, color="k", lw=0.8, ls=":", label=f"u_mf Ergun {a['u_ergun'] * 1e3:.2f} mm/s")
+    ax.axvline(a["u_wy"] * 1e3, color="C2", lw=0.8, ls=":", label=f"u_mf Wen-Yu {a['u_wy'] * 1e3:.2f} mm/s")
+    ax.set_ylim(0, 2 * a["weight"])
     ax.set_xlabel("superficial velocity [mm/s]")
     ax.set_ylabel("pressure drop across the bed [Pa]")
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=6)
     passed = sum(c.passed for c in checks)
     ax.set_title(f"fluidisation: {passed} of {len(checks)} checks PASS (known failures: Di Felice in a packed bed)",
                  fontsize=9)
@@ -461,6 +571,68 @@ def dambreak_volume(out: Path, quick: bool) -> list[Check]:
     s = dambreak.run(dambreak_scene(data), out / "run", np=1, force=True, progress=False).summary
     return [Check("dambreak_volume", "largest relative water volume error", s["volume"]["max_rel_error"], 0.0,
                   0.0, 1e-6, "-", "the water column's volume (conservation)")]
+
+
+# Bougouin & Lacaze 2018: in the free-fall and inertial regimes an immersed column runs out as far as a
+# dry one, lambda 2.7 +/- 0.3 for both: their ratio within 0.3 / 2.7 for each, sqrt(2) x 0.11.
+SUBMERGED_TO_DRY_RUNOUT = (1 - 0.157, 1 + 0.157)
+WALL_FRICTION = ("the submerged preset's wall friction is 0.1 (the thesis's fit: water lowers it), the dry one's 0.4: "
+                 "the submerged base slides; with 0.1 the dry column runs out 2.0 (ratio 0.46), so the ratio measures "
+                 "the wall friction more than the water")
+SMALL_COLUMN = ["geometry.column_length=0.03", "geometry.column_height=0.015", "geometry.tank_length=0.09",
+                "numerics.settle_time=0.12", "outputs.vtk=false", "outputs.plots=false"]
+
+
+def submerged_collapse(out: Path, quick: bool) -> list[Check]:
+    """The small column (3 x 1.5 cm, 2.4 k beads) dry and submerged (each preset's frictions), each
+    until at rest: the submerged runout against the published law and the dry one, and when each
+    comes to rest."""
+    runs, caps = {}, {}
+    for name, preset, sets in (("dry", "collapse", ["outputs.profiles_T=[0,2,4]"]),
+                               ("submerged", "collapse_submerged",
+                                ["outputs.profiles_T=[0,2,4]", "outputs.velocity_T=[2]", "outputs.forces_T=[2]",
+                                 "fluid.tank_height=0.04", "fluid.water_depth=0.025"])):
+        scene = build_scene(apply_sets(load_preset(preset), SMALL_COLUMN + sets))
+        runs[name] = granular.run(scene, out / name, np=2, force=True, progress=False).summary
+        caps[name] = scene.rest.max_T
+    dry, wet = runs["dry"], runs["submerged"]
+    a = wet["aspect_ratio"]
+    lo, hi = RUNOUT_LAMBDA
+    figure = "submerged_collapse.png"
+    regime = wet["regime"]
+    rest = {k: r["rest"]["time_of_rest_T"] if r["rest"]["at_rest"] else math.nan for k, r in runs.items()}
+    checks = [
+        Check("submerged_collapse", f"final runout, submerged ({regime['regime']} regime, St {regime['St']:.2g})",
+              wet["final_runout"], LUBE_RUNOUT_COEFF * a, lo * a, hi * a, "-",
+              "lambda a as dry: Bougouin & Lacaze 2018 find the dry law in the free-fall and inertial regimes",
+              figure),
+        Check("submerged_collapse", "final runout, submerged / dry (each its preset's frictions)",
+              wet["final_runout"] / dry["final_runout"], 1.0, *SUBMERGED_TO_DRY_RUNOUT, "-",
+              "Bougouin & Lacaze 2018: lambda 2.7 +/- 0.3, dry and inertial alike", figure,
+              known_failure=WALL_FRICTION),
+        Check("submerged_collapse", "time of rest, submerged", rest["submerged"], rest["dry"], rest["dry"],
+              caps["submerged"], "T", "later than the dry column's (the thesis: decelerating from T ~ 8 against 3 dry), before the cap",
+              figure),
+    ]
+    _submerged_plot(out / figure, out, checks, a, rest)
+    return checks
+
+
+def _submerged_plot(path: Path, out: Path, checks: list[Check], a: float, rest: dict) -> None:
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    for k, name in enumerate(("dry", "submerged")):
+        runout = pd.read_csv(out / name / "runout.csv")
+        ax.plot(runout["T"], runout["runout"], color=f"C{k}", label=f"{name} (LIGGGHTS{'' if k == 0 else ' + cfdemSolverVOF'})")
+        ax.axvline(rest[name], color=f"C{k}", lw=0.8, ls=":", label=f"{name} at rest from T = {rest[name]:.3g}")
+    ax.axhspan(RUNOUT_LAMBDA[0] * a, RUNOUT_LAMBDA[1] * a, color="C1", alpha=0.15,
+               label=f"published final runout, lambda a, a = {a:.2f}")
+    ax.set_xlabel("T = t / sqrt(h0 / g)")
+    ax.set_ylabel("(L - l0) / l0")
+    ax.legend(fontsize=7, loc="lower right")
+    ax.set_title(f"submerged collapse: runout {checks[0].measured:.3g}, {checks[1].measured:.3g} x dry, at rest from "
+                 f"T = {rest['submerged']:.3g}; {sum(c.passed for c in checks)} of {len(checks)} PASS", fontsize=8)
+    _save(plt, fig, path)
 
 
 def submerged_conservation(out: Path, quick: bool) -> list[Check]:
@@ -494,6 +666,8 @@ REGISTRY = [
          bead_settling),
     Case("dry_collapse", "dry collapse (LIGGGHTS) until at rest: runout, height, flank angle and duration "
          "against the published laws", dry_collapse),
+    Case("dry_slide", "dry slide (LIGGGHTS) until at rest: runout curve and its regimes against the thesis",
+         dry_slide, quick=False),
     Case("hindered_settling", "hindered settling (cfdemSolverVOF): a suspension's speed at several solid fractions "
          "against the force model and Richardson-Zaki", hindered_settling),
     Case("fluidisation", "fluidisation (cfdemSolverVOF): pressure drop through a bed against Ergun and its weight, "
@@ -503,6 +677,8 @@ REGISTRY = [
     Case("dambreak_lobovsky", "dam break (interFoam, 5 mm cells): wall pressure and water levels against "
          "Lobovsky et al. 2014", dambreak_lobovsky, quick=False),
     Case("dambreak_volume", "dam break (interFoam): the water volume over the run", dambreak_volume),
+    Case("submerged_collapse", "submerged collapse (cfdemSolverVOF) and the same column dry, until at rest: "
+         "runout against the published law and the dry one, time of rest", submerged_collapse, quick=False),
     Case("submerged_conservation", "submerged collapse (cfdemSolverVOF): grains and water volume kept, its regime "
          "numbers",
          submerged_conservation),

@@ -37,7 +37,14 @@ def beta(law: str, d: float, fluid: Fluid, slip: float, eps: float = 1.0) -> flo
         if re < 1000:
             return 3 * math.pi * mu * d * (1 + 0.15 * re**0.687)
         return math.pi / 8 * rho * d**2 * 0.44 * slip
-    raise ValueError(f"unknown drag law '{law}' (DiFelice, SchillerNaumann)")
+    if law == "Gidaspow":
+        vp = math.pi / 6 * d**3
+        if eps < 0.8:
+            return vp * (150 * (1 - eps) * mu / (eps * d**2) + 1.75 * rho * slip / d)
+        eps_re = eps * rho * d * slip / mu
+        cd_u = 24 * mu / (eps * rho * d) * (1 + 0.15 * eps_re**0.687) if eps_re < 1000 else 0.44 * slip
+        return vp * 0.75 * cd_u * rho / d * eps**-1.65
+    raise ValueError(f"unknown drag law '{law}' (DiFelice, SchillerNaumann, Gidaspow)")
 
 
 def terminal_velocity(law: str, d: float, rho_p: float, fluid: Fluid) -> float:

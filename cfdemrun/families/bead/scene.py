@@ -53,7 +53,7 @@ class BeadScene(Strict):
     write_interval: float = Field(gt=0, le=100.0)
     void_fraction_model: Literal["centre", "divided", "bigParticle"] = "bigParticle"
     smoothing_radius: float = Field(gt=0, le=0.1, description="bigParticle's smoothing radius [m]")
-    drag_model: Literal["DiFelice", "SchillerNaumann"] = "DiFelice"
+    drag_model: Literal["DiFelice", "SchillerNaumann", "Gidaspow"] = "DiFelice"
     two_way: bool = True
     void_fraction_min: float = Field(0.3, gt=0, le=1.0)
     youngs: float = Field(5e6, ge=1e3, le=1e12)
@@ -168,9 +168,12 @@ class FluidisedBedScene(SuspensionScene):
     the column is full of water and open at the top."""
 
     name: Literal["fluidise"] = "fluidise"
-    box: tuple[float, float, float] = (3e-3, 3e-3, 6e-3)
+    # 22 diameters wide: the looser layer of beads along the side walls carries part of the flow past
+    # the bed. Packed-bed pressure drop / Ergun (Gidaspow drag, 0.4 mm/s): 0.83 in a 3 mm column
+    # (15 d), 0.91 in this one.
+    box: tuple[float, float, float] = (4.5e-3, 4.5e-3, 6e-3)
     water_depth: float = Field(6e-3, gt=0, le=1.0, description="the whole column: no air")
-    n_particles: int = Field(1300, ge=1, le=100_000)
+    n_particles: int = Field(2700, ge=1, le=100_000)
     fill_z: tuple[float, float] = Field((1.25e-3, 3.25e-3), description="the suspension the bed settles from [m]")
     # The beads rest on a grid that lets the water through, high enough that neither the beads nor
     # their drag (spread over smoothing_radius) reach the lower pressure probe.
@@ -181,6 +184,12 @@ class FluidisedBedScene(SuspensionScene):
     step_time: float = Field(0.08, gt=0, le=10.0)
     probe_z: tuple[float, float] = Field((0.125e-3, 4.625e-3), description="p_rgh probes below and above the bed [m]")
     end_time: float = Field(0.65, gt=0, le=100.0)
+    # The bed is only ~5 diameters high: a kernel wider than a diameter or two spreads its solid into
+    # the empty grid region and the clear water, the bottom layer sees too loose a bed, gets too little
+    # drag and stays on the grid. Fluidised pressure drop / buoyant weight at 5 mm/s (Di Felice):
+    # 0.939, 0.960, 0.986, 1.009 for radii 0.75, 0.5, 0.4, 0.3 mm. 0.3 mm: 1.2 cells, the least the
+    # kernel may be (cell and diameter).
+    smoothing_radius: float = Field(0.3e-3, gt=0, le=0.1)
 
     closed: ClassVar[bool] = False
 

@@ -18,6 +18,9 @@ LEVELS = "lobovsky2014_tnl_sph/lobovsky2014_H300_water_levels.csv"
 PEAKS = "lobovsky2014_table2_peak_pressure_H300.csv"
 SENSOR_COLUMNS = ["pstar_S1_z3mm", "pstar_S2_z15mm", "pstar_S3_z30mm", "pstar_S4_z80mm"]
 ONSET_PSTAR = 0.5  # impact onset: the first time p* at a sensor exceeds this
+# The surge front passes a wave probe when the level there first exceeds 1 % of H (3 mm at
+# H = 300 mm): above the probes' noise, and a few cells of the thin tongue the front runs on.
+ARRIVAL_HSTAR = 0.01
 
 
 def _read(name: str) -> pd.DataFrame | None:
@@ -48,8 +51,9 @@ def campaign(column: str) -> str:
     return "_".join(parts[5:7]) if len(parts) > 6 else column
 
 
-def onset_T(T: np.ndarray, pstar: np.ndarray, threshold: float = ONSET_PSTAR) -> float:
-    above = np.nonzero(pstar > threshold)[0]
+def onset_T(T: np.ndarray, signal: np.ndarray, threshold: float = ONSET_PSTAR) -> float:
+    """The first T at which the signal exceeds the threshold (NaN if it never does)."""
+    above = np.nonzero(signal > threshold)[0]
     return float(T[above[0]]) if above.size else float("nan")
 
 

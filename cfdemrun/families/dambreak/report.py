@@ -45,8 +45,13 @@ def pressure_summary(sim: pd.DataFrame, scene: DamBreakScene, measured, band) ->
 def levels_summary(sim: pd.DataFrame, scene: DamBreakScene, measured) -> dict:
     out = {}
     for k, x in enumerate(scene.sensors.wave_probe_x):
-        row = {"x_m": x, "max_hstar": float(sim[f"hstar_H{k + 1}"].max())}
+        h = sim[f"hstar_H{k + 1}"].to_numpy()
+        row = {"x_m": x, "max_hstar": float(h.max()),
+               "arrival_T": _num(reference.onset_T(sim["T"].to_numpy(), h, reference.ARRIVAL_HSTAR))}
         if measured is not None:
+            arrivals = [reference.onset_T(measured["T"].to_numpy(), measured[c].to_numpy(), reference.ARRIVAL_HSTAR)
+                        for c in reference.level_columns(measured, k + 1)]
+            row["measured_arrival_T"] = _num(float(np.mean(arrivals)))
             errs = {reference.campaign(c): _num(reference.rmse(
                 measured["T"], measured[c], sim["T"], sim[f"hstar_H{k + 1}"], scene.outputs.rmse_window_T))
                 for c in reference.level_columns(measured, k + 1)}
@@ -84,7 +89,8 @@ def report(scene: DamBreakScene, plan: Plan, case: Path) -> tuple[dict, dict[str
         "rmse_window_T": list(scene.outputs.rmse_window_T),
         "pressure": pressure_summary(tables["pressure"], scene, measured_p, band),
         "water_levels": levels_summary(tables["water_levels"], scene, measured_h),
-        "front": {"arrival_T": _num(post.arrival_T(tables["front"], plan)),
+        "front": {"gate_x_m": scene.tank.column_length, "wall_x_m": scene.tank.length, "H_m": H,
+                  "arrival_T": _num(post.arrival_T(tables["front"], plan)),
                   "ritter_arrival_T": (scene.tank.length - scene.tank.column_length) / H / 2.0},
         "volume": {"initial_m3": plan.water_volume,
                    "max_rel_error": float(np.abs(vol["rel_error"]).max()),

@@ -15,6 +15,7 @@ from cfdemrun.post import fields
 from cfdemrun.post import mass
 from cfdemrun.post import plots
 from cfdemrun.post import reference
+from cfdemrun.post.regimes import fit_regimes
 from cfdemrun.rundir import Result
 
 from .fluid_case import CFD_DIR
@@ -126,6 +127,7 @@ def report(scene: Scene, plan: Plan, out: Path, status: dict):
         "final_max_speed_m_s": float(speed_final.max()),
         "static_speed_m_s": static,
         "rest": rest_summary(scene, plan, out),
+        "front_regimes": _front_regimes(scene, runout),
         "regime": _regime(scene),
         "time_unit_s": t_unit,
         "end_T": T_final,
@@ -188,17 +190,30 @@ def _regime(scene: Scene) -> dict:
     return {"fluid": "water" if f else "air"} | physics.regime_numbers(m.diameter, m.density, rho_f, mu_f, sin_theta)
 
 
+def _front_regimes(scene: Scene, runout: pd.DataFrame) -> dict | None:
+    """The fitted regime boundaries of the front (post.regimes), beside the thesis's where it gives them."""
+    try:
+        fit = fit_regimes(runout["T"], runout["runout"])
+    except ValueError:
+        return None   # too few samples for a fit
+    thesis = reference.THESIS_REGIMES_T.get((scene.geometry.kind, bool(scene.fluid)))
+    return fit.as_dict() | {"thesis_T": list(thesis) if thesis else None}
+
+
 def _plots(scene, out, runout, profiles, velocity, force_tables, summary, cell):
     g = scene.geometry
+    r = summary["front_regimes"]
+    fitted = (r["accel_end_T"], r["decel_start_T"]) if r else None
     if g.kind == "collapse":
         ref = summary["reference"]["runout_lube2005"]
         plots.runout_plot(out / "runout.png", runout,
                           f"{'CFD-DEM, submerged' if scene.fluid else 'DEM'}, a = {summary['aspect_ratio']:.2f}", ref,
-                          "Lube et al. 2005 (dry): 1.2 a", (1.0, 8.0) if scene.fluid else (1.0, 3.0),
+                          "Lube et al. 2005 (dry): 1.2 a", fitted,
                           r"$(L - l_0) / l_0$", band=tuple(summary["reference"]["runout_range_published"]),
                           band_label="dry, published 1.2 a - 1.8 a")
     else:
-        plots.runout_plot(out / "runout.png", runout, "CFD-DEM submerged slide" if scene.fluid else "DEM slide", None, "", (1.5, 3.5), r"$(l - l_g) / l_g$")
+        plots.runout_plot(out / "runout.png", runout, "CFD-DEM submerged slide" if scene.fluid else "DEM slide", None,
+                          "", fitted, r"$(l - l_g) / l_g$")
     xs = np.linspace(0, g.tank_length, 200)
     plots.profiles_plot(out / "profiles.png", profiles, (xs, floor_height(scene, xs)))
     for T, grid in velocity.groupby("T"):

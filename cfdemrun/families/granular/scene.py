@@ -137,7 +137,7 @@ class Fluid(Strict):
         0.2, gt=0, lt=1,
         description="floor of the void fraction; below the densest packing a cell reaches (about 0.28 "
                     "at 2.5 mm): a floor that clips turns the grains' motion into spurious d(eps)/dt")
-    drag: Literal["DiFelice", "SchillerNaumann"] = "DiFelice"
+    drag: Literal["DiFelice", "SchillerNaumann", "Gidaspow"] = "DiFelice"
     smoothing_length: float = Field(
         0.0, ge=0, le=0.05,
         description="length of the implicit diffusion that smooths the void fraction and drag fields "

@@ -13,6 +13,11 @@
         single-sphere Dallavalle law)
     SchillerNaumann: Cd = 24/Re (1 + 0.15 Re^0.687), 0.44 above Re = 1000,
         Re = rho d |Ur|/mu; single-sphere law, no void-fraction correction
+    Gidaspow: Ergun below eps = 0.8,
+        K = 150 (1-eps)^2 mu/(eps d^2) + 1.75 (1-eps) rho |Ur|/d,
+        Wen & Yu above, K = 3/4 Cd eps (1-eps) rho |Ur|/d eps^-2.65 with
+        Cd = 24/(eps Re)(1 + 0.15 (eps Re)^0.687); beta = K Vp/(1 - eps)
+        (Gidaspow 1994; jumps at eps = 0.8, as published)
 \*---------------------------------------------------------------------------*/
 
 #ifndef dragModel_H

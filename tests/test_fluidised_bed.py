@@ -1,0 +1,41 @@
+"""cfdemSolverVOF, water pushed up through a bed of beads (Gidaspow drag: Ergun in the packed bed).
+A 3 x 3 mm column (15 diameters; the validation's fluidisation case uses 22): ~1,200 beads of
+0.2 mm settle onto a grid, then the water enters through the floor at 0.4 mm/s (packed, half of
+u_mf) and at 5 mm/s (fluidised), ~90 s on one core.
+"""
+import shutil
+
+import pytest
+
+from cfdemrun.engines.cfdem import solver_path
+from cfdemrun.families.bead.scene import FluidisedBedScene
+from cfdemrun.families.bead.stages import run as run_bead
+from cfdemrun.studies.validate import ergun
+
+pytestmark = [
+    pytest.mark.skipif(not solver_path().exists(), reason="build/bin/cfdemSolverVOF missing (scripts/build_solver.sh)"),
+    pytest.mark.skipif(shutil.which("mpirun") is None, reason="mpirun not installed"),
+]
+
+CASE = FluidisedBedScene(box=(3e-3, 3e-3, 6e-3), n_particles=1300, drag_model="Gidaspow",
+                         velocities=(4e-4, 5e-3), end_time=0.41)
+
+
+@pytest.fixture(scope="module")
+def steps(tmp_path_factory):
+    s = run_bead(CASE, tmp_path_factory.mktemp("fluidise") / "run", np=1, progress=False).summary
+    return {round(row["u_m_s"], 6): row for row in s["steps"]}, s["bed_buoyant_weight_Pa"]
+
+
+def test_a_packed_bed_resists_the_flow_as_ergun_says(steps):
+    rows, _ = steps
+    packed = rows[4e-4]
+    expected = ergun(4e-4, packed["bed_void_fraction"], packed["bed_height_m"], CASE.diameter, CASE.water)
+    # the looser layer along the walls of a 15 d column carries part of the flow: 0.83 here,
+    # 0.91 at 22 d (docs/validation)
+    assert 0.75 * expected < packed["dp_Pa"] < 1.1 * expected
+
+
+def test_a_fluidised_bed_is_carried_by_the_pressure_drop(steps):
+    rows, weight = steps
+    assert rows[5e-3]["dp_Pa"] == pytest.approx(weight, rel=0.05)
