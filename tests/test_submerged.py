@@ -171,17 +171,16 @@ def test_submerged_slide_with_k_epsilon_writes_its_end_off_the_write_interval(tm
 
 
 def test_diverging_coupled_run_is_stopped_within_one_coupling_interval(tmp_path, monkeypatch):
-    """A real blow-up: the packed bed coupled every 80 DEM steps without smoothing and without
-    the void fraction filter, which diverges within T ~ 1 and the preflight (bed coupling number)
-    refuses; the check is lifted here. (Every 40 steps diverged too before the drag took the
-    grains' other forces into its semi-implicit step; now that runs to T = 3.)"""
+    """A real blow-up: the packed bed coupled every 40 DEM steps without smoothing and without
+    the void fraction filter, which the stress map saw diverge at T ~ 1 and the preflight (bed
+    coupling number) refuses; the check is lifted here."""
     from cfdemrun.families.granular import fluid_plan
     from cfdemrun.errors import RunError
     from cfdemrun.families.granular.plan import make_plan
     from cfdemrun.engines.process import parse_thermo
 
     monkeypatch.setattr(fluid_plan, "MAX_BED_COUPLING", 1.0)
-    scene = submerged("fluid.coupling_interval=80", "fluid.smoothing_length=0", "fluid.void_fraction_relaxation_time=0",
+    scene = submerged("fluid.coupling_interval=40", "fluid.smoothing_length=0", "fluid.void_fraction_relaxation_time=0",
                       "end_T=3", "outputs.profiles_T=[0,2]")
     out = tmp_path / "run"
     with pytest.raises(RunError) as info:
@@ -195,7 +194,7 @@ def test_diverging_coupled_run_is_stopped_within_one_coupling_interval(tmp_path,
     assert f"at step {first_bad} exceeds" in msg, (msg, first_bad)
     # ... and stopped within the log reader's poll (0.2 s): a few CFD steps of this small case
     cfd_steps = (out / "log.release").read_text().count("\nTime = ")
-    assert cfd_steps <= first_bad // 80 + 10, (cfd_steps, first_bad)
+    assert cfd_steps <= first_bad // 40 + 10, (cfd_steps, first_bad)
     assert json.loads((out / "status.json").read_text())["state"] != "done"
 
 

@@ -28,7 +28,6 @@ demEngine::demEngine(const std::string& script, const std::string& logFile)
     tag_(nullptr),
     force_(nullptr),
     memo_(nullptr),
-    memoColumns_(0),
     step_(0)
 {
     // A serial OpenFOAM run does not start MPI, but LIGGGHTS needs it
@@ -190,7 +189,7 @@ double demEngine::variable(const std::string& name) const
 }
 
 
-double** demEngine::propertyArray(const char* name, bool required, int* columns) const
+double** demEngine::propertyArray(const char* name, bool required) const
 {
     LAMMPS_NS::LAMMPS* lmp = static_cast<LAMMPS_NS::LAMMPS*>(lmp_);
     LAMMPS_NS::Fix* fix = lmp->modify->find_fix_property
@@ -208,10 +207,6 @@ double** demEngine::propertyArray(const char* name, bool required, int* columns)
             << " script needs fix couple/cfd ... mpi and fix couple/cfd/force"
             << exit(FatalError);
     }
-    if (columns)
-    {
-        *columns = fix->size_peratom_cols;
-    }
     return fix->array_atom;
 }
 
@@ -226,7 +221,7 @@ void demEngine::refresh()
     radius_ = atom->radius;
     tag_ = atom->tag;
     force_ = propertyArray("dragforce", true);
-    memo_ = propertyArray("cfdemSolverVOFmemo", false, &memoColumns_);
+    memo_ = propertyArray("cfdemSolverVOFmemo", false);
     if (nLocal_ && !radius_)
     {
         FatalErrorInFunction

@@ -15,7 +15,7 @@
     it got there (the cloud's work balance). It must come before a
     reset_timestep after read_restart, so the script defines it, not this
     class:
-        fix memo all property/atom cfdemSolverVOFmemo vector no no no 0 0 0 0 0 0 0 0 0 0 0 0 0 0
+        fix memo all property/atom cfdemSolverVOFmemo vector no no no 0 0 0 0 0 0 0 0 0 0
 
     Counts the DEM steps (from the script's step: 0, or a restart's) and,
     after each run, runs the commands of its schedule (demEvents) now due.
@@ -49,17 +49,15 @@ class demEngine
     int* tag_;
     double** force_;
     double** memo_;
-    //- Values per atom in the memo (older scripts: 10, without the velocity)
-    int memoColumns_;
 
     //- DEM step: the script's after it is read (0, or a restart's), plus the steps run
     long step_;
 
     demEvents events_;
 
-    //- Per-atom array of a fix property/atom and its number of values per
-    //  atom; if there is none, stop or return nullptr
-    double** propertyArray(const char* name, bool required, int* columns = nullptr) const;
+    //- Per-atom array of a fix property/atom; if there is none, stop or
+    //  return nullptr
+    double** propertyArray(const char* name, bool required) const;
 
     //- Take the owned atoms' arrays again (after a run may have moved them)
     void refresh();
@@ -118,16 +116,9 @@ public:
     bool hasMemo() const { return memo_ != nullptr; }
 
     //- Atom i's memo: [0] 1 once set, [1-3] position, [4-6] drag,
-    //  [7-9] pressure force less buoyancy, [10-12] velocity, [13] 1 once
-    //  the velocity is set (all 0 for atoms new since, or after a restart)
+    //  [7-9] pressure force less buoyancy (0 for atoms new since)
     double* memo(int i) { return memo_[i]; }
-    static const int memoSize = 14;
-
-    //- Whether the memo has room for the velocity at the last exchange
-    bool hasVelocityMemo() const
-    {
-        return memo_ != nullptr && memoColumns_ >= memoSize;
-    }
+    static const int memoSize = 10;
 };
 
 } // End namespace Foam

@@ -228,13 +228,6 @@ void particleCloud::initialise()
 
     Info<< "Coupling: " << dem_.nGlobal() << " particle(s) at the start"
         << endl;
-    if (particleDensity_ > 0 && !dem_.hasVelocityMemo())
-    {
-        Info<< "Coupling: the DEM memo has no room for the velocity ("
-            << demEngine::memoSize << " values): the drag is semi-implicit"
-            << " without the other forces, its steady value short by"
-            << " 1 + beta dt/m" << endl;
-    }
 }
 
 
@@ -543,30 +536,17 @@ void particleCloud::computeForces
     const scalar couplingTime = couplingInterval_*dem_.timeStep();
     const vector g =
         mesh_.time().lookupObject<uniformDimensionedVectorField>("g").value();
-    // Per particle: the drag coefficient and the explicit part of the drag
-    // (the drag is beta (Uf - Up) + lagged), for the fluid's side
-    const label nb = 4;
-    ownedSide_.beta.assign(n*nb, 0.0);
-    const bool lagging = dem_.hasVelocityMemo();
+    ownedSide_.beta.assign(n, 0.0);
     label outside = 0;
     for (label i = 0; i < n; ++i)
     {
         double* f = dem_.force(i);
         double* memo = dem_.hasMemo() ? dem_.memo(i) : nullptr;
         const scalar* q = &ownedSide_.samples[i*nq];
-        const vector Up(dem_.v(i)[0], dem_.v(i)[1], dem_.v(i)[2]);
-        // What the last exchange left: its drag, the velocity then
-        const bool history = lagging && memo[13] > 0.5;
-        const vector lastDrag = history ? vector(memo[4], memo[5], memo[6]) : Zero;
-        const vector lastUp = history ? vector(memo[10], memo[11], memo[12]) : Zero;
         f[0] = f[1] = f[2] = 0;
-        for (label m = 4; memo && m < 10; ++m)
+        for (label m = 4; memo && m < demEngine::memoSize; ++m)
         {
             memo[m] = 0;
-        }
-        if (lagging)
-        {
-            memo[13] = 0;
         }
         if (q[9] < 0.5)
         {
@@ -582,36 +562,22 @@ void particleCloud::computeForces
           : vector(q[3], q[4], q[5]);
         const scalar rhoP = local ? q[13]/nc : q[7];
         const scalar muP = local ? q[14]/nc : q[8];
+        const vector Up(dem_.v(i)[0], dem_.v(i)[1], dem_.v(i)[2]);
         const scalar d = 2*dem_.radius(i);
         const scalar Vp = constant::mathematical::pi/6*pow3(d);
 
         scalar beta = drag_->beta(d, rhoP, muP, q[6], mag(Uf - Up));
-        vector lagged(Zero);
         if (particleDensity_ > 0)
         {
-            // Backward Euler over the coupling interval: the drag held
-            // constant for couplingInterval DEM steps is the one at the
-            // particle's velocity at the interval's end, Up + dt (drag +
-            // Fo)/m, so it can never carry the particle past the fluid
-            // (explicit drag oscillates, period two, once b = beta dt/m > 2
-            // in dense beds). Fo, the particle's other forces (gravity,
-            // pressure, contacts), is what the last interval's change of
-            // velocity says beyond its drag; without it the drag would be
-            // beta/(1 + b) (Uf - Up), a steady drag short by 1 + b (1.8 %
-            // on a settling 0.2 mm bead, 14 % in a packed bed of them).
-            const scalar b = beta*couplingTime/(particleDensity_*Vp);
-            if (history)
-            {
-                lagged = (b*lastDrag - beta*(Up - lastUp))/(1 + b);
-            }
-            beta /= 1 + b;
+            // Semi-implicit over the coupling interval: the drag held constant
+            // for couplingInterval DEM steps may at most bring the particle to
+            // the fluid's velocity, never past it (explicit drag oscillates,
+            // period two, once beta dt / m > 2 in dense beds). Both sides see
+            // the same coefficient, so momentum stays conserved.
+            beta /= 1 + beta*couplingTime/(particleDensity_*Vp);
         }
-        ownedSide_.beta[i*nb] = beta;
-        for (direction c = 0; c < 3; ++c)
-        {
-            ownedSide_.beta[i*nb + 1 + c] = lagged[c];
-        }
-        const vector drag(beta*(Uf - Up) + lagged);
+        ownedSide_.beta[i] = beta;
+        const vector drag(beta*(Uf - Up));
         const vector F(drag - Vp*gp);
         const vector pressure(-Vp*(gp - rhoP*g));
         for (direction c = 0; c < 3; ++c)
@@ -622,14 +588,6 @@ void particleCloud::computeForces
                 memo[4 + c] = drag[c];
                 memo[7 + c] = pressure[c];
             }
-            if (lagging)
-            {
-                memo[10 + c] = Up[c];
-            }
-        }
-        if (lagging)
-        {
-            memo[13] = 1;
         }
     }
     reduce(outside, sumOp<label>());
@@ -645,8 +603,8 @@ void particleCloud::computeForces
         return;
     }
     timer_.start(phaseTimer::EXCHANGE);
-    heldSide_.beta.resize(nHeld*nb);
-    map_.forward(map_.all(), ownedSide_.beta.data(), nb, heldSide_.beta.data(), false);
+    heldSide_.beta.resize(nHeld);
+    map_.forward(map_.all(), ownedSide_.beta.data(), 1, heldSide_.beta.data(), false);
     timer_.stop();
 
     timer_.start(phaseTimer::FORCES);
@@ -657,15 +615,13 @@ void particleCloud::computeForces
     {
         const double* row = heldRow(j);
         const vector Up(row[3], row[4], row[5]);
-        const double* b =
-            ownRow[j] >= 0 ? &ownedSide_.beta[ownRow[j]*nb] : &heldSide_.beta[j*nb];
-        const vector lagged(b[1], b[2], b[3]);
+        const scalar beta = ownRow[j] >= 0 ? ownedSide_.beta[ownRow[j]] : heldSide_.beta[j];
         for (label k = stencil_.start[j]; k < stencil_.start[j + 1]; ++k)
         {
             const label c = stencil_.cells[k];
-            const scalar w = share*weights_[k]/V[c];
-            K[c] += w*b[0];
-            KU[c] += w*(b[0]*Up - lagged);
+            const scalar b = share*beta*weights_[k]/V[c];
+            K[c] += b;
+            KU[c] += b*Up;
         }
     }
     timer_.stop();
