@@ -109,3 +109,17 @@ def test_fields_read_in_every_form_openfoam_writes(tmp_path, form):
     assert np.allclose(read_internal_scalar(d / "p", 4), 2.5)  # uniform: one value for every cell
     with pytest.raises(ValueError, match="5 cells"):
         read_internal_vector(d / "U", 5)
+
+
+@pytest.mark.parametrize("corners", [(1.0, 3.0, 5.0), (1.8, 1.8, 4.6)])
+def test_regime_fit_finds_the_corners_of_a_noisy_front(corners):
+    """A front that accelerates, runs steadily and stops (or one with no steady phase), sampled
+    every 0.1 T with the scatter a front of grains has (+/- 25 % of its peak speed)."""
+    from cfdemrun.post.regimes import fit_regimes
+    T = np.arange(0, 7.0, 0.1)
+    speed = 0.35 * np.interp(T, [0, corners[0], corners[1], corners[2]], [0, 1, 1, 0], right=0)
+    x = np.concatenate([[0], np.cumsum(0.5 * (speed[1:] + speed[:-1]) * np.diff(T))])
+    noisy = x + 0.25 * 0.35 * 0.1 * np.random.default_rng(7).standard_normal(len(T))
+    r = fit_regimes(T, noisy)
+    assert (r.accel_end_T, r.decel_start_T, r.stop_T) == pytest.approx(corners, abs=0.3)
+    assert r.peak_speed == pytest.approx(0.35, rel=0.15)
