@@ -150,8 +150,9 @@ def _contact_plot(path: Path, t, rel, speed, e, touching, t_c, title: str) -> No
 
 # ---- one bead from air into water, both drag laws --------------------------------------------------
 def bead_settling(out: Path, quick: bool) -> list[Check]:
-    """Terminal velocity against the drag law's, and the whole height history against an
-    integration of the same force model (gravity, buoyancy, drag, no added mass)."""
+    """Terminal velocity against the drag law's; the water entry (time, speed) and the whole height
+    and velocity histories against an integration of the same force model (gravity, buoyancy, drag,
+    no added mass)."""
     checks = []
     for law in ("DiFelice", "SchillerNaumann"):
         scene = SettleScene(drag_model=law, **({"end_time": 0.05, "write_interval": 0.025} if quick else {}))
@@ -159,14 +160,22 @@ def bead_settling(out: Path, quick: bool) -> list[Check]:
         s = bead.run(scene, run_dir, np=1, force=True, progress=False).summary
         figure = f"bead_{law}.png"
         v_t = s["terminal_velocity_analytic_m_s"]
-        pair = [Check("bead_settling", f"terminal velocity, {law}", s["terminal_velocity_measured_m_s"], v_t,
-                      0.97 * v_t, 1.03 * v_t, "m/s", f"{law} drag law, single sphere (analytic.py)", figure),
-                Check("bead_settling", f"height RMSE / release height, {law}", s["height_rmse_m"] / scene.release_height,
-                      0.0, 0.0, 0.02, "-", "the same force model integrated (analytic.fall), until the floor", figure)]
+        found = [Check("bead_settling", f"terminal velocity, {law}", s["terminal_velocity_measured_m_s"], v_t,
+                       0.97 * v_t, 1.03 * v_t, "m/s", f"{law} drag law, single sphere (analytic.py)", figure),
+                 Check("bead_settling", f"height RMSE / release height, {law}", s["height_rmse_m"] / scene.release_height,
+                       0.0, 0.0, 0.02, "-", "the same force model integrated (analytic.fall), until the floor", figure),
+                 Check("bead_settling", f"velocity RMSE / terminal velocity, {law}", s["velocity_rmse_m_s"] / v_t,
+                       0.0, 0.0, 0.05, "-", "the same force model integrated (analytic.fall), until the floor", figure)]
+        if law == "DiFelice":   # the fall through the air is the same for both laws
+            entry = [("water entry time", "entry_time_s", "entry_time_analytic_s", "s"),
+                     ("water entry speed", "impact_speed_m_s", "impact_speed_analytic_m_s", "m/s")]
+            found += [Check("bead_settling", what, s[key], s[ref], 0.99 * s[ref], 1.01 * s[ref], unit,
+                            "the fall through the air integrated (analytic.fall): 1 %", figure)
+                      for what, key, ref, unit in entry]
         trajectory_plot(out / figure, np.loadtxt(run_dir / "trajectory.csv", delimiter=",", skiprows=1),
-                        scene.water_depth, v_t, f"cfdemSolverVOF, {law}", band=(pair[0].low, pair[0].high),
-                        title=_verdicts(pair))
-        checks += pair
+                        scene.water_depth, v_t, f"cfdemSolverVOF, {law}", band=(found[0].low, found[0].high),
+                        title=f"{sum(c.passed for c in found)} of {len(found)} PASS; " + _verdicts(found[:1]))
+        checks += found
     return checks
 
 
@@ -184,13 +193,18 @@ REPOSE_DEG = (22.0, 25.5)
 DURATION_T = (3.0, 2.5 * math.sqrt(2.0))
 
 
+# The small column (3 x 1.5 cm, 2.4 k beads) of the quick cases; submerged, in a 4 cm tank under 2.5 cm of water
+SMALL_COLUMN = ["geometry.column_length=0.03", "geometry.column_height=0.015", "geometry.tank_length=0.09",
+                "numerics.settle_time=0.12"]
+SMALL_SUBMERGED = SMALL_COLUMN + ["outputs.velocity_T=[2]", "outputs.forces_T=[2]", "fluid.tank_height=0.04",
+                                  "fluid.water_depth=0.025"]
+NO_PICTURES = ["outputs.vtk=false", "outputs.plots=false"]
+
+
 def dry_collapse(out: Path, quick: bool) -> list[Check]:
     """The collapse preset (a = 0.5) until at rest: quick, the small 3 x 1.5 cm column (2.4 k
     beads); full, the thesis's 9.75 x 4.9 cm (25 k beads)."""
-    sets = ["outputs.vtk=false", "outputs.plots=false"]
-    if quick:
-        sets += ["geometry.column_length=0.03", "geometry.column_height=0.015", "geometry.tank_length=0.09",
-                 "numerics.settle_time=0.12", "outputs.profiles_T=[0,2,4]"]
+    sets = NO_PICTURES + (SMALL_COLUMN + ["outputs.profiles_T=[0,2,4]"] if quick else [])
     scene = build_scene(apply_sets(load_preset("collapse"), sets))
     s = granular.run(scene, out / "run", np=2, force=True, progress=False).summary
     a = s["aspect_ratio"]
@@ -238,7 +252,7 @@ def _regime_checks(case: str, regimes: dict, figure: str) -> list[Check]:
 def dry_slide(out: Path, quick: bool) -> list[Check]:
     """The slide preset (9.2 k beads on the 45 degree incline) until at rest: the runout curve, the
     regime boundaries of its front against the thesis's, every grain kept."""
-    scene = build_scene(apply_sets(load_preset("slide"), ["outputs.vtk=false", "outputs.plots=false"]))
+    scene = build_scene(apply_sets(load_preset("slide"), NO_PICTURES))
     s = granular.run(scene, out / "run", np=2, force=True, progress=False).summary
     figure = "dry_slide.png"
     checks = _regime_checks("dry_slide", s["front_regimes"], figure) + [
@@ -252,8 +266,8 @@ def dry_slide(out: Path, quick: bool) -> list[Check]:
     ax.set_xlabel("T = t / sqrt(h_g / g)")
     ax.set_ylabel("(l - l_g) / l_g")
     ax.legend(fontsize=7, loc="lower right")
-    ax.set_title(f"dry slide: final runout {s['final_runout']:.3g}, at rest from T = {s['rest']['time_of_rest_T']:.3g}; "
-                 f"regime boundaries {sum(c.passed for c in checks[:2])} of 2 PASS", fontsize=8)
+    ax.set_title(f"dry slide: final runout {s['final_runout']:.3g}, at rest from T = "
+                 f"{s['rest']['time_of_rest_T']:.3g}; regime boundaries {sum(c.passed for c in checks[:2])} of 2 PASS", fontsize=8)
     _save(plt, fig, out / figure)
     return checks
 
@@ -579,8 +593,6 @@ SUBMERGED_TO_DRY_RUNOUT = (1 - 0.157, 1 + 0.157)
 WALL_FRICTION = ("the submerged preset's wall friction is 0.1 (the thesis's fit: water lowers it), the dry one's 0.4: "
                  "the submerged base slides; with 0.1 the dry column runs out 2.0 (ratio 0.46), so the ratio measures "
                  "the wall friction more than the water")
-SMALL_COLUMN = ["geometry.column_length=0.03", "geometry.column_height=0.015", "geometry.tank_length=0.09",
-                "numerics.settle_time=0.12", "outputs.vtk=false", "outputs.plots=false"]
 
 
 def submerged_collapse(out: Path, quick: bool) -> list[Check]:
@@ -588,11 +600,8 @@ def submerged_collapse(out: Path, quick: bool) -> list[Check]:
     until at rest: the submerged runout against the published law and the dry one, and when each
     comes to rest."""
     runs, caps = {}, {}
-    for name, preset, sets in (("dry", "collapse", ["outputs.profiles_T=[0,2,4]"]),
-                               ("submerged", "collapse_submerged",
-                                ["outputs.profiles_T=[0,2,4]", "outputs.velocity_T=[2]", "outputs.forces_T=[2]",
-                                 "fluid.tank_height=0.04", "fluid.water_depth=0.025"])):
-        scene = build_scene(apply_sets(load_preset(preset), SMALL_COLUMN + sets))
+    for name, preset, sets in (("dry", "collapse", SMALL_COLUMN), ("submerged", "collapse_submerged", SMALL_SUBMERGED)):
+        scene = build_scene(apply_sets(load_preset(preset), NO_PICTURES + sets + ["outputs.profiles_T=[0,2,4]"]))
         runs[name] = granular.run(scene, out / name, np=2, force=True, progress=False).summary
         caps[name] = scene.rest.max_T
     dry, wet = runs["dry"], runs["submerged"]
@@ -611,8 +620,8 @@ def submerged_collapse(out: Path, quick: bool) -> list[Check]:
               "Bougouin & Lacaze 2018: lambda 2.7 +/- 0.3, dry and inertial alike", figure,
               known_failure=WALL_FRICTION),
         Check("submerged_collapse", "time of rest, submerged", rest["submerged"], rest["dry"], rest["dry"],
-              caps["submerged"], "T", "later than the dry column's (the thesis: decelerating from T ~ 8 against 3 dry), before the cap",
-              figure),
+              caps["submerged"], "T", "later than the dry column's (the thesis: decelerating from T ~ 8 against "
+              "3 dry), before the cap", figure),
     ]
     _submerged_plot(out / figure, out, checks, a, rest)
     return checks
@@ -623,7 +632,8 @@ def _submerged_plot(path: Path, out: Path, checks: list[Check], a: float, rest: 
     fig, ax = plt.subplots(figsize=(6, 3.5))
     for k, name in enumerate(("dry", "submerged")):
         runout = pd.read_csv(out / name / "runout.csv")
-        ax.plot(runout["T"], runout["runout"], color=f"C{k}", label=f"{name} (LIGGGHTS{'' if k == 0 else ' + cfdemSolverVOF'})")
+        ax.plot(runout["T"], runout["runout"], color=f"C{k}",
+                label=f"{name} (LIGGGHTS{' + cfdemSolverVOF' if k else ''})")
         ax.axvline(rest[name], color=f"C{k}", lw=0.8, ls=":", label=f"{name} at rest from T = {rest[name]:.3g}")
     ax.axhspan(RUNOUT_LAMBDA[0] * a, RUNOUT_LAMBDA[1] * a, color="C1", alpha=0.15,
                label=f"published final runout, lambda a, a = {a:.2f}")
@@ -638,10 +648,7 @@ def _submerged_plot(path: Path, out: Path, checks: list[Check], a: float, rest: 
 def submerged_conservation(out: Path, quick: bool) -> list[Check]:
     """The small submerged collapse (2,451 beads, 36 x 16 cells) on 2 ranks: no grain lost, and
     the water volume sum(eps alpha1 V) that the eps-weighted VOF transport conserves."""
-    sets = ["geometry.column_length=0.03", "geometry.column_height=0.015", "geometry.tank_length=0.09",
-            "numerics.settle_time=0.12", "end_T=2" if quick else "end_T=8", "outputs.profiles_T=[0,1,2]",
-            "outputs.velocity_T=[2]", "outputs.forces_T=[2]", "outputs.vtk=false", "outputs.plots=false",
-            "fluid.tank_height=0.04", "fluid.water_depth=0.025"]
+    sets = NO_PICTURES + SMALL_SUBMERGED + ["end_T=2" if quick else "end_T=8", "outputs.profiles_T=[0,1,2]"]
     scene = build_scene(apply_sets(load_preset("collapse_submerged"), sets))
     s = granular.run(scene, out / "run", np=2, force=True, progress=False).summary
     p, regime = s["particles"], s["regime"]
@@ -662,7 +669,7 @@ def submerged_conservation(out: Path, quick: bool) -> list[Check]:
 
 REGISTRY = [
     Case("dem_contact", "DEM contact: two beads head on, restitution and contact time against Hertz", dem_contact),
-    Case("bead_settling", "one bead from air into water: terminal velocity and height history, both drag laws",
+    Case("bead_settling", "one bead from air into water: entry, terminal velocity, height and velocity histories, both drag laws",
          bead_settling),
     Case("dry_collapse", "dry collapse (LIGGGHTS) until at rest: runout, height, flank angle and duration "
          "against the published laws", dry_collapse),

@@ -133,20 +133,33 @@ def compare(scene: SettleScene, traj: np.ndarray) -> dict:
     if window.sum() < 5:
         raise RunError("too few samples in the settling window; run longer")
     v_meas = float(-np.mean(w[window]))
-    entry_ref = np.nonzero(z_ref < scene.water_depth)[0]
+    entry, entry_ref = _crossing(t, z, w, scene.water_depth), _crossing(t, z_ref, w_ref, scene.water_depth)
+    # until the ODE bead (which has no floor) would touch the bottom
+    free = z_ref > scene.diameter / 2
     return {
         "drag_law": law,
         "terminal_velocity_analytic_m_s": v_t,
         "terminal_velocity_measured_m_s": v_meas,
         "terminal_velocity_rel_error": (v_meas - v_t) / v_t,
         "relaxation_time_s": tau,
-        "entry_time_s": float(t_entry),
-        "entry_time_analytic_s": float(t[entry_ref[0]]) if len(entry_ref) else math.nan,
-        "impact_speed_m_s": float(-w[below[0]]),
-        # until the ODE bead (which has no floor) would touch the bottom
-        "height_rmse_m": float(np.sqrt(np.mean((z - z_ref)[z_ref > scene.diameter / 2] ** 2))),
+        "entry_time_s": entry[0],
+        "entry_time_analytic_s": entry_ref[0],
+        "impact_speed_m_s": entry[1],
+        "impact_speed_analytic_m_s": entry_ref[1],
+        "height_rmse_m": float(np.sqrt(np.mean((z - z_ref)[free] ** 2))),
+        "velocity_rmse_m_s": float(np.sqrt(np.mean((w - w_ref)[free] ** 2))),
         "window_s": [float(t[window][0]), float(t[window][-1])],
     }
+
+
+def _crossing(t: np.ndarray, z: np.ndarray, w: np.ndarray, level: float) -> tuple[float, float]:
+    """When the centre first passes below level, and its speed then (linear between samples)."""
+    below = np.nonzero(z < level)[0]
+    if len(below) == 0 or below[0] == 0:
+        return math.nan, math.nan
+    i = below[0]
+    f = (z[i - 1] - level) / (z[i - 1] - z[i])
+    return float(t[i - 1] + f * (t[i] - t[i - 1])), float(-(w[i - 1] + f * (w[i] - w[i - 1])))
 
 
 def read_stats(case_dir: Path) -> np.ndarray:
