@@ -165,7 +165,8 @@ def bead_settling(out: Path, quick: bool) -> list[Check]:
                  Check("bead_settling", f"height RMSE / release height, {law}", s["height_rmse_m"] / scene.release_height,
                        0.0, 0.0, 0.02, "-", "the same force model integrated (analytic.fall), until the floor", figure),
                  Check("bead_settling", f"velocity RMSE / terminal velocity, {law}", s["velocity_rmse_m_s"] / v_t,
-                       0.0, 0.0, 0.05, "-", "the same force model integrated (analytic.fall), until the floor", figure)]
+                       0.0, 0.0, 0.05, "-", "the same force model integrated (analytic.fall), until 2 cells and a "
+                       "diameter above the floor", figure)]
         if law == "DiFelice":   # the fall through the air is the same for both laws
             entry = [("water entry time", "entry_time_s", "entry_time_analytic_s", "s"),
                      ("water entry speed", "impact_speed_m_s", "impact_speed_analytic_m_s", "m/s")]
@@ -669,8 +670,8 @@ def submerged_conservation(out: Path, quick: bool) -> list[Check]:
 
 REGISTRY = [
     Case("dem_contact", "DEM contact: two beads head on, restitution and contact time against Hertz", dem_contact),
-    Case("bead_settling", "one bead from air into water: entry, terminal velocity, height and velocity histories, both drag laws",
-         bead_settling),
+    Case("bead_settling", "one bead from air into water: entry, terminal velocity, height and velocity histories, "
+         "both drag laws", bead_settling),
     Case("dry_collapse", "dry collapse (LIGGGHTS) until at rest: runout, height, flank angle and duration "
          "against the published laws", dry_collapse),
     Case("dry_slide", "dry slide (LIGGGHTS) until at rest: runout curve and its regimes against the thesis",

@@ -134,8 +134,10 @@ def compare(scene: SettleScene, traj: np.ndarray) -> dict:
         raise RunError("too few samples in the settling window; run longer")
     v_meas = float(-np.mean(w[window]))
     entry, entry_ref = _crossing(t, z, w, scene.water_depth), _crossing(t, z_ref, w_ref, scene.water_depth)
-    # until the ODE bead (which has no floor) would touch the bottom
+    # until the ODE bead (which has no floor) would touch the bottom; the speed away from the floor's
+    # cushion of water (the settling window's 2 cells and a diameter), which the ODE does not have
     free = z_ref > scene.diameter / 2
+    aloft = (z > 2 * scene.cell + scene.diameter) & (z_ref > 2 * scene.cell + scene.diameter)
     return {
         "drag_law": law,
         "terminal_velocity_analytic_m_s": v_t,
@@ -147,7 +149,7 @@ def compare(scene: SettleScene, traj: np.ndarray) -> dict:
         "impact_speed_m_s": entry[1],
         "impact_speed_analytic_m_s": entry_ref[1],
         "height_rmse_m": float(np.sqrt(np.mean((z - z_ref)[free] ** 2))),
-        "velocity_rmse_m_s": float(np.sqrt(np.mean((w - w_ref)[free] ** 2))),
+        "velocity_rmse_m_s": float(np.sqrt(np.mean((w - w_ref)[aloft] ** 2))),
         "window_s": [float(t[window][0]), float(t[window][-1])],
     }
 
