@@ -230,7 +230,8 @@ def dry_collapse(out: Path, quick: bool) -> list[Check]:
     ]
     if not quick:
         checks += _regime_checks("dry_collapse", s["front_regimes"], figure)
-    _runout_plot(out / figure, runout, checks[:1] + checks[3:4], a, duration, None if quick else s["front_regimes"])
+    _runout_plot(out / figure, runout, checks[:1] + checks[3:4] + checks[5:], a, duration,
+                 None if quick else s["front_regimes"])
     return checks
 
 
@@ -296,7 +297,9 @@ def _runout_plot(path: Path, runout: pd.DataFrame, checks: list[Check], a: float
     ax.set_xlabel("T = t / sqrt(h0 / g)")
     ax.set_ylabel("(L - l0) / l0")
     ax.legend(fontsize=7, loc="lower right")
-    ax.set_title("dry collapse: " + "; ".join(f"{c.quantity.split(' (')[0]} {c.measured:.3g} "
+    short = {"final runout": "runout", "flow duration": "duration", "end of the acceleration": "accel. ends",
+             "start of the deceleration": "decel. starts"}
+    ax.set_title("dry collapse: " + "; ".join(f"{short[c.quantity.split(' (')[0]]} {c.measured:.3g} "
                                               f"{'PASS' if c.passed else 'FAIL'}" for c in checks), fontsize=8)
     _save(plt, fig, path)
 
@@ -556,9 +559,9 @@ def _fluidisation_plot(path: Path, runs: dict[str, pd.DataFrame], checks: list[C
     ax.set_xlabel("superficial velocity [mm/s]")
     ax.set_ylabel("pressure drop across the bed [Pa]")
     ax.legend(fontsize=6)
-    passed = sum(c.passed for c in checks)
-    ax.set_title(f"fluidisation: {passed} of {len(checks)} checks PASS (known failures: Di Felice in a packed bed)",
-                 fontsize=9)
+    passed, known = sum(c.passed for c in checks), sum(bool(c.known_failure) and not c.passed for c in checks)
+    ax.set_title(f"fluidisation: {passed} of {len(checks)} checks PASS; {known} known failures (Di Felice in a "
+                 f"packed bed)", fontsize=9)
     _save(plt, fig, path)
 
 
