@@ -31,8 +31,8 @@ def test_a_packed_bed_resists_the_flow_as_ergun_says(steps):
     rows, _ = steps
     packed = rows[4e-4]
     expected = ergun(4e-4, packed["bed_void_fraction"], packed["bed_height_m"], CASE.diameter, CASE.water)
-    # the looser layer along the walls of a 15 d column carries part of the flow: 0.83 here,
-    # 0.91 at 22 d (docs/validation)
+    # 0.83 here, 0.82 in the validation's 22 d column: below Ergun for a reason still open
+    # (docs/physics.md, drag laws); the band holds it there and fails a lost factor
     assert 0.75 * expected < packed["dp_Pa"] < 1.1 * expected
 
 

@@ -168,9 +168,9 @@ class FluidisedBedScene(SuspensionScene):
     the column is full of water and open at the top."""
 
     name: Literal["fluidise"] = "fluidise"
-    # 22 diameters wide: the looser layer of beads along the side walls carries part of the flow past
-    # the bed. Packed-bed pressure drop / Ergun (Gidaspow drag, 0.4 mm/s): 0.83 in a 3 mm column
-    # (15 d), 0.91 in this one.
+    # 22 diameters wide, nearer the unbounded bed Ergun describes. Packed-bed pressure drop / Ergun
+    # (Gidaspow drag, 0.4 mm/s): 0.83 in a 3 mm column (15 d); 0.82 (the stepped inflow) to 0.91 (a
+    # single step) in this one: the walls are not what keeps it below Ergun.
     box: tuple[float, float, float] = (4.5e-3, 4.5e-3, 6e-3)
     water_depth: float = Field(6e-3, gt=0, le=1.0, description="the whole column: no air")
     n_particles: int = Field(2700, ge=1, le=100_000)
