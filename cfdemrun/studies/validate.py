@@ -442,24 +442,26 @@ def _surge_front(out: Path, s: dict, missing: str) -> list[Check]:
     and at the wall (sensor-1 impact onset), simulated against measured."""
     level = dambreak_reference.ARRIVAL_HSTAR
     gate_x, wall_x, height = s["front"]["gate_x_m"], s["front"]["wall_x_m"], s["front"]["H_m"]
-    checks = [Check("dambreak_lobovsky", f"surge front arrival at {probe} (x = {row['x_m']} m, level > {level:g} H)",
-                    row["arrival_T"] or math.nan, row.get("measured_arrival_T") or math.nan,
-                    (row.get("measured_arrival_T") or math.nan) - ARRIVAL_DT,
-                    (row.get("measured_arrival_T") or math.nan) + ARRIVAL_DT, "T",
-                    "Lobovsky et al. 2014 wave probes, mean of the campaigns; +/- half the gate's opening time"
-                    + (f"; {missing}" if missing else ""), "surge_front.png")
-              for probe, row in s["water_levels"].items() if row["x_m"] > gate_x]
+    note = f"; {missing}" if missing else ""
+
+    def arrival(what: str, simulated, measured, source: str) -> Check:
+        simulated, measured = simulated or math.nan, measured or math.nan
+        return Check("dambreak_lobovsky", f"surge front arrival at {what}", simulated, measured,
+                     measured - ARRIVAL_DT, measured + ARRIVAL_DT, "T",
+                     f"{source}; +/- half the gate's opening time{note}", "surge_front.png")
+
+    probes = {name: row for name, row in s["water_levels"].items() if row["x_m"] > gate_x}
+    checks = [arrival(f"{name} (x = {row['x_m']} m, level > {level:g} H)", row["arrival_T"],
+                      row.get("measured_arrival_T"), "Lobovsky et al. 2014 wave probes, mean of the campaigns")
+              for name, row in probes.items()]
     s1 = s["pressure"]["S1"]
-    wall = s1.get("measured_onset_T") or math.nan
-    checks.append(Check("dambreak_lobovsky", f"surge front arrival at the wall (sensor-1 p* > "
-                        f"{dambreak_reference.ONSET_PSTAR:g})", s1["onset_T"] or math.nan, wall, wall - ARRIVAL_DT,
-                        wall + ARRIVAL_DT, "T", "Lobovsky et al. 2014, the measured single run; +/- half the gate's "
-                        "opening time" + (f"; {missing}" if missing else ""), "surge_front.png"))
+    checks.append(arrival(f"the wall (sensor-1 p* > {dambreak_reference.ONSET_PSTAR:g})", s1["onset_T"],
+                          s1.get("measured_onset_T"), "Lobovsky et al. 2014, the measured single run"))
     front = pd.read_csv(out / "run" / "front.csv")
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(6, 3.5))
     ax.plot(front["T"], front["front_star"], label="interFoam, 5 mm cells: alpha = 0.5 on the floor")
-    xs = [row["x_m"] for row in s["water_levels"].values() if row["x_m"] > gate_x] + [wall_x]
+    xs = [row["x_m"] for row in probes.values()] + [wall_x]
     ax.errorbar([c.reference for c in checks], np.array(xs) / height, xerr=ARRIVAL_DT, fmt="ks", ms=4,
                 label="Lobovsky 2014: arrival at the probes and the wall, +/- band")
     ax.plot([c.measured for c in checks], np.array(xs) / height, "C0o", mfc="none", label="simulated arrival")
