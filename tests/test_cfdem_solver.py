@@ -53,8 +53,10 @@ def test_reference_terminal_velocity_matches_refdata():
     assert v == pytest.approx(0.0211259, rel=1e-4)
 
 
-def test_serial_terminal_velocity_within_3_percent(serial):
-    assert abs(serial["terminal_velocity_rel_error"]) < 0.03, serial
+def test_serial_terminal_velocity_within_1_percent(serial):
+    # -0.25 % with the drag at the faces; +1.8 % with the cell form, whose cell velocity drifts
+    # from the flux around the bead
+    assert abs(serial["terminal_velocity_rel_error"]) < 0.01, serial
     # it did fall through air first and entered the water near the free-fall time
     assert serial["entry_time_s"] == pytest.approx(serial["entry_time_analytic_s"], abs=2e-3)
 

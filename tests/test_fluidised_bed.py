@@ -1,7 +1,7 @@
 """cfdemSolverVOF, water pushed up through a bed of beads (Gidaspow drag: Ergun in the packed bed).
 A 3 x 3 mm column (15 diameters; the validation's fluidisation case uses 22): ~1,200 beads of
 0.2 mm settle onto a grid, then the water enters through the floor at 0.4 mm/s (packed, half of
-u_mf) and at 5 mm/s (fluidised), ~90 s on one core.
+u_mf) and at 5 mm/s (fluidised), ~2 min on one core.
 """
 import shutil
 
@@ -18,7 +18,7 @@ pytestmark = [
 ]
 
 CASE = FluidisedBedScene(box=(3e-3, 3e-3, 6e-3), n_particles=1300, drag_model="Gidaspow",
-                         velocities=(4e-4, 5e-3), end_time=0.41)
+                         velocities=(4e-4, 5e-3), end_time=0.56)
 
 
 @pytest.fixture(scope="module")
@@ -31,9 +31,16 @@ def test_a_packed_bed_resists_the_flow_as_ergun_says(steps):
     rows, _ = steps
     packed = rows[4e-4]
     expected = ergun(4e-4, packed["bed_void_fraction"], packed["bed_height_m"], CASE.diameter, CASE.water)
-    # 0.83 here, 0.82 in the validation's 22 d column: below Ergun for a reason still open
-    # (docs/physics.md, drag laws); the band holds it there and fails a lost factor
-    assert 0.75 * expected < packed["dp_Pa"] < 1.1 * expected
+    # The drag at the faces (face_drag, the bead scenes' default); the cell form gave 0.83
+    assert 0.9 * expected < packed["dp_Pa"] < 1.1 * expected
+
+
+def test_the_beads_feel_the_force_the_fluid_loses(steps):
+    # Momentum: the fluid's force on the beads (less their buoyancy) is the pressure drop times
+    # the area, packed and fluidised (a face form whose drag and velocity disagreed gave 0.83)
+    rows, _ = steps
+    for row in rows.values():
+        assert row["fluid_force_Pa"] == pytest.approx(row["dp_Pa"], rel=0.05), row
 
 
 def test_a_fluidised_bed_is_carried_by_the_pressure_drop(steps):

@@ -480,7 +480,10 @@ def _surge_front(out: Path, s: dict, missing: str) -> list[Check]:
 # thesis's law and the coupled scenes' default, runs beside it for what it gives a dense bed.
 FLUIDISATION_LAWS = ("Gidaspow", "DiFelice")
 DENSE_DRAG = ("Di Felice's voidage function eps^-chi with the fluid's eps grad p gives a packed bed of eps "
-              "0.475 about 0.65 of Ergun's drag (the 0.2 mm beads at Re 0.1)")
+              "0.47 about 0.75 of Ergun's drag (the 0.2 mm beads at Re 0.1)")
+# The fluid's force on the beads against the pressure drop times the area: the exchange keeps
+# momentum within this (the beads see the fluid of the last step: a few % while the bed moves)
+MOMENTUM_BAND = 0.05
 
 
 def ergun(u: float, eps: float, height: float, d: float, fluid) -> float:
@@ -537,6 +540,10 @@ def _fluidisation_checks(scene: FluidisedBedScene, s: dict, law: str) -> tuple[l
             checks.append(Check("fluidisation", f"fluidised-bed pressure drop at u = {r.u_m_s * 1e3:g} mm/s ({law})",
                                 r.dp_Pa, weight, 0.95 * weight, 1.05 * weight, "Pa",
                                 f"the bed's buoyant weight per area, {s['particles_first']} beads", figure))
+        checks.append(Check("fluidisation", f"fluid force on the beads / pressure drop at u = {r.u_m_s * 1e3:g} mm/s "
+                            f"({law})", r.fluid_force_Pa / r.dp_Pa, 1.0, 1 - MOMENTUM_BAND, 1 + MOMENTUM_BAND, "-",
+                            "momentum: the force on the beads (less their buoyancy) equals the pressure drop "
+                            "times the area", figure))
     checks.append(Check("fluidisation", f"minimum fluidisation velocity ({law})", u_mf, u_ergun,
                         0.8 * min(u_ergun, u_wy), 1.2 * max(u_ergun, u_wy), "m/s",
                         f"Ergun at the settled bed (eps = {eps0:.3f}): {u_ergun * 1e3:.3g} mm/s; Wen & Yu 1966: "

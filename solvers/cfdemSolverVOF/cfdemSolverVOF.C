@@ -67,7 +67,7 @@ int main(int argc, char *argv[])
         // then sees the new void fraction and Ksl
         if (cloud.couplingDue())
         {
-            cloud.evolve(U, p, rho, mixture.mu()());
+            cloud.evolve(faceDrag ? Useen : U, p, rho, mixture.mu()());
         }
 
         while (pimple.loop())

@@ -113,6 +113,20 @@ label pRefCell = 0;
 scalar pRefValue = 0.0;
 setRefCell(p, p_rgh, pimple.dict(), pRefCell, pRefValue);
 
+// How the drag enters the face flux and the cell velocity: see pEqn.H. Each
+// case says which (no default: the two give different pressure drops)
+const bool faceDrag(pimple.dict().get<bool>("faceDrag"));
+// The fluid velocity the particles' drag sees with faceDrag (pEqn.H); U until
+// the first pressure solve, also when a run resumes
+volVectorField Useen
+(
+    IOobject("Useen", runTime.timeName(), mesh,
+        IOobject::NO_READ, IOobject::NO_WRITE),
+    U
+);
+Info<< "Drag in the pressure equation: "
+    << (faceDrag ? "at the faces, U from the flux" : "in the cells' 1/A") << nl << endl;
+
 if (p_rgh.needReference())
 {
     p += dimensionedScalar

@@ -4,10 +4,27 @@
 {
     const volScalarField rAU("rAU", 1.0/UEqn.A());
     const surfaceScalarField epsf("epsf", fvc::interpolate(voidfraction));
-    const surfaceScalarField DpFree
+    // The face's 1/A. With faceDrag the drag enters it at the face, as the
+    // resistance to the superficial flux Ksl/eps^2 interpolated: each cell's
+    // drag split between its faces, so that the bed's pressure drop is the
+    // sum of its cells' (Darcy's law in series). The particles then see the
+    // velocity whose drag sums to what the faces take from the fluid (Useen,
+    // below). The cell form (1/A interpolated with Ksl inside) lets the cell
+    // velocity drift from the face flux wherever Ksl jumps from cell to cell:
+    // by up to 40 % in a packed bed, whose pressure drop then came out 0.82
+    // of Ergun's with Ergun's own drag law, and a bead settled 1.8 % too fast.
+    const surfaceScalarField rAUf
     (
-        "DpFree", sqr(epsf)*fvc::interpolate(rAU)
+        "rAUf",
+        faceDrag
+      ? 1.0
+       /(
+            fvc::interpolate(UEqn.A() - Ksl)
+          + sqr(epsf)*fvc::interpolate(Ksl/sqr(voidfraction))
+        )
+      : fvc::interpolate(rAU)
     );
+    const surfaceScalarField DpFree("DpFree", sqr(epsf)*rAUf);
 
     // Zero on the gate's faces: no flux through the plate. DpFree, never
     // zero, is the one to divide by.
@@ -23,6 +40,15 @@
     );
 
     surfaceScalarField phiHbyA("phiHbyA", epsf*fvc::flux(HbyA) + phig);
+    if (faceDrag)
+    {
+        // H over the face's own A on the inner faces; the patches keep
+        // HbyA's values, which carry the velocity boundary conditions
+        phiHbyA.primitiveFieldRef() =
+            epsf.primitiveField()*rAUf.primitiveField()
+           *(fvc::interpolate(UEqn.H())().primitiveField() & mesh.Sf().primitiveField())
+          + phig.primitiveField();
+    }
     gate.block(phiHbyA);
 
     if (p_rgh.needReference())
@@ -48,9 +74,21 @@
         {
             phi = phiHbyA - p_rghEqn.flux();
             p_rgh.relax();
-            U = HbyA
-              + rAU*voidfraction
-               *fvc::reconstruct((phig - p_rghEqn.flux())/DpFree);
+            if (faceDrag)
+            {
+                // The cell velocity the flux carries; and the one the
+                // particles see: the faces' eps_f phi shared out so that
+                // sum Ksl Useen V is the faces' drag on the fluid (the two
+                // are the same where eps is uniform)
+                U = fvc::reconstruct(phi)/voidfraction;
+                Useen = fvc::reconstruct(epsf*phi)/sqr(voidfraction);
+            }
+            else
+            {
+                U = HbyA
+                  + rAU*voidfraction
+                   *fvc::reconstruct((phig - p_rghEqn.flux())/DpFree);
+            }
             U.correctBoundaryConditions();
         }
     }

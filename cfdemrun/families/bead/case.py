@@ -15,6 +15,7 @@ TEMPLATE_DIRS = {"settle": ["cfdem/settle"], "suspension": ["cfdem/settle", "cfd
                  "fluidise": ["cfdem/settle", "cfdem/suspension", "cfdem/fluidise"]}
 TRAJECTORY = "particle_trajectory.dat"   # settle: t, z, w of the bead (LIGGGHTS fix print)
 STATS = "particle_stats.dat"             # suspension: t, n, z_mean, z_max, v_max, vz and count in the layer's middle slab
+FLUID_FORCE = "fluid_force.dat"          # fluidised bed: t, the fluid's z force on all the beads [N]
 
 
 def context(scene: BeadScene, plan: BeadPlan) -> dict:
@@ -41,6 +42,7 @@ def context(scene: BeadScene, plan: BeadPlan) -> dict:
         "divided_max_ratio": 1.0,
         "smoothing_radius": scene.smoothing_radius,
         "drag_model": scene.drag_model,
+        "face_drag": scene.face_drag,
         "void_fraction_min": scene.void_fraction_min,
         "two_way": scene.two_way,
         "skin": scene.diameter,
@@ -66,6 +68,7 @@ def context(scene: BeadScene, plan: BeadPlan) -> dict:
             "stats_file": STATS,
             "mid_z": [scene.fill_z[0] + f * (scene.fill_z[1] - scene.fill_z[0]) for f in (0.4, 0.6)],
             "floor_z": getattr(scene, "grid_z", 0.0),
+            "force_file": FLUID_FORCE if isinstance(scene, FluidisedBedScene) else "",
         }
     if isinstance(scene, FluidisedBedScene):
         ctx |= {"inflow": scene.inflow_table(), "probe_every": 1,

@@ -15,7 +15,7 @@ from cfdemrun.io.logs import peak_memory, read_timing, water_volumes
 from cfdemrun.physics import G
 
 from . import analytic
-from .case import STATS, TRAJECTORY
+from .case import FLUID_FORCE, STATS, TRAJECTORY
 from .plan import BeadPlan
 from .plot import trajectory_plot
 from .scene import BeadScene, FluidisedBedScene, SettleScene, SuspensionScene
@@ -78,22 +78,29 @@ def _suspension(scene: SuspensionScene, out: Path) -> dict:
 
 def _fluidise(scene: FluidisedBedScene, out: Path) -> dict:
     """Per inflow step: the pressure drop p_rgh(below) - p_rgh(above) averaged over the step's
-    second half (fluidisation.csv), the bed's height and its mean void fraction; and the bed before
+    second half (fluidisation.csv), the fluid's force on the beads over the same half, the bed's
+    height and its mean void fraction; and the bed before
     the flow: its height, and the buoyant weight per area it puts on the grid. A bed of height H
     on the grid has its beads' mean height at grid_z + H / 2."""
     t, p, _ = read_probes(out, "bedPressure", "p_rgh")
     stats = read_stats(out)
+    force = read_print_file(out / FLUID_FORCE, "fluid force on the beads")
     dp = p[:, 0] - p[:, 1]
     area = scene.box[0] * scene.box[1]
     n = float(stats[0, 1])
     v_p = math.pi / 6 * scene.diameter ** 3
     weight = n * v_p * (scene.density - scene.water.rho) * G / area
+    # The fluid's force on the beads less their hydrostatic buoyancy, per area: the pressure drop
+    # times the area when the exchange keeps momentum
+    lift = (force[:, 1] - n * v_p * scene.water.rho * G) / area
     rows, start = [], scene.settle_time
     for u in scene.velocities:
         half = (t >= start + scene.step_time / 2) & (t <= start + scene.step_time)
         at = (stats[:, 0] >= start + scene.step_time / 2) & (stats[:, 0] <= start + scene.step_time)
+        on = (force[:, 0] >= start + scene.step_time / 2) & (force[:, 0] <= start + scene.step_time)
         top = 2 * (float(np.mean(stats[at, 2])) - scene.grid_z)
         rows.append({"u_m_s": u, "dp_Pa": float(np.mean(dp[half])), "dp_std_Pa": float(np.std(dp[half])),
+                     "fluid_force_Pa": float(np.mean(lift[on])),
                      "bed_height_m": top, "bed_void_fraction": 1 - n * v_p / (area * top)})
         start += scene.step_time
     settled = (stats[:, 0] >= scene.settle_time - 0.02) & (stats[:, 0] <= scene.settle_time)

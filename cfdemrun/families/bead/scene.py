@@ -54,6 +54,10 @@ class BeadScene(Strict):
     void_fraction_model: Literal["centre", "divided", "bigParticle"] = "bigParticle"
     smoothing_radius: float = Field(gt=0, le=0.1, description="bigParticle's smoothing radius [m]")
     drag_model: Literal["DiFelice", "SchillerNaumann", "Gidaspow"] = "DiFelice"
+    # The cell form (false) gave a packed bed 0.82 of Ergun's pressure drop with Ergun's own law and
+    # a single bead 1.8 % faster than its drag law (docs/physics.md, drag in the pressure equation)
+    face_drag: bool = Field(True, description="the drag enters the pressure equation at the faces and the cell "
+                                               "velocity is the flux's; false: in the cells' 1/A")
     two_way: bool = True
     void_fraction_min: float = Field(0.3, gt=0, le=1.0)
     youngs: float = Field(5e6, ge=1e3, le=1e12)
@@ -178,12 +182,14 @@ class FluidisedBedScene(SuspensionScene):
     # The beads rest on a grid that lets the water through, high enough that neither the beads nor
     # their drag (spread over smoothing_radius) reach the lower pressure probe.
     grid_z: float = Field(1e-3, ge=0, le=1.0, description="height of the grid the bed rests on [m]")
-    settle_time: float = Field(0.25, gt=0, le=10.0, description="the beads settle with the water at rest [s]")
+    # The pore water carries part of a fresh bed's weight until it has drained: with Gidaspow drag
+    # the pressure drop at rest was still 35 % of the weight after 0.25 s, 1 % after 0.4 s
+    settle_time: float = Field(0.4, gt=0, le=10.0, description="the beads settle with the water at rest [s]")
     velocities: tuple[float, ...] = Field((2e-4, 4e-4, 6e-4, 5e-3, 7e-3), min_length=1, max_length=20,
                                           description="superficial inflow velocities, each held for step_time [m/s]")
     step_time: float = Field(0.08, gt=0, le=10.0)
     probe_z: tuple[float, float] = Field((0.125e-3, 4.625e-3), description="p_rgh probes below and above the bed [m]")
-    end_time: float = Field(0.65, gt=0, le=100.0)
+    end_time: float = Field(0.8, gt=0, le=100.0)
     # The bed is only ~5 diameters high: a kernel wider than a diameter or two spreads its solid into
     # the empty grid region and the clear water, the bottom layer sees too loose a bed, gets too little
     # drag and stays on the grid. Fluidised pressure drop / buoyant weight at 5 mm/s (Di Felice):

@@ -72,6 +72,7 @@ def context(scene: Scene, plan: Plan) -> dict:
         "void_fraction_model": fl.void_fraction_model,
         "smoothing_radius": 2 * f.cell,
         "drag_model": fl.drag,
+        "face_drag": fl.face_drag,
         "void_fraction_min": fl.void_fraction_min,
         "smoothing_length": fl.smoothing_length,
         "void_fraction_relaxation_time": f.void_fraction_relaxation_time,

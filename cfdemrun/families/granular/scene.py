@@ -138,6 +138,13 @@ class Fluid(Strict):
         description="floor of the void fraction; below the densest packing a cell reaches (about 0.28 "
                     "at 2.5 mm): a floor that clips turns the grains' motion into spurious d(eps)/dt")
     drag: Literal["DiFelice", "SchillerNaumann", "Gidaspow"] = "DiFelice"
+    # Off here: the presets were fitted (wall friction 0.1) with the cell form, and the face form runs
+    # the small submerged collapse out a third less at T = 8 (0.370 against 0.554); which is nearer
+    # the experiments is open (docs/physics.md, drag in the pressure equation)
+    face_drag: bool = Field(
+        False,
+        description="the drag enters the pressure equation at the faces and the cell velocity is the flux's, "
+                    "as in the bead scenes (docs/physics.md); false: in the cells' 1/A")
     smoothing_length: float = Field(
         0.0, ge=0, le=0.05,
         description="length of the implicit diffusion that smooths the void fraction and drag fields "
