@@ -480,7 +480,7 @@ def _surge_front(out: Path, s: dict, missing: str) -> list[Check]:
 # thesis's law and the coupled scenes' default, runs beside it for what it gives a dense bed.
 FLUIDISATION_LAWS = ("Gidaspow", "DiFelice")
 DENSE_DRAG = ("Di Felice's voidage function eps^-chi with the fluid's eps grad p gives a packed bed of eps "
-              "0.47 about 0.75 of Ergun's drag (the 0.2 mm beads at Re 0.1)")
+              "0.47 about 0.8 of Ergun's drag (the 0.2 mm beads at Re 0.1)")
 # The fluid's force on the beads against the pressure drop times the area: the exchange keeps
 # momentum within this (the beads see the fluid of the last step: a few % while the bed moves)
 MOMENTUM_BAND = 0.05
