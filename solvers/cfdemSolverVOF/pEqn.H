@@ -31,7 +31,8 @@
     surfaceScalarField Dp("Dp", DpFree);
     gate.block(Dp);
 
-    volVectorField HbyA(constrainHbyA(rAU*UEqn.H(), U, p_rgh));
+    const volVectorField H(UEqn.H());
+    volVectorField HbyA(constrainHbyA(rAU*H, U, p_rgh));
 
     const surfaceScalarField phig
     (
@@ -46,7 +47,7 @@
         // HbyA's values, which carry the velocity boundary conditions
         phiHbyA.primitiveFieldRef() =
             epsf.primitiveField()*rAUf.primitiveField()
-           *(fvc::interpolate(UEqn.H())().primitiveField() & mesh.Sf().primitiveField())
+           *(fvc::interpolate(H)().primitiveField() & mesh.Sf().primitiveField())
           + phig.primitiveField();
     }
     gate.block(phiHbyA);

@@ -95,9 +95,9 @@ def _fluidise(scene: FluidisedBedScene, out: Path) -> dict:
     lift = (force[:, 1] - n * v_p * scene.water.rho * G) / area
     rows, start = [], scene.settle_time
     for u in scene.velocities:
-        half = (t >= start + scene.step_time / 2) & (t <= start + scene.step_time)
-        at = (stats[:, 0] >= start + scene.step_time / 2) & (stats[:, 0] <= start + scene.step_time)
-        on = (force[:, 0] >= start + scene.step_time / 2) & (force[:, 0] <= start + scene.step_time)
+        def second_half(times):
+            return (times >= start + scene.step_time / 2) & (times <= start + scene.step_time)
+        half, at, on = second_half(t), second_half(stats[:, 0]), second_half(force[:, 0])
         top = 2 * (float(np.mean(stats[at, 2])) - scene.grid_z)
         rows.append({"u_m_s": u, "dp_Pa": float(np.mean(dp[half])), "dp_std_Pa": float(np.std(dp[half])),
                      "fluid_force_Pa": float(np.mean(lift[on])),

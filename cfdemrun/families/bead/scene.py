@@ -173,8 +173,7 @@ class FluidisedBedScene(SuspensionScene):
 
     name: Literal["fluidise"] = "fluidise"
     # 22 diameters wide, nearer the unbounded bed Ergun describes. Packed-bed pressure drop / Ergun
-    # (Gidaspow drag, 0.4 mm/s): 0.83 in a 3 mm column (15 d); 0.82 (the stepped inflow) to 0.91 (a
-    # single step) in this one: the walls are not what keeps it below Ergun.
+    # (Gidaspow drag, 0.4 mm/s, the drag at the faces): 0.96 in a 3 mm column (15 d), 0.97 in this one.
     box: tuple[float, float, float] = (4.5e-3, 4.5e-3, 6e-3)
     water_depth: float = Field(6e-3, gt=0, le=1.0, description="the whole column: no air")
     n_particles: int = Field(2700, ge=1, le=100_000)
