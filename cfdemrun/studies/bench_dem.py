@@ -1,7 +1,9 @@
 """How fast is the DEM: particle-steps per second per core of the dry collapse's release and of
 the DEM inside the submerged collapse (cfdemSolverVOF), beside LIGGGHTS alone on the same
 settled beads (same contact law, walls and processor grid, the gate shut, no fix but gravity
-and the walls, no output), on 1 and 2 ranks, one run after the other.
+and the walls, no output), on 1 and 2 ranks, one run after the other. LIGGGHTS alone also runs
+serially with thinner neighbour skins (the one setting of its own that could speed it up and
+that changes no physics: lists are rebuilt as soon as a grain has moved half the skin).
 
 The releases run to a fixed T (the gate's rise and the flow, where neighbour lists are rebuilt
 most often); a rate is the sum of LIGGGHTS' own "Loop time" lines of the log (the coupled run's
@@ -28,6 +30,7 @@ from cfdemrun.templates import environment
 RELEASE_T = 2.0
 COUPLED_T = 1.0
 PLAIN_STEPS = 3000
+PLAIN_SKINS = (0.15, 0.1)  # neighbour skin / diameter beside the preset's numerics.skin_fraction
 RANKS = (1, 2)
 LOOP = re.compile(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
 
@@ -52,9 +55,9 @@ def _release_grid(plan) -> str:
     return "x".join(map(str, plan.stages[1].grid))
 
 
-def _plain_script(scene, plan, run: Path) -> Path:
+def _plain_script(scene, plan, run: Path, skin_fraction: float | None = None) -> Path:
     """LIGGGHTS alone on run's settled column: the release's set-up without its gate motion,
-    rest check, front dump and events."""
+    rest check, front dump and events (at another neighbour skin / diameter if given)."""
     meshes = geometry.write_meshes(scene, plan, run)
     ctx = common_context(scene, plan) | {
         "walls": geometry.walls(scene, "release"),
@@ -64,7 +67,9 @@ def _plain_script(scene, plan, run: Path) -> Path:
         "restart_in": "restart/settle.restart",
         "steps": PLAIN_STEPS,
     }
-    script = run / "in.plain"
+    if skin_fraction is not None:
+        ctx["skin"] = skin_fraction * scene.material.diameter
+    script = run / ("in.plain" if skin_fraction is None else f"in.plain_skin{skin_fraction:g}")
     script.write_text(environment().get_template("liggghts/in.plain.j2").render(ctx))
     return script
 
@@ -90,6 +95,13 @@ def bench_dem_speed(out: Path, echo=print, sets: tuple[str, ...] = ()) -> tuple[
         run_engine(mpi_command(n, ["liggghts", "-in", script.name, "-log", "none", "-nocite"]), run,
                    run / "log.plain", "plain LIGGGHTS", PLAIN_STEPS, show_progress=False)
         rows.append({"run": "plain", "grid": rows[-1]["grid"]} | loop_rate(run / "log.plain"))
+        for skin in PLAIN_SKINS if n == 1 else ():
+            echo(f"  LIGGGHTS alone, skin {skin:g} d, {PLAIN_STEPS} steps, 1 rank")
+            script = _plain_script(scene, plan, run, skin)
+            log = run / f"log.{script.name[3:]}"
+            run_engine(mpi_command(1, ["liggghts", "-in", script.name, "-log", "none", "-nocite"]), run, log,
+                       "plain LIGGGHTS", PLAIN_STEPS, show_progress=False)
+            rows.append({"run": f"plain, skin {skin:g} d", "grid": rows[-1]["grid"]} | loop_rate(log))
         echo(f"  submerged collapse to T = {COUPLED_T:g} on {n} rank(s)")
         wet = out / f"collapse_submerged_np{n}"
         granular.run(wet_scene, wet, np=n, force=True, progress=False)
@@ -98,6 +110,7 @@ def bench_dem_speed(out: Path, echo=print, sets: tuple[str, ...] = ()) -> tuple[
     plain = table[table["run"] == "plain"].set_index("ranks")["particle_steps_per_s_per_core"]
     table["of_plain"] = table["particle_steps_per_s_per_core"] / table["ranks"].map(plain)
     table.to_csv(out / "dem_speed.csv", index=False)
-    info = {"release_T": RELEASE_T, "coupled_T": COUPLED_T, "plain_steps": PLAIN_STEPS, "rows": table.to_dict(orient="records")}
+    info = {"release_T": RELEASE_T, "coupled_T": COUPLED_T, "plain_steps": PLAIN_STEPS,
+            "skin_fraction": scene.numerics.skin_fraction, "plain_skins": PLAIN_SKINS, "rows": table.to_dict(orient="records")}
     (out / "dem_speed.json").write_text(json.dumps(info, indent=2))
     return table, info
