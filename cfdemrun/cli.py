@@ -429,7 +429,7 @@ def bench(scene, out, tolerance, jobs):
     collapse_submerged over the CFD cell, the coupling interval and the exchanges per CFD step;
     static_bed: a packed column behind a shut gate, dry and under water, must stay at rest;
     dem_speed: the dry release's particle-steps per second per core beside LIGGGHTS alone on the
-    same beads, 1 and 2 ranks;
+    same beads, 1 and 2 ranks (LIGGGHTS alone also at thinner neighbour skins);
     scaling: the coupled step's wall time by phase for 3 particle counts (2.5e3 to 1.1e5) on 1 and
     2 ranks."""
     out = out or Path("bench-results") / f"bench-{scene}"

@@ -74,6 +74,14 @@ def _plain_script(scene, plan, run: Path, skin_fraction: float | None = None) ->
     return script
 
 
+def _run_plain(script: Path, n: int) -> dict:
+    """Run a plain script (in.X, log.X beside it) on n ranks; its loop rate."""
+    log = script.with_name("log." + script.name.removeprefix("in."))
+    run_engine(mpi_command(n, ["liggghts", "-in", script.name, "-log", "none", "-nocite"]), script.parent, log,
+               "plain LIGGGHTS", PLAIN_STEPS, show_progress=False)
+    return loop_rate(log)
+
+
 def bench_dem_speed(out: Path, echo=print, sets: tuple[str, ...] = ()) -> tuple[pd.DataFrame, dict]:
     """sets: extra --set lines on both presets (a smaller column for a quick look)."""
     out.mkdir(parents=True, exist_ok=True)
@@ -90,18 +98,13 @@ def bench_dem_speed(out: Path, echo=print, sets: tuple[str, ...] = ()) -> tuple[
         granular.run(scene, run, np=n, force=True, progress=False)
         plan = make_plan(scene, n)
         rows.append({"run": "release", "grid": _release_grid(plan)} | loop_rate(run / "log.release"))
+        grid = rows[-1]["grid"]
         echo(f"  LIGGGHTS alone, {PLAIN_STEPS} steps on the settled column, {n} rank(s)")
-        script = _plain_script(scene, plan, run)
-        run_engine(mpi_command(n, ["liggghts", "-in", script.name, "-log", "none", "-nocite"]), run,
-                   run / "log.plain", "plain LIGGGHTS", PLAIN_STEPS, show_progress=False)
-        rows.append({"run": "plain", "grid": rows[-1]["grid"]} | loop_rate(run / "log.plain"))
+        rows.append({"run": "plain", "grid": grid} | _run_plain(_plain_script(scene, plan, run), n))
         for skin in PLAIN_SKINS if n == 1 else ():
             echo(f"  LIGGGHTS alone, skin {skin:g} d, {PLAIN_STEPS} steps, 1 rank")
-            script = _plain_script(scene, plan, run, skin)
-            log = run / f"log.{script.name[3:]}"
-            run_engine(mpi_command(1, ["liggghts", "-in", script.name, "-log", "none", "-nocite"]), run, log,
-                       "plain LIGGGHTS", PLAIN_STEPS, show_progress=False)
-            rows.append({"run": f"plain, skin {skin:g} d", "grid": rows[-1]["grid"]} | loop_rate(log))
+            rows.append({"run": f"plain, skin {skin:g} d", "grid": grid}
+                        | _run_plain(_plain_script(scene, plan, run, skin), n))
         echo(f"  submerged collapse to T = {COUPLED_T:g} on {n} rank(s)")
         wet = out / f"collapse_submerged_np{n}"
         granular.run(wet_scene, wet, np=n, force=True, progress=False)
