@@ -53,7 +53,7 @@ def test_smoothed_void_fraction_holds_the_grains_volume(runs):
 
     res = runs["serial"]
     scene = res.path / "scene.yaml"
-    assert "smoothing_length: 0.0025" in scene.read_text()
+    assert "averaging_length: 4.5" in scene.read_text()
     case = res.path / "cfd"
     n = len(cell_centres(case))
     cell_volume = 0.0025 * 0.0025 * 0.0024
@@ -180,7 +180,7 @@ def test_diverging_coupled_run_is_stopped_within_one_coupling_interval(tmp_path,
     from cfdemrun.engines.process import parse_thermo
 
     monkeypatch.setattr(fluid_plan, "MAX_BED_COUPLING", 1.0)
-    scene = submerged("fluid.coupling_interval=40", "fluid.smoothing_length=0", "fluid.void_fraction_relaxation_time=0",
+    scene = submerged("fluid.coupling_interval=40", "fluid.averaging_length=0", "fluid.void_fraction_relaxation_time=0",
                       "end_T=3", "outputs.profiles_T=[0,2]")
     out = tmp_path / "run"
     with pytest.raises(RunError) as info:

@@ -23,6 +23,7 @@ from cfdemrun.physics import G
 from cfdemrun.templates import environment, render_templates
 
 from . import case as render
+from . import fluid_plan
 from .fluid_case import CFD_DIR, RECONSTRUCTED
 from .plan import Plan
 from .scene import Scene
@@ -70,11 +71,11 @@ def context(scene: Scene, plan: Plan) -> dict:
         "coupling_interval": f.coupling_interval,
         "stop_at_rest": plan.rest["stop"],
         "void_fraction_model": fl.void_fraction_model,
-        "smoothing_radius": 2 * f.cell,
+        "smoothing_radius": fluid_plan.BIG_PARTICLE_RADIUS_CELLS * f.cell,
         "drag_model": fl.drag,
         "face_drag": fl.face_drag,
         "void_fraction_min": fl.void_fraction_min,
-        "smoothing_length": fl.smoothing_length,
+        "smoothing_length": f.averaging["smoothing_length_m"],
         "void_fraction_relaxation_time": f.void_fraction_relaxation_time,
         "particle_density": scene.material.density,
         "gate": f.gate,

@@ -53,6 +53,18 @@ AUTO_COURANT = 0.2
 AUTO_MAX_EXCHANGES = 4
 # Above the water, the fluid gate keeps rising this far before it is gone [cells].
 GATE_EXIT_CELLS = 2
+# The kernel through which the fluid sees the grains (fluid.averaging_length). A void fraction model
+# puts a grain's volume into the cells it overlaps; where a grain sits in its cell is random, so
+# the model spreads it with a variance per direction of cell^2 / 12 (a uniform position about its
+# cell's centre) plus that of the volume it spreads: a sphere of radius R has R^2 / 5 ('divided' the
+# grain's own, 'bigParticle' its smoothing radius, 'centre' none). The solver's smoothing,
+# (1 - L^2 laplacian) f_s = f, adds 2 L^2 (its kernel's marginal is exp(-|x| / L) / 2L, and the
+# mesh's Laplacian keeps that second moment exactly). The averaging length is the root of the sum.
+BIG_PARTICLE_RADIUS_CELLS = 2
+# ... and it must leave the settled mass a bed: its zero-gradient floor a mirror, the smoothing keeps
+# 1 - (exp(-h / 2L) + exp(-3h / 2L)) / 2 of a bed's solid fraction at half its height h. At least this
+# much, or Ergun's drag there (solid fraction 0.61 -> 0.58) falls by more than a quarter.
+MIN_BED_KEPT_AT_HALF_HEIGHT = 0.95
 
 
 @dataclass
@@ -70,6 +82,7 @@ class FluidPlan:
     capillary_dt: float
     relaxation_time: float
     void_fraction_relaxation_time: float
+    averaging: dict
     grid: tuple[int, int, int]
     gate: dict | None
     incline: dict | None
@@ -144,6 +157,8 @@ def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: f
         problems.append(f"fluid.void_fraction_relaxation_time: {relax:.3g} s exceeds {MAX_RELAXATION_OVER_T} x the "
                         f"time unit sqrt(h0 / g) = {t_unit:.3g} s: the fluid would see the grains too late "
                         f"(allowed [0, {MAX_RELAXATION_OVER_T * t_unit:.3g}] s)")
+    averaging = averaging_of(scene)
+    problems += averaging.pop("problems")
     if f.void_fraction_min > 1 - RANDOM_CLOSE_PACKING:
         problems.append(f"fluid.void_fraction_min: {f.void_fraction_min} clips every cell of a settled bed "
                         f"(void fraction down to {1 - RANDOM_CLOSE_PACKING:.2f}); allowed (0, {1 - RANDOM_CLOSE_PACKING:.2f}]")
@@ -176,13 +191,56 @@ def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: f
         capillary_dt=capillary,
         relaxation_time=tau,
         void_fraction_relaxation_time=relax,
+        averaging=averaging,
         grid=cfd_grid(nranks, nx, nz),
         gate=gate,
         incline=incline,
-        models={"void_fraction": f.void_fraction_model, "drag": f.drag, "turbulence": f.turbulence,
+        models={"void_fraction": f.void_fraction_model, "drag": f.drag,
+                "drag_form": "face" if f.face_drag else "cell", "turbulence": f.turbulence,
                 "free_surface": "VOF (MULES)", "gate_in_fluid": f.gate_in_fluid},
         regime=physics.regime_numbers(m.diameter, m.density, f.water_density, f.water_viscosity, sin_theta),
     )
+
+
+def model_spread(scene: Scene) -> float:
+    """Standard deviation per direction [m] of the void fraction model's own kernel on the scene's cells."""
+    f = scene.fluid
+    spread_radius = {"centre": 0.0, "divided": 0.5 * scene.material.diameter,
+                     "bigParticle": BIG_PARTICLE_RADIUS_CELLS * f.cell}[f.void_fraction_model]
+    return math.sqrt(f.cell**2 / 12 + spread_radius**2 / 5)
+
+
+def bed_kept_at_half_height(smoothing: float, height: float) -> float:
+    """The fraction of a bed's solid fraction that the smoothing over `smoothing` [m] leaves at half
+    the height of a bed `height` [m] high on the floor."""
+    if smoothing <= 0:
+        return 1.0
+    return 1.0 - 0.5 * (math.exp(-height / (2 * smoothing)) + math.exp(-1.5 * height / smoothing))
+
+
+def averaging_of(scene: Scene) -> dict:
+    """The averaging length in metres, the model's spread, the smoothing length the solver is given
+    and what it leaves of the mass's bed; 'problems' the preflight's lines."""
+    f, d = scene.fluid, scene.material.diameter
+    spread, sigma, height = model_spread(scene), f.averaging_length * d, scene.height_scale
+    problems = []
+    if 0 < sigma < spread:
+        problems.append(
+            f"fluid.averaging_length: {f.averaging_length:g} d is below the spread of the '{f.void_fraction_model}' "
+            f"void fraction model on {f.cell:.4g} m cells ({spread / d:.2f} d): allowed 0 (no smoothing) or "
+            f">= {spread / d:.2f} d (less needs finer cells)")
+    smoothing = math.sqrt(max(sigma**2 - spread**2, 0.0) / 2) if sigma > 0 else 0.0
+    kept = bed_kept_at_half_height(smoothing, height)
+    if kept < MIN_BED_KEPT_AT_HALF_HEIGHT:
+        widest = physics.increasing_root(lambda L: 1 - bed_kept_at_half_height(L, height),
+                                         1 - MIN_BED_KEPT_AT_HALF_HEIGHT, hi=height)
+        problems.append(
+            f"fluid.averaging_length: {f.averaging_length:g} d smears the mass ({1e3 * height:.3g} mm high) over its "
+            f"own height: half way up, the bed keeps {100 * kept:.1f} % of its solid fraction (at least "
+            f"{100 * MIN_BED_KEPT_AT_HALF_HEIGHT:g} %, or the drag there falls by a quarter); allowed "
+            f"<= {math.sqrt(2 * widest**2 + spread**2) / d:.2f} d")
+    return {"length_m": sigma, "diameters": f.averaging_length, "model_spread_m": spread,
+            "smoothing_length_m": smoothing, "bed_kept_at_half_height": kept, "problems": problems}
 
 
 def _gate_speed(scene: Scene) -> float:

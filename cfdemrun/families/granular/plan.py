@@ -125,7 +125,8 @@ class Plan:
                                   f"{f.exchanges_per_cfd_step} exchanges per CFD step, one every "
                                   f"{f.coupling_interval} DEM steps"),
                      ("models", ", ".join(f"{k.replace('_', ' ')} {v}" for k, v in f.models.items()
-                                          if not isinstance(v, bool)))]
+                                          if not isinstance(v, bool))),
+                     ("averaging", _averaging(f.averaging, f.models["void_fraction"]))]
         rows.append(("memory", f"~{self.memory_mb:.0f} MB for the particles"))
         wall = self.estimated_wall_s()
         rows.append(("wall time", ("at most " if self.rest.get("stop") else "")
@@ -160,6 +161,15 @@ def _dem_rate(ranks: int) -> float:
 
 def _grid(grid, sep: str = "x") -> str:
     return sep.join(str(n) for n in grid)
+
+
+def _averaging(a: dict, model: str) -> str:
+    """The fluid's averaging kernel as a person reads it."""
+    if a["length_m"] == 0:
+        return f"the cells alone ({model}, spread {1e3 * a['model_spread_m']:.2g} mm), no smoothing"
+    return (f"{a['diameters']:g} d = {1e3 * a['length_m']:.3g} mm: {model} on the cells "
+            f"{1e3 * a['model_spread_m']:.2g} mm and smoothing over {1e3 * a['smoothing_length_m']:.3g} mm "
+            f"(the bed keeps {100 * a['bed_kept_at_half_height']:.1f} % of its solid fraction half way up)")
 
 
 def _minutes(seconds: float) -> str:

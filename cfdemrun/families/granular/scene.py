@@ -138,17 +138,19 @@ class Fluid(Strict):
         description="floor of the void fraction; below the densest packing a cell reaches (about 0.28 "
                     "at 2.5 mm): a floor that clips turns the grains' motion into spurious d(eps)/dt")
     drag: Literal["DiFelice", "SchillerNaumann", "Gidaspow"] = "DiFelice"
-    # Off here: the presets were fitted (wall friction 0.1) with the cell form, and the face form runs
-    # the small submerged collapse out a third less at T = 8 (0.370 against 0.554); which is nearer
-    # the experiments is open (docs/physics.md, drag in the pressure equation)
+    # On by default: the cell form gives a packed bed 0.82 of the drag law it is given and a cell-to-cell
+    # velocity mode that drifts with the packing; the face form 0.97-0.98 of Ergun and no drift
+    # (docs/physics.md). False is the thesis's discretisation, with which its wall friction 0.1 was fitted.
     face_drag: bool = Field(
-        False,
-        description="the drag enters the pressure equation at the faces and the cell velocity is the flux's, "
-                    "as in the bead scenes (docs/physics.md); false: in the cells' 1/A")
-    smoothing_length: float = Field(
-        0.0, ge=0, le=0.05,
-        description="length of the implicit diffusion that smooths the void fraction and drag fields "
-                    "once per CFD step [m] (0: off)")
+        True,
+        description="the drag enters the pressure equation at the faces and the cell velocity is the flux's "
+                    "(the face form, docs/physics.md); false: in the cells' 1/A (the cell form, the thesis's)")
+    averaging_length: float = Field(
+        4.5, ge=0, le=100,
+        description="width of the kernel through which the fluid sees the grains (void fraction and drag), in "
+                    "grain diameters: its standard deviation per direction, the void fraction model's own "
+                    "spread over the cells plus the smoothing the solver adds to reach it, so that a mesh can be "
+                    "refined at a fixed averaging length (fluid_plan.averaging); 0: no smoothing, the cells alone")
     void_fraction_relaxation_time: float | None = Field(
         None, ge=0, le=1,
         description="time constant of the filter through which the fluid sees the grains' void fraction [s]; "
@@ -158,6 +160,14 @@ class Fluid(Strict):
                                                   "(false: the thesis's set-up, gate in the DEM only)")
     turbulence: Literal["laminar", "kEpsilon"] = "laminar"
     write_every_T: float = Field(1.0, gt=0, description="interval of the fluid fields written [T]")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _renamed(cls, data):
+        if isinstance(data, dict) and "smoothing_length" in data:
+            raise ValueError("fluid.smoothing_length: replaced by fluid.averaging_length, in grain diameters "
+                             "(4.5 is the former one-cell smoothing of 2.5 mm cells, 0 no smoothing)")
+        return data
 
     @field_validator("exchanges_per_cfd_step", mode="before")
     @classmethod

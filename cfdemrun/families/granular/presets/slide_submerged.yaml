@@ -21,7 +21,8 @@ numerics:
 fluid:
   water_depth: 0.25
   tank_height: 0.3
-  smoothing_length: 0.0025 # one cell: without it the packed bed is fluidised by cell-scale flow noise
+  averaging_length: 4.5      # grain diameters, the kernel's standard deviation: on 2.5 mm cells the former
+                            # one-cell smoothing; without any the packed bed is fluidised by cell-scale noise
   cell: 0.0025
   coupling_interval: 10    # an exchange every 1e-4 s
   exchanges_per_cfd_step: auto  # 2 here: a CFD step of 2e-4 s, Courant 0.16 at sqrt(2 g h)
