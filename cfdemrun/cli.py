@@ -416,14 +416,16 @@ def stress(scene, nranks, out, jobs):
 
 @main.command()
 @click.argument("scene", type=click.Choice(["collapse", "dambreak", "collapse_submerged", "static_bed", "dem_speed",
-                                            "scaling"]))
+                                            "scaling", "error_budget"]))
+@click.argument("of", required=False, type=click.Choice(["collapse_submerged", "slide_submerged"]))
+@click.option("--full-size", is_flag=True, help="error_budget: the preset itself, its seeds only (2 ranks, one at a time)")
 @click.option("--out", type=click.Path(file_okay=False, path_type=Path), default=None,
               help="directory of the points and tables [default: bench-results/bench-<scene>]")
 @click.option("--tolerance", type=click.FloatRange(0, 1, min_open=True), default=0.05, show_default=True,
               help="relative final-runout error allowed for the recommended setting")
 @click.option("--jobs", type=click.IntRange(1, 64), default=1, show_default=True,
               help="points at once (1 keeps the timings honest)")
-def bench(scene, out, tolerance, jobs):
+def bench(scene, of, full_size, out, tolerance, jobs):
     """Accuracy against wall time: collapse over the DEM step and Young's modulus (recommends the
     cheapest setting); dambreak over the cell size 15/10/5 mm against Lobovsky's measurements;
     collapse_submerged over the CFD cell, the coupling interval and the exchanges per CFD step;
@@ -432,7 +434,21 @@ def bench(scene, out, tolerance, jobs):
     same beads, 1 and 2 ranks (LIGGGHTS alone also at thinner neighbour skins);
     scaling: the coupled step's wall time by phase for 3 particle counts (2.5e3 to 1.1e5) on 1 and
     2 ranks."""
-    out = out or Path("bench-results") / f"bench-{scene}"
+    if (of is None) != (scene != "error_budget"):
+        _fail(SceneError(["bench: error_budget takes the scene it budgets (collapse_submerged or slide_submerged), "
+                          "no other bench takes one"]))
+    out = out or Path("bench-results") / (f"bench-{scene}" + (f"-{of}" + ("-full" if full_size else "") if of else ""))
+    if scene == "error_budget":
+        from cfdemrun.studies.bench_budget import bench_error_budget
+
+        info = _or_fail(bench_error_budget, of, out, full_size, max(jobs, 2), echo=click.echo)
+        click.echo(f"results: {out / 'points.csv'}, {out / 'budget.csv'}, {out / 'budget.md'}, {out / 'budget.json'}, "
+                   f"{out / 'pareto.png'}")
+        if "headline" in info:
+            click.echo(f"  {info['headline']}")
+        for col, st in info["seed_statistics"].items():
+            click.echo(f"  {col}: {st['mean']:.4g} +- {st['sd']:.2g} over {st['n']} seeds ({100 * st['rel_sd']:.1f} %)")
+        return
     if scene == "scaling":
         from cfdemrun.studies.bench_scaling import bench_scaling
 

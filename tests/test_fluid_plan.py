@@ -169,3 +169,67 @@ def test_cfd_cells_follow_the_dem_slabs_so_each_rank_couples_its_own_grains():
     # serial, or a DEM grid that no cell reaches: the template's simple decomposition
     assert slab_ranks(make_plan(scene, 1), centres) is None
     assert slab_ranks(plan, centres[x < cut]) is None
+
+
+def test_submerged_presets_use_the_face_form_and_name_it():
+    for kind in ("collapse", "slide"):
+        plan = make_plan(submerged(kind), 2)
+        assert plan.fluid.models["drag_form"] == "face"
+        assert "drag form face" in dict(plan.rows())["models"]
+    assert make_plan(submerged("collapse", "fluid.face_drag=false"), 2).fluid.models["drag_form"] == "cell"
+
+
+def test_averaging_length_is_kept_when_the_mesh_is_refined():
+    # 4.5 d on 2.5 mm cells: the 'divided' spread sqrt(cell^2 / 12 + r^2 / 5) = 0.74 mm, the rest smoothing
+    coarse = make_plan(submerged(), 2).fluid.averaging
+    assert coarse["length_m"] == pytest.approx(4.5 * 8e-4)
+    assert coarse["model_spread_m"] == pytest.approx(math.sqrt(0.0025**2 / 12 + 0.0004**2 / 5))
+    assert coarse["smoothing_length_m"] == pytest.approx(2.49e-3, abs=1e-5)
+    fine = make_plan(submerged("collapse", "fluid.cell=0.00125", "fluid.exchanges_per_cfd_step=1"), 2).fluid.averaging
+    assert fine["length_m"] == coarse["length_m"]
+    # the finer cells spread less, so the smoothing takes over what they no longer do
+    assert fine["smoothing_length_m"] > coarse["smoothing_length_m"]
+    for a in (coarse, fine):
+        assert 2 * a["smoothing_length_m"] ** 2 + a["model_spread_m"] ** 2 == pytest.approx(a["length_m"] ** 2)
+    off = make_plan(submerged("collapse", "fluid.averaging_length=0"), 2).fluid.averaging
+    assert off["smoothing_length_m"] == 0 and off["bed_kept_at_half_height"] == 1
+
+
+def test_smoothing_kernel_variance_on_the_mesh_is_two_L_squared():
+    """The averaging length adds 2 L^2 for the solver's smoothing: the discrete (1 - L^2 laplacian) on a
+    row of cells spreads a unit source with exactly that second moment (and keeps its integral)."""
+    import numpy as np
+
+    n, dx, L = 401, 1.0, 3.7
+    lap = (np.diag(np.full(n - 1, 1.0), -1) + np.diag(np.full(n - 1, 1.0), 1) - 2 * np.eye(n)) / dx**2
+    lap[0, 0] = lap[-1, -1] = -1 / dx**2  # zero gradient at both ends, as the solver's walls
+    source = np.zeros(n)
+    source[n // 2] = 1.0
+    smoothed = np.linalg.solve(np.eye(n) - L**2 * lap, source)
+    x = (np.arange(n) - n // 2) * dx
+    assert smoothed.sum() == pytest.approx(1.0, rel=1e-12)
+    assert (smoothed * x**2).sum() == pytest.approx(2 * L**2, rel=1e-9)
+
+
+def test_averaging_length_outside_what_the_mesh_and_the_mass_allow_is_refused():
+    narrow = refused("fluid.averaging_length=0.6")
+    assert len(narrow) == 1 and narrow[0].startswith("fluid.averaging_length: 0.6 d is below the spread")
+    assert ">= 0.93 d" in narrow[0]
+    # finer cells spread less (0.50 d at 1.25 mm): the same 0.6 d is then allowed
+    make_plan(submerged("collapse", "fluid.averaging_length=0.6", "fluid.cell=0.00125",
+                        "fluid.exchanges_per_cfd_step=1"), 2)
+    # the small column (15 mm high): 7 d smears the bed over its own height
+    small = ["geometry.column_length=0.03", "geometry.column_height=0.015", "geometry.tank_length=0.09",
+             "fluid.tank_height=0.04", "fluid.water_depth=0.025"]
+    wide = refused(*small, "fluid.averaging_length=7")
+    assert len(wide) == 1 and "half way up, the bed keeps 92.4 %" in wide[0] and "allowed <= 5.81 d" in wide[0]
+    make_plan(submerged("collapse", *small, "fluid.averaging_length=5.8"), 2)
+
+
+def test_the_removed_smoothing_length_names_its_replacement():
+    from cfdemrun.errors import SceneError as Refused
+
+    with pytest.raises(Refused) as err:
+        submerged("collapse", "fluid.smoothing_length=0.0025")
+    assert err.value.problems == ["fluid.smoothing_length: replaced by fluid.averaging_length, in grain diameters "
+                                  "(4.5 is the former one-cell smoothing of 2.5 mm cells, 0 no smoothing)"]
