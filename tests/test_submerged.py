@@ -172,8 +172,9 @@ def test_submerged_slide_with_k_epsilon_writes_its_end_off_the_write_interval(tm
 
 def test_diverging_coupled_run_is_stopped_within_one_coupling_interval(tmp_path, monkeypatch):
     """A real blow-up: the packed bed coupled every 40 DEM steps without smoothing and without
-    the void fraction filter, which the stress map saw diverge at T ~ 1 and the preflight (bed
-    coupling number) refuses; the check is lifted here."""
+    the void fraction filter, in the cell form, which the stress map saw diverge at T ~ 1 and the
+    preflight (bed coupling number) refuses; the check is lifted here. (The face form ran the same
+    settings stable to T = 3.)"""
     from cfdemrun.families.granular import fluid_plan
     from cfdemrun.errors import RunError
     from cfdemrun.families.granular.plan import make_plan
@@ -181,7 +182,7 @@ def test_diverging_coupled_run_is_stopped_within_one_coupling_interval(tmp_path,
 
     monkeypatch.setattr(fluid_plan, "MAX_BED_COUPLING", 1.0)
     scene = submerged("fluid.coupling_interval=40", "fluid.averaging_length=0", "fluid.void_fraction_relaxation_time=0",
-                      "end_T=3", "outputs.profiles_T=[0,2]")
+                      "fluid.face_drag=false", "end_T=3", "outputs.profiles_T=[0,2]")
     out = tmp_path / "run"
     with pytest.raises(RunError) as info:
         api.run(scene, out, np=1, progress=False)
