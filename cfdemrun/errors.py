@@ -1,4 +1,5 @@
-"""Errors that map to the CLI's exit codes (2: bad input or refused plan, 3: solver failure)."""
+"""Errors that map to the CLI's exit codes (2: bad input or refused plan, 3: solver failure, 128 + N:
+stopped by signal N)."""
 
 
 class SceneError(ValueError):
@@ -15,3 +16,23 @@ class RunError(RuntimeError):
     """An engine failed or diverged; the message says what happened and where the log is."""
 
     exit_code = 3
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM or SIGHUP (a kill, a batch system's time-out, a closed terminal): the run stops as
+    Ctrl-C stops it (every engine stopped, status.json says interrupted, --resume continues), and
+    the command exits 128 + the signal's number, as a shell reports a process that signal ended."""
+
+    def __init__(self, signum: int = 15):
+        super().__init__(signum)
+        self.signum = signum
+
+    @property
+    def exit_code(self) -> int:
+        return 128 + self.signum
+
+    @property
+    def signal_name(self) -> str:
+        import signal
+
+        return signal.Signals(self.signum).name
