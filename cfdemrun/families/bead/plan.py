@@ -4,6 +4,7 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass
 
+from cfdemrun.disk import OutputSize, human
 from cfdemrun.errors import SceneError
 
 from .scene import BeadScene, SuspensionScene
@@ -18,6 +19,19 @@ CELL_STEP_S = 2.1e-6
 PARTICLE_STEP_S = 1.3e-6
 STARTUP_S = 1.0
 PARALLEL_EFFICIENCY = 0.74
+
+# What a run writes, measured with du -sb (Dec 2026) on the bead to 0.05 s (8,192 cells, 3.96 MB),
+# the suspension (1,024 cells, 200 beads, 0.3 s: 5.40 MB) and the fluidised bed (3,456 cells,
+# 1,300 beads, 0.56 s: 15.5 MB): one write of the fields 1.10 MB / 8,192, 162 kB / 1,024 and
+# 480 kB / 3,456 cells; the mesh 1.06 MB / 8,192 and 136 kB / 1,024 cells; the solver's log 654 to
+# 1,190 bytes per CFD step; LIGGGHTS' log 312 bytes and the particles' track or statistics 47 to
+# 96 bytes per exchange. The estimate: 8.1, 6.7 and 19.1 MB (5.4 MB measured of 14.9 for the bead
+# on 2 ranks, whose processor directories keep every time).
+FIELD_BYTES_PER_CELL = 170
+MESH_BYTES_PER_CELL = 150
+LOG_BYTES_PER_CFD_STEP = 1300
+BYTES_PER_EXCHANGE = 470
+FIXED_BYTES = 400e3  # scene, plan, dictionaries, tables and figures
 
 
 @dataclass
@@ -46,9 +60,22 @@ class BeadPlan:
         work = self.n_cells * self.cfd_steps * CELL_STEP_S + self.particles * self.dem_steps * PARTICLE_STEP_S
         return STARTUP_S + work / (self.np * (PARALLEL_EFFICIENCY if self.np > 1 else 1.0))
 
+    def output_size(self) -> OutputSize:
+        """What the run writes at most [bytes]: the fields at every write and at the end (twice
+        on more than one rank: the processor directories and the reconstructed times), the mesh,
+        the logs and the particles' track, by the sizes measured above."""
+        copies = 2 if self.np > 1 else 1
+        write = self.n_cells * FIELD_BYTES_PER_CELL
+        writes = math.ceil(self.end_time / self.write_interval) + 2
+        exchanges = self.end_time / self.exchange_dt
+        total = (writes * write * copies + self.n_cells * MESH_BYTES_PER_CELL * copies
+                 + self.cfd_steps * LOG_BYTES_PER_CFD_STEP + exchanges * BYTES_PER_EXCHANGE + FIXED_BYTES)
+        return OutputSize(total, write)
+
     def rows(self) -> list[tuple[str, str]]:
         """The plan as a person reads it: one (label, text) row per decision."""
         wall = self.estimated_wall_s()
+        size = self.output_size()
         return [
             ("engines", "cfdemSolverVOF (OpenFOAM VOF coupled to LIGGGHTS)"),
             ("particles", f"{self.particles:,}"),
@@ -58,6 +85,7 @@ class BeadPlan:
                       f"{self.cfd_steps:,} CFD steps of {self.dt_cfd:.3g} s, an exchange every {self.exchange_dt:.3g} s"),
             ("models", ", ".join(f"{k.replace('_', ' ')} {v}" for k, v in self.models.items())),
             ("outputs", f"fields every {self.write_interval:g} s, the particles' track every exchange"),
+            ("disk", f"~{human(size.total)} written at most; {human(size.reserve)} kept free"),
             ("wall time", f"~{wall:.0f} s on a machine like the 2-core reference one" if wall < 120
              else f"~{wall / 60:.0f} min on a machine like the 2-core reference one"),
         ]

@@ -11,6 +11,7 @@ import itertools
 import math
 from dataclasses import asdict, dataclass, field
 
+from cfdemrun.disk import OutputSize, human
 from cfdemrun.errors import SceneError
 from cfdemrun.physics import G
 
@@ -93,6 +94,22 @@ class Plan:
         ranks = self.np * (PARALLEL_EFFICIENCY if self.np > 1 else 1.0)
         return self.n_cells * self.estimated_steps * STEPS_PER_BOUND * CELL_STEP_S / ranks
 
+    def output_size(self) -> OutputSize:
+        """What the run writes at most [bytes]: the fields at every write (twice on more than one
+        rank: the processor directories and the reconstructed times), alpha at the profile
+        times, the mesh, the log, the probes, the tables and figures (sizes measured below)."""
+        copies = 2 if self.np > 1 else 1
+        write = self.n_cells * FIELD_BYTES_PER_CELL
+        steps = self.estimated_steps * STEPS_PER_BOUND
+        samples = self.end_time / self.sample_interval
+        points = sum(len(c["points"]) for c in self.level_columns) + len(self.floor_points)
+        total = ((math.ceil(self.end_time / self.write_interval) + 1) * write * copies
+                 + len(self.profile_times) * self.n_cells * PROFILE_BYTES_PER_CELL * copies
+                 + self.n_cells * MESH_BYTES_PER_CELL * copies + steps * LOG_BYTES_PER_STEP
+                 + samples * points * PROBE_BYTES + steps * len(self.pressure_points) * PRESSURE_PROBE_BYTES
+                 + FIXED_BYTES)
+        return OutputSize(total, write)
+
     def rows(self) -> list[tuple[str, str]]:
         """The plan as a person reads it: one (label, text) row per decision."""
         cells = " x ".join(str(sum(a.cells)) for a in (self.x, self.y, self.z))
@@ -107,6 +124,8 @@ class Plan:
                 ("sampling", f"{len(self.pressure_points)} wall pressure probes, {len(self.level_columns)} water "
                              f"level gauges every {self.sample_interval:.3g} s; fields every {self.write_interval:.3g} s"),
                 ("models", ", ".join(f"{k.replace('_', ' ')} {v}" for k, v in self.models.items() if v is not None)),
+                ("disk", f"~{human(self.output_size().total)} written at most; "
+                         f"{human(self.output_size().reserve)} kept free"),
                 ("wall time", f"~{wall:.0f} s on a machine like the 2-core reference one" if wall < 120
                  else f"~{wall / 60:.0f} min on a machine like the 2-core reference one")]
         return rows + [("warning", w) for w in self.warnings]
@@ -119,6 +138,19 @@ class Plan:
 CELL_STEP_S = 2.0e-6
 STEPS_PER_BOUND = 2.3
 PARALLEL_EFFICIENCY = 0.9
+
+# What a run writes, measured with du -sb (Dec 2026) on the 2 cm dam break to T = 3.2 (2,430
+# cells, 367 steps, one rank: 3.00 MB): one write of the fields (alpha.water, U, p, p_rgh, phi)
+# 312 kB and of alpha alone at a profile time 43 kB; the mesh 398 kB; the log 1,064 bytes per
+# step; a level or floor probe 17 bytes per sample, a wall pressure probe 26 bytes per step;
+# tables and figures 0.6 MB. The estimate: 4.18 MB.
+FIELD_BYTES_PER_CELL = 130
+PROFILE_BYTES_PER_CELL = 20
+MESH_BYTES_PER_CELL = 170
+LOG_BYTES_PER_STEP = 1100
+PROBE_BYTES = 20
+PRESSURE_PROBE_BYTES = 30
+FIXED_BYTES = 900e3
 
 
 def _axis(edges: list[float], cell: float) -> Axis:

@@ -11,6 +11,7 @@ import math
 from dataclasses import asdict, dataclass, field
 
 from cfdemrun import machine, physics
+from cfdemrun.disk import OutputSize, human
 from cfdemrun.errors import SceneError
 
 from .fluid_plan import FluidPlan, exchanges_per_cfd_step, make_fluid_plan
@@ -104,6 +105,36 @@ class Plan:
             out["release"] += work / (_dem_rate(self.np) / DEM_RATE_PER_CORE)
         return out
 
+    def output_size(self) -> OutputSize:
+        """What the run writes at most [bytes], by the sizes measured below: the front and the
+        snapshot dumps, the contact dumps, the restarts (a coupled release keeps all of its own
+        until it ends, a dry one the newest two), the fluid fields at every write (twice on more
+        than one rank: the processor directories and the reconstructed times), the coupled
+        solver's logs, the VTK files and figures. A release that stops at rest writes less."""
+        settle, release = self.stages
+        n = self.particles_inserted
+        snapshots = len(self.outputs["snapshots_T"]) + (1 if self.rest.get("stop") else 0)
+        restarts = 1 + (sum("restart" in e.actions for e in self.events) if self.fluid else 2)
+        restart = n * RESTART_BYTES_PER_PARTICLE
+        total = (n * (release.steps // self.runout_every_steps + 1) * FRONT_BYTES_PER_PARTICLE
+                 + n * snapshots * (SNAPSHOT_BYTES_PER_PARTICLE + (VTK_BYTES_PER_PARTICLE if self.outputs["vtk"] else 0))
+                 + n * len(self.outputs["forces_T"]) * FORCES_BYTES_PER_PARTICLE
+                 + restarts * restart + RUN_FIXED_BYTES)
+        figures = 2 + snapshots + len(self.outputs["forces_T"])  # runout, profiles, velocity and force maps
+        largest = restart
+        if self.fluid is not None:
+            f = self.fluid
+            cells = f.cells[0] * f.cells[1] * f.cells[2]
+            write = cells * FIELD_BYTES_PER_CELL
+            copies = 2 if self.np > 1 else 1
+            total += (math.ceil(f.end_time / f.write_interval) + 1) * write * copies + cells * MESH_BYTES_PER_CELL * copies
+            total += release.steps / (f.coupling_interval * f.exchanges_per_cfd_step) * LOG_BYTES_PER_CFD_STEP
+            figures += 2 + snapshots
+            largest = max(largest, write)
+        if self.outputs["plots"]:
+            total += figures * FIGURE_BYTES
+        return OutputSize(total, largest)
+
     def rows(self) -> list[tuple[str, str]]:
         """The plan as a person reads it: one (label, text) row per decision."""
         settle, release = self.stages
@@ -132,6 +163,9 @@ class Plan:
         rows.append(("wall time", ("at most " if self.rest.get("stop") else "")
                      + f"~{_minutes(sum(wall.values()))} on a machine like the 2-core reference one "
                        f"(settle {_minutes(wall['settle'])}, release {_minutes(wall['release'])})"))
+        size = self.output_size()
+        rows.append(("disk", f"~{human(size.total)} written at most (dumps, restarts"
+                             + (", fluid fields" if self.fluid else "") + f"); {human(size.reserve)} kept free"))
         o = self.outputs
         rows.append(("outputs", f"snapshots at T = {', '.join(f'{t:g}' for t in o['snapshots_T'])}; runout every "
                                 f"T = {o['runout_every_T']:g}" + ("; vtk" if o["vtk"] else "")
@@ -153,6 +187,30 @@ DEM_RATE_PER_CORE = 2.6e6
 PARALLEL_EFFICIENCY = 0.9
 CFD_CELL_STEP_S = 5.3e-6
 EXCHANGE_PARTICLE_S = 4.1e-7
+
+
+# What a run writes, measured with du -sb (Dec 2026) on the tiny dry collapse of the tests (771
+# grains inserted, 688 kept, T = 0-2: 1.48 MB), the small submerged collapses and slide of the
+# tests (2.7 k grains, 36 x 16 and 120 x 32 cells, 1 and 2 ranks: 13.2-19.7 MB) and two submerged
+# collapses that stopped at rest at T = 20 and 24 (32.9 and 38.5 MB). Per grain or cell: a front
+# dump (id x y z, every runout sample) 23.4 kB / 688 and 93 kB / 2,417 grains; a snapshot (id type
+# x y z v r f) 73 kB / 688, 299 kB / 2,417; the contact dump of a force output with its table
+# 223 kB / 688, 1.06 MB / 2,417; a restart 248 kB / 688, 1.12 MB / 2,708; one write of the fluid
+# fields (alpha, U, p, p_rgh, phi, Ksl, voidfraction) 147 kB / 576 cells; the mesh 140 kB / 576
+# cells; the logs of the coupled release (the solver's and LIGGGHTS') 6.39 MB over 1,900 CFD steps;
+# a figure 35-160 kB; a .vtp the base64 of 112 bytes per grain. The estimate is generous: 2.84 MB
+# for the tiny collapse, 1.3-1.7 times the small ones, 144 MB for the two that stopped at rest
+# (their cap is T = 50).
+FRONT_BYTES_PER_PARTICLE = 40
+SNAPSHOT_BYTES_PER_PARTICLE = 130
+FORCES_BYTES_PER_PARTICLE = 450
+RESTART_BYTES_PER_PARTICLE = 450
+VTK_BYTES_PER_PARTICLE = 160
+FIELD_BYTES_PER_CELL = 260
+MESH_BYTES_PER_CELL = 250
+LOG_BYTES_PER_CFD_STEP = 3400
+FIGURE_BYTES = 100e3
+RUN_FIXED_BYTES = 500e3  # scene, plan, the DEM logs, the tables
 
 
 def _dem_rate(ranks: int) -> float:
