@@ -1,4 +1,5 @@
-"""Launches engines, streams their logs to files, shows progress and stops a diverging run."""
+"""Launches engines, streams their logs to files, shows progress and stops a diverging run, a run
+whose disk is filling, and every engine of a run that is interrupted (Ctrl-C, SIGTERM)."""
 from __future__ import annotations
 
 import json
@@ -9,18 +10,22 @@ import shutil
 import signal
 import subprocess
 import sys
+import threading
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
-from cfdemrun.errors import RunError
+from cfdemrun import disk
+from cfdemrun.errors import RunError, Terminated
 
 # The file a study's point reports its engines' progress to (set by the study's worker)
 PROGRESS_FILE = "CFDEMRUN_PROGRESS_FILE"
 THERMO = re.compile(r"^\s*(\d+)\s+(\d+)\s+(\S+)\s+(\S+)\s*$")
-
-
+# Seconds an interrupted engine has to stop on SIGTERM (mpirun passes it to its ranks) before
+# whatever is left of it is killed.
+GRACE_S = 10.0
 
 def engine_env() -> dict:
     """Environment for LIGGGHTS/OpenFOAM under OpenMPI, also as root (CI runs as root)."""
@@ -126,12 +131,14 @@ def run_engine(
     if shutil.which(argv[0]) is None:
         raise RunError(f"{label}: '{argv[0]}' is not installed; run 'make setup' (or 'cfdemrun doctor')")
     start = time.monotonic()
+    room = disk.Watch(cwd)
     with open(log, "w") as out:
         proc = subprocess.Popen(argv, cwd=cwd, stdout=out, stderr=subprocess.STDOUT,
                                 env=engine_env(), start_new_session=True)
-    bar = Progress(label, total_steps, show_progress, seconds_per_step)
+    bar = None
     reason = None
     try:
+        bar = Progress(label, total_steps, show_progress, seconds_per_step)
         with open(log, errors="replace") as f:  # MPI aborts can leave stray bytes
             while True:
                 line = f.readline()
@@ -141,15 +148,22 @@ def run_engine(
                         for extra in rest.splitlines():
                             reason = reason or _handle(extra, watch, bar, first_step, on_line)
                         break
+                    reason = room.check()
+                    if reason:
+                        _kill(proc)
+                        break
                     time.sleep(0.2)
                     continue
-                reason = _handle(line, watch, bar, first_step, on_line)
+                reason = room.check() or _handle(line, watch, bar, first_step, on_line)
                 if reason:
                     _kill(proc)
                     break
-    except KeyboardInterrupt:
+    except BaseException:
+        # Ctrl-C, SIGTERM (Terminated), or an error of our own (a full disk under the progress
+        # file): no engine outlives its run
         _kill(proc)
-        bar.close()
+        if bar:
+            bar.close()
         raise
     bar.close()
     wall = time.monotonic() - start
@@ -173,16 +187,74 @@ def _handle(line, watch, bar, first_step, on_line):
     return watch.check(t) if watch else None
 
 
-def _kill(proc: subprocess.Popen) -> None:
+def _kill(proc: subprocess.Popen, grace_s: float = GRACE_S) -> None:
+    """Stop an engine and every process it started: SIGTERM to its process group (mpirun passes
+    it on to its ranks), then SIGKILL to whatever is left in its session after the grace period,
+    or at once when interrupted again. OpenMPI puts each rank in a process group of its own, so
+    only the session (the engine was started in a new one) holds them all."""
     try:
-        os.killpg(proc.pid, signal.SIGTERM)
-        proc.wait(timeout=10)
-    except (ProcessLookupError, subprocess.TimeoutExpired):
+        _signal_group(proc.pid, signal.SIGTERM)
+        deadline = time.monotonic() + grace_s
+        while time.monotonic() < deadline and (proc.poll() is None or _session(proc.pid)):
+            time.sleep(0.05)
+    finally:
+        _signal_group(proc.pid, signal.SIGKILL)
+        for pid in _session(proc.pid):
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+        proc.wait()
+
+
+def _signal_group(pgid: int, sig: int) -> None:
+    try:
+        os.killpg(pgid, sig)
+    except (ProcessLookupError, PermissionError):
+        pass
+
+
+def _session(sid: int) -> list[int]:
+    """The live processes of session sid (Linux /proc; elsewhere none are found and the process
+    group alone is signalled)."""
+    pids = []
+    try:
+        entries = os.listdir("/proc")
+    except OSError:
+        return pids
+    for entry in entries:
+        if not entry.isdigit() or int(entry) == sid:
+            continue
         try:
-            os.killpg(proc.pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
-    proc.wait()
+            with open(f"/proc/{entry}/stat") as f:
+                fields = f.read().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        # after the name: state, ppid, pgrp, session; a zombie is already gone
+        if int(fields[3]) == sid and fields[0] != "Z":
+            pids.append(int(entry))
+    return pids
+
+
+@contextmanager
+def stop_on_sigterm():
+    """SIGTERM (kill, a batch system's time-out) and SIGHUP (a closed terminal) raise Terminated
+    in the main thread, so that a run stops as on Ctrl-C: its engines stopped, its status
+    written, resumable. Outside the main thread (where Python cannot take signals) it does
+    nothing."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def terminate(signum, frame):
+        raise Terminated(signum)
+
+    old = {sig: signal.signal(sig, terminate) for sig in (signal.SIGTERM, signal.SIGHUP)}
+    try:
+        yield
+    finally:
+        for sig, handler in old.items():
+            signal.signal(sig, handler)
 
 
 def _first_error(log: Path) -> str:
