@@ -1,4 +1,6 @@
-"""Command line: a thin layer over the families' stages and the studies. Exit codes: 0 ok, 2 bad input, 3 solver failure."""
+"""Command line: a thin layer over the families' stages and the studies. Exit codes: 0 ok, 2 bad input
+(a run directory held by another run included), 3 solver failure (a full disk included), 130
+interrupted (Ctrl-C), 143 stopped by SIGTERM (129 SIGHUP)."""
 from __future__ import annotations
 
 import functools
@@ -9,8 +11,9 @@ from pathlib import Path
 
 import click
 
+from cfdemrun.engines.process import stop_on_sigterm
 from cfdemrun.engines.slurm import BatchOptions
-from cfdemrun.errors import RunError, SceneError
+from cfdemrun.errors import RunError, SceneError, Terminated
 from cfdemrun.families.granular.scene import load_preset
 from cfdemrun.scenefile import apply_sets
 
@@ -23,11 +26,42 @@ def _fail(exc: Exception) -> None:
 
 
 def _or_fail(fn, *args, **kwargs):
-    """fn's result; a refused scene or a failed run ends the command with its message."""
+    """fn's result; a refused scene, a failed or an interrupted run ends the command with its message."""
     try:
         return fn(*args, **kwargs)
     except (SceneError, RunError) as exc:
         _fail(exc)
+    except KeyboardInterrupt as exc:
+        _interrupted(exc, "what was written is kept; run the command again to continue")
+
+
+def _interrupted(exc: KeyboardInterrupt, what: str) -> None:
+    """Ctrl-C (exit 130) or SIGTERM / SIGHUP (143 / 129): every engine was stopped on the way here."""
+    how = f"stopped by {exc.signal_name}" if isinstance(exc, Terminated) else "interrupted"
+    click.echo(f"{how}: {what}", err=True)
+    sys.exit(exc.exit_code if isinstance(exc, Terminated) else 130)
+
+
+def _refuse_if_held(out: Path | None) -> None:
+    """The claim of a live run (cfdemrun.claim) or of a Slurm job queued into out, looked at
+    before the families are imported (seconds of pandas, scipy and matplotlib), so that a
+    command into a live run's directory is refused at once. The run's own claim, taken later,
+    is what guarantees it; this only answers sooner."""
+    if out is None:
+        return
+    from cfdemrun.claim import refuse_if_held
+    from cfdemrun.engines.slurm import queued_line
+
+    refuse_if_held(out)
+    line = queued_line(out)
+    if line:
+        raise SceneError([line])
+
+
+def _named_out(make_data) -> Path | None:
+    """runs/<name> where the scene mapping names itself (the presets do); None otherwise."""
+    name = make_data().get("name")
+    return Path("runs") / name if isinstance(name, str) and name else None
 
 
 @dataclass(frozen=True)
@@ -89,11 +123,13 @@ def _plan_and_run(make_data, family_name: str, opts: RunOptions):
     """What every scene command does: validate, plan (printed for --dry-run), run here or submit
     to Slurm; errors become exit codes (2 bad input, 3 solver failure, 130 interrupted). Returns
     the Result of a local run, None otherwise."""
-    from cfdemrun.pipeline import FAMILIES
-
-    family = FAMILIES[family_name]
     out = opts.out
     try:
+        if not opts.dry_run:
+            _refuse_if_held(out or _named_out(make_data))
+        from cfdemrun.pipeline import FAMILIES
+
+        family = FAMILIES[family_name]
         scene = family.build(make_data())
         plan = family.plan(scene, opts.nranks)
         if opts.dry_run:
@@ -111,9 +147,8 @@ def _plan_and_run(make_data, family_name: str, opts: RunOptions):
         return family.run(scene, out, np=opts.nranks, force=opts.force, resume=opts.resume)
     except (SceneError, RunError) as exc:
         _fail(exc)
-    except KeyboardInterrupt:
-        click.echo(f"interrupted: what was written is kept in {out}; continue with --resume", err=True)
-        sys.exit(130)
+    except KeyboardInterrupt as exc:
+        _interrupted(exc, f"every engine stopped, what was written is kept in {out}; continue with --resume")
 
 
 def _print_plan(scene, plan, opts: RunOptions) -> None:
@@ -152,8 +187,10 @@ def _execute(data: dict, opts: RunOptions):
 
 @click.group()
 @click.version_option(package_name="cfdemrun")
-def main():
+@click.pass_context
+def main(ctx):
     """Set up, run and post-process CFD-DEM simulations of gravity-driven granular flows."""
+    ctx.with_resource(stop_on_sigterm())  # SIGTERM stops a run as Ctrl-C does, for every command
 
 
 submerged_option = click.option(
@@ -202,9 +239,11 @@ def run_file(scene_file, opts):
     """Run a scene of any family from a YAML file: a full scene, or 'preset: NAME' plus overrides
     (presets: collapse, collapse_submerged, slide, slide_submerged, dambreak, settle, suspension);
     'family: granular | dambreak | bead' where a full scene needs it."""
-    from cfdemrun.pipeline import headline, load_scene_file
-
     try:
+        if not opts.dry_run:
+            _refuse_if_held(opts.out)
+        from cfdemrun.pipeline import headline, load_scene_file
+
         family, data = load_scene_file(scene_file)
     except SceneError as exc:
         _fail(exc)
@@ -242,6 +281,7 @@ def picture(run, T, png):
               help="directory of the report (report.md, report.html, results.csv, figures)")
 def validate(quick, out):
     """Every validation case against its reference and tolerance band; exit 1 if a check fails."""
+    _or_fail(_refuse_if_held, out)
     from cfdemrun.studies.validate import validate as run_validation
 
     table = _or_fail(run_validation, out, quick, echo=click.echo)
@@ -352,10 +392,12 @@ def suspension(opts):
 @batch_options
 def sweep(sweep_file, nranks, out, jobs, executor, submit, collect, rerun_stale, batch):
     """Run a parameter sweep (base scene + grid:/zip:); finished points are skipped on rerun."""
-    from cfdemrun.studies import batch as batch_mod
-    from cfdemrun.studies import sweep as sweep_mod
-
     try:
+        if out is not None and executor == "local" and not (submit or collect):
+            _refuse_if_held(out)
+        from cfdemrun.studies import batch as batch_mod
+        from cfdemrun.studies import sweep as sweep_mod
+
         sw = sweep_mod.load_sweep(sweep_file)
         out = (out or Path("runs") / f"sweep-{sw.name}").resolve()
         if collect:
@@ -379,6 +421,9 @@ def sweep(sweep_file, nranks, out, jobs, executor, submit, collect, rerun_stale,
             table = sweep_mod.run_sweep(sw, out, nranks, jobs, echo=click.echo, rerun_stale=rerun_stale)
     except (SceneError, RunError) as exc:
         _fail(exc)
+    except KeyboardInterrupt as exc:
+        _interrupted(exc, f"every point's engines stopped, the finished points are kept in {out}; "
+                          "run the sweep again to continue")
     click.echo(f"summary: {out / sweep_mod.SUMMARY}")
     counts = table["state"].value_counts().to_dict()
     click.echo("  " + ", ".join(f"{n} {state}" for state, n in counts.items()))

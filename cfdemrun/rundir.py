@@ -1,15 +1,20 @@
-"""The run directory every scene shares: scene.yaml, status.json, plan.json; claimed without
-destroying anything unless --force, continued with --resume."""
+"""The run directory every scene shares: scene.yaml, status.json, plan.json; held by one run at a
+time (cfdemrun.claim), checked for room and write permission before anything is written
+(cfdemrun.disk), never destroyed unless --force, continued with --resume."""
 from __future__ import annotations
 
 import json
+import os
 import shutil
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import pandas as pd
 
-from cfdemrun.errors import SceneError
+from cfdemrun import disk
+from cfdemrun.claim import CLAIM, claim, refuse_if_held
+from cfdemrun.errors import RunError, SceneError
 
 STATUS = "status.json"
 
@@ -27,6 +32,61 @@ class Result:
         return self.tables["runout"]
 
 
+@contextmanager
+def running(out: Path, size: disk.OutputSize):
+    """A run in out, from before --force deletes anything to its report: refused where another
+    run holds out (exit 2, naming it), where out is not writable or its disk lacks room for
+    ``size`` (the plan's estimate); then out is claimed and its engines leave size.reserve free.
+    An interruption (Ctrl-C, SIGTERM) or a failure is written to status.json; a disk that fills
+    or turns read-only ends the run in one line (RunError, exit 3). Nothing written is deleted:
+    --resume continues."""
+    out = Path(out).resolve()
+    refuse_if_held(out)  # the holder named before any other check on a directory it is writing
+    disk.preflight(out, size)
+    with claim(out), disk.reserving(out, size.reserve):
+        try:
+            yield
+        except KeyboardInterrupt as exc:
+            _mark(out, state="interrupted", signal=getattr(exc, "signal_name", "SIGINT"))
+            raise
+        except RunError as exc:
+            _mark(out, state="failed", error=str(exc))
+            raise
+        except OSError as exc:
+            if exc.errno in disk.FULL:
+                line = disk.full_line(out, exc)
+            elif exc.errno in disk.UNWRITABLE:
+                line = f"cannot write {exc.filename or out}: {os.strerror(exc.errno).lower()}"
+            else:
+                raise
+            _mark(out, state="failed", error=line)
+            raise RunError(line) from None
+
+
+def _mark(out: Path, **fields) -> None:
+    """How the run ended, in status.json; its stage flags stay for --resume. A full disk may
+    refuse even this: then the status stays as the last stage wrote it."""
+    try:
+        save_status(out, load_status(out) | fields)
+    except (OSError, ValueError):
+        pass
+
+
+def clear(out: Path) -> None:
+    """Delete what out holds, except the claim this run holds on it (cfdemrun.claim)."""
+    for entry in out.iterdir():
+        if entry.name == CLAIM:
+            continue
+        if entry.is_dir() and not entry.is_symlink():
+            shutil.rmtree(entry)
+        else:
+            entry.unlink()
+
+
+def _holds_files(out: Path) -> bool:
+    return out.exists() and any(entry.name != CLAIM for entry in out.iterdir())
+
+
 def prepare_directory(scene, out: Path, force: bool, resume: bool, extend=None) -> dict:
     """Claims the run directory without destroying anything unless --force was given.
 
@@ -34,7 +94,7 @@ def prepare_directory(scene, out: Path, force: bool, resume: bool, extend=None) 
     extend(scene, out, scene_file) where the family allows some changes (a later end), and is
     refused otherwise."""
     scene_file = out / "scene.yaml"
-    if out.exists() and any(out.iterdir()):
+    if _holds_files(out):
         if resume:
             if not scene_file.exists():
                 raise SceneError([f"--resume: {out} holds no cfdemrun run (no scene.yaml)"])
@@ -48,7 +108,9 @@ def prepare_directory(scene, out: Path, force: bool, resume: bool, extend=None) 
             raise SceneError([f"out: {out} already holds files; use --force to replace them "
                               "or --resume to continue the run"])
         if scene_file.exists() or (out / STATUS).exists():
-            shutil.rmtree(out)
+            for nested in out.rglob(CLAIM):  # a live run inside this one (a study's point) stays
+                refuse_if_held(nested.parent)
+            clear(out)
         else:
             raise SceneError([f"out: {out} is not a cfdemrun run directory; refusing to delete it"])
     out.mkdir(parents=True, exist_ok=True)

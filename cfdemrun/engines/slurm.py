@@ -4,14 +4,17 @@ whose commands are on PATH will do; SLURM_CONF in the environment selects anothe
 """
 from __future__ import annotations
 
+import os
 import re
 import shlex
 import shutil
 import subprocess
 import sys
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from cfdemrun import claim
 from cfdemrun.errors import RunError
 
 # A job in one of these states will still run (or is running); any other state is final.
@@ -90,3 +93,27 @@ def job_states(job_ids: list[str]) -> dict[str, str]:
 def _parse(text: str) -> dict[str, str]:
     pairs = (line.split("|", 1) for line in text.splitlines() if "|" in line)
     return {jid.strip(): state.strip() for jid, state in pairs}
+
+
+# ---- the claim of a job that waits in the queue -----------------------------------------------
+def queued_record(job: str) -> dict:
+    """What a run directory's claim file says while the job submitted into it waits: a running
+    job holds the claim itself (cfdemrun.claim), a queued one has no process to hold it."""
+    return {"slurm_job": job, "queued": True, "submitted": time.strftime("%Y-%m-%d %H:%M:%S"),
+            "command": claim.this_process()["command"]}
+
+
+def queued_line(out: Path, record: dict | None = None) -> str | None:
+    """The refusal of a command into out while the Slurm job recorded there as queued is still
+    queued or running (not this very job); None otherwise, or where Slurm cannot be asked."""
+    record = claim.recorded(out) if record is None else record
+    job = str(record.get("slurm_job", ""))
+    if not record.get("queued") or not job or job == os.environ.get("SLURM_JOB_ID"):
+        return None
+    if shutil.which("squeue") is None:
+        return None
+    state = next((s for k, s in job_states([job]).items() if k == job or k.startswith(job + "_")), None)
+    if state not in ACTIVE:
+        return None
+    return (f"{Path(out).resolve()}: being run by Slurm job {job} ({state}, submitted {record.get('submitted', '?')}); "
+            f"wait for it or scancel {job}")

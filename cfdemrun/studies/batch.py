@@ -15,6 +15,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from cfdemrun.claim import claim, recorded, refuse_if_held
 from cfdemrun.engines import slurm
 from cfdemrun.engines.slurm import ACTIVE, BatchOptions
 from cfdemrun.errors import SceneError
@@ -60,32 +61,33 @@ def _refuse_bad(batch: BatchOptions) -> None:
 # ---- one scene ------------------------------------------------------------------------------
 def submit_scene(family: Family, scene, out: Path, nranks: int, force: bool, resume: bool,
                  batch: BatchOptions) -> tuple[str, Path]:
-    """Claim the run directory here (the same rules as a local run), then submit one job that runs
-    the scene into it with --resume. Returns the job id and its log."""
+    """Claim the run directory here (the same claim and rules as a local run), then submit one job
+    that runs the scene into it with --resume; the job is recorded in the claim file as queued
+    until it starts and takes the claim itself. Returns the job id and its log."""
     _refuse_bad(batch)
     slurm.require()
     out = out.resolve()
     jobdir = out / SCENE_JOB_DIR
-    active = {job: state for job, state in slurm.job_states([j["job"] for j in _jobs(jobdir / JOBS)]).items()
-              if state in ACTIVE}
-    if active:
-        job, state = next(iter(active.items()))
-        raise SceneError([f"out: {out} is being run by Slurm job {job} ({state}); wait for it or scancel {job}"])
-    if resume:
-        if not (out / "scene.yaml").exists():
-            raise SceneError([f"--resume: {out} holds no cfdemrun run (no scene.yaml)"])
-    else:
-        prepare_directory(scene, out, force, resume=False)
-    jobdir.mkdir(exist_ok=True)
-    scene_file = jobdir / "scene.yaml"
-    scene_file.write_text(f"family: {family.name}\n" + scene.to_yaml())
-    q = shlex.quote
-    script = jobdir / "job.sbatch"
-    script.write_text(_header(scene.name, nranks, q(str(jobdir)) + "/slurm-%j.out", batch)
-                      + f"exec {slurm.cfdemrun_command()} run {q(str(scene_file))} --out {q(str(out))} "
-                        f"--np {nranks} --resume\n")
-    script.chmod(0o755)
-    job = slurm.submit(script)
+    queued = slurm.queued_line(out, recorded(out))  # a running job (or local run) is refused by the claim
+    if queued:
+        raise SceneError([queued])
+    with claim(out) as held:
+        if resume:
+            if not (out / "scene.yaml").exists():
+                raise SceneError([f"--resume: {out} holds no cfdemrun run (no scene.yaml)"])
+        else:
+            prepare_directory(scene, out, force, resume=False)
+        jobdir.mkdir(exist_ok=True)
+        scene_file = jobdir / "scene.yaml"
+        scene_file.write_text(f"family: {family.name}\n" + scene.to_yaml())
+        q = shlex.quote
+        script = jobdir / "job.sbatch"
+        script.write_text(_header(scene.name, nranks, q(str(jobdir)) + "/slurm-%j.out", batch)
+                          + f"exec {slurm.cfdemrun_command()} run {q(str(scene_file))} --out {q(str(out))} "
+                            f"--np {nranks} --resume\n")
+        script.chmod(0o755)
+        job = slurm.submit(script)
+        held.leave = slurm.queued_record(job)
     _record(jobdir / JOBS, job, np=nranks)
     return job, jobdir / f"slurm-{job}.out"
 
@@ -108,6 +110,7 @@ def array_script(sweep: Sweep, out: Path, nranks: int, batch: BatchOptions,
     points = resolve(sweep.base, sweep.points, nranks)
     refuse_bad(points)
     out = out.resolve()
+    refuse_if_held(out)  # a local sweep runs these points now
     dirs = [write_point(out, p) for p in points]
     todo = list(dict.fromkeys(d.name for d in dirs if not is_done(d) and d.name not in skip))
     script = out / "sweep.sbatch"

@@ -23,7 +23,8 @@ from cfdemrun.families.granular.fluid_case import CFD_DIR
 from cfdemrun.families.granular.plan import make_plan
 from cfdemrun.families.granular.scene import build_scene, load_preset
 from cfdemrun.io.logs import peak_memory, read_timing
-from cfdemrun.rundir import load_status, save_status
+from cfdemrun.claim import claim
+from cfdemrun.rundir import clear, load_status, save_status
 from cfdemrun.scenefile import apply_sets, deep_merge
 
 from .bench_coupled import SMALL_SUBMERGED
@@ -71,7 +72,7 @@ def share_settled_column(settled: Path, run: Path) -> None:
     """Start `run` from the column `settled` settled, run with the same scene and rank count (the
     settle restart holds the release box, which the rank count shifts to balance the ranks)."""
     if run.exists():
-        shutil.rmtree(run)
+        clear(run)  # all but the claim of this bench on it
     (run / "restart").mkdir(parents=True)
     shutil.copy2(settled / "scene.yaml", run / "scene.yaml")
     shutil.copy2(settled / "restart" / "settle.restart", run / "restart" / "settle.restart")
@@ -91,10 +92,11 @@ def bench_scaling(out: Path, echo=print, settled_from: Path | None = None) -> tu
             plan = make_plan(scene, n)
             exchanges = plan.stages[1].steps // plan.fluid.coupling_interval
             echo(f"  {name}: submerged collapse to T = {SCALING_T:g} on {n} rank(s), {exchanges} exchanges")
-            if settled_from:
-                share_settled_column(settled_from / run.name, run)
-            result = granular.run(scene, run, np=n, force=not settled_from, resume=bool(settled_from),
-                             progress=False)
+            with claim(run):  # from before the shared column replaces what run holds
+                if settled_from:
+                    share_settled_column(settled_from / run.name, run)
+                result = granular.run(scene, run, np=n, force=not settled_from, resume=bool(settled_from),
+                                      progress=False)
             rows.append({"size": name, "ranks": n, "particles": result.summary["particles"]["final"],
                          "cells": int(math.prod(plan.fluid.cells)), "exchanges": exchanges,
                          "exchanges_per_cfd_step": plan.fluid.exchanges_per_cfd_step}

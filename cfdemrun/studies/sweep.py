@@ -27,7 +27,8 @@ import pandas as pd
 
 import yaml
 
-from cfdemrun.engines.process import PROGRESS_FILE
+from cfdemrun.claim import claim
+from cfdemrun.engines.process import PROGRESS_FILE, stop_on_sigterm
 from cfdemrun.errors import RunError, SceneError
 from cfdemrun.pipeline import FAMILIES, Family, family_of, headline, load_scene_file
 from cfdemrun.rundir import save_status
@@ -236,8 +237,19 @@ def stale_fields(point_dir: Path, point: Point) -> list[str]:
 
 def run_point(point_dir: str, nranks: int) -> dict:
     """Worker: the point's family runs its scene into <point>/run; the outcome goes to
-    <point>/status.json."""
+    <point>/status.json. A point whose run directory another run holds is left to it (refused,
+    its status untouched); SIGTERM (the sweep stopping) stops the point as Ctrl-C does."""
     d = Path(point_dir)
+    with stop_on_sigterm():
+        try:
+            with claim(d / RUN):
+                return _run_point(d, nranks)
+        except SceneError as exc:
+            return {"state": "refused", "error": "; ".join(exc.problems), "error_type": "SceneError",
+                    "wall_time_s": 0.0}
+
+
+def _run_point(d: Path, nranks: int) -> dict:
     status = {"state": "running", "np": nranks, "started_unix": time.time()}
     save_status(d, status)
     (d / PROGRESS).unlink(missing_ok=True)
@@ -252,6 +264,9 @@ def run_point(point_dir: str, nranks: int) -> dict:
         status.update(state="refused", error="; ".join(exc.problems), error_type="SceneError")
     except RunError as exc:
         status.update(state="failed", error=str(exc), error_type="RunError")
+    except KeyboardInterrupt as exc:  # the sweep was stopped: the point resumes when it runs again
+        status.update(state="interrupted", error=f"interrupted ({getattr(exc, 'signal_name', 'SIGINT')})",
+                      error_type=type(exc).__name__)
     except Exception as exc:  # noqa: BLE001 - a broken point must not stop the sweep
         engine = _engine_error(d / RUN)
         status.update(state="failed", error_type=type(exc).__name__,
@@ -305,24 +320,39 @@ def run_points(points: list[Point], out: Path, nranks: int = 1, jobs: int | None
         states = {d: "pending" for d in todo}
         shown = StudyProgress(out, todo)
         try:
-            with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
+            with claim(out), ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
                 futures = {pool.submit(run_point, str(d), nranks): d for d in todo}
                 waiting = set(futures)
-                while waiting:
-                    finished, waiting = wait(waiting, timeout=2.0, return_when=FIRST_COMPLETED)
-                    for fut in finished:
-                        d = futures[fut]
-                        statuses[d] = s = fut.result()
-                        states[d] = s["state"]
-                        echo(f"  {d.name}: {s['state']} in {s['wall_time_s']:.0f} s"
-                             + (f" ({s['error']})" if s.get("error") else ""))
-                    for fut in waiting:  # running: its worker has taken it (the pool queues ahead)
-                        if _load_json(futures[fut] / STATUS).get("state") == "running":
-                            states[futures[fut]] = "running"
-                    shown.refresh(states)
+                try:
+                    while waiting:
+                        finished, waiting = wait(waiting, timeout=2.0, return_when=FIRST_COMPLETED)
+                        for fut in finished:
+                            d = futures[fut]
+                            statuses[d] = s = fut.result()
+                            states[d] = s["state"]
+                            echo(f"  {d.name}: {s['state']} in {s['wall_time_s']:.0f} s"
+                                 + (f" ({s['error']})" if s.get("error") else ""))
+                        for fut in waiting:  # running: its worker has taken it (the pool queues ahead)
+                            if _load_json(futures[fut] / STATUS).get("state") == "running":
+                                states[futures[fut]] = "running"
+                        shown.refresh(states)
+                except KeyboardInterrupt:
+                    _stop_workers(pool)
+                    raise
         finally:
             shown.close()
     return [statuses.get(d) or read_status(d) for d in dirs]
+
+
+def _stop_workers(pool: ProcessPoolExecutor) -> None:
+    """The sweep is stopped (Ctrl-C reaches the workers too, SIGTERM only this process): no point
+    waiting starts, and each running one gets SIGTERM, which stops its engines and marks it
+    interrupted (run_point). The pool keeps its processes in a private attribute; where it has
+    none, the workers finish their points."""
+    pool.shutdown(wait=False, cancel_futures=True)
+    for proc in list((getattr(pool, "_processes", None) or {}).values()):
+        if proc.is_alive():
+            proc.terminate()
 
 
 def summary_row(point: Point, point_dir: Path, status: dict) -> dict:

@@ -21,6 +21,7 @@ import numpy as np
 import pandas as pd
 
 from cfdemrun import physics
+from cfdemrun.claim import claim
 from cfdemrun.engines.process import run_engine
 from cfdemrun.families.bead import stages as bead
 from cfdemrun.families.bead import analytic as bead_analytic
@@ -782,8 +783,14 @@ REGISTRY = [
 
 # ---- the report -----------------------------------------------------------------------------------
 def validate(out: Path, quick: bool = True, echo=print) -> pd.DataFrame:
+    """Every case into out (one directory each), held for the whole report: a second validate
+    into the same out is refused (each case's runs hold their own directories as well)."""
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    with claim(out):
+        return _validate(out, quick, echo)
+
+
+def _validate(out: Path, quick: bool, echo) -> pd.DataFrame:
     checks: list[Check] = []
     skipped = [case for case in REGISTRY if quick and not case.quick]
     for case in REGISTRY:

@@ -11,11 +11,11 @@ from pathlib import Path
 
 from cfdemrun.errors import SceneError
 from cfdemrun.io.foam import drop_times_after
-from cfdemrun.rundir import Result, prepare_directory, save_status
+from cfdemrun.rundir import Result, prepare_directory, running, save_status
 
 from . import solve
 from .case import STATS, TRAJECTORY, render_case
-from .plan import make_plan
+from .plan import BeadPlan, make_plan
 from .report import report
 from .scene import BeadScene
 
@@ -24,6 +24,11 @@ def run(scene: BeadScene, out: str | Path, np: int = 1, force: bool = False, res
         progress: bool = True) -> Result:
     out = Path(out).resolve()
     plan = make_plan(scene, np)
+    with running(out, plan.output_size()):  # held, and checked for room, from here to the report
+        return _run(scene, plan, out, np, force, resume, progress)
+
+
+def _run(scene: BeadScene, plan: BeadPlan, out: Path, np: int, force: bool, resume: bool, progress: bool) -> Result:
     status = prepare_directory(scene, out, force, resume)
     if status and status.get("np", np) != np:
         raise SceneError([f"--resume: this run used --np {status['np']}; resume it with the same"])

@@ -9,11 +9,11 @@ import json
 import time
 from pathlib import Path
 
-from cfdemrun.rundir import Result, load_status, prepare_directory, save_status
+from cfdemrun.rundir import Result, load_status, prepare_directory, running, save_status
 
 from . import case as render
 from . import solve
-from .plan import make_plan
+from .plan import Plan, make_plan
 from .report import report
 from .scene import DamBreakScene
 
@@ -21,6 +21,11 @@ def run(scene: DamBreakScene, out: str | Path, np: int = 1, force: bool = False,
         progress: bool = True) -> Result:
     out = Path(out).resolve()
     plan = make_plan(scene, np)
+    with running(out, plan.output_size()):  # held, and checked for room, from here to the report
+        return _run(scene, plan, out, force, resume, progress)
+
+
+def _run(scene: DamBreakScene, plan: Plan, out: Path, force: bool, resume: bool, progress: bool) -> Result:
     prepare_directory(scene, out, force, resume)
     status = load_status(out) if resume else {}
     status.setdefault("wall_time_s", {})

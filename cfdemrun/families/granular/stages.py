@@ -8,11 +8,11 @@ import shutil
 import time
 from pathlib import Path
 
-from cfdemrun import physics
+from cfdemrun import disk, physics
 from cfdemrun.engines.process import Watch, mpi_command, run_engine
 from cfdemrun.errors import RunError, SceneError
 from cfdemrun.io.logs import latest_release_restart, rest_step
-from cfdemrun.rundir import Result, load_status, prepare_directory, save_status
+from cfdemrun.rundir import Result, load_status, prepare_directory, running, save_status
 
 from . import case as render
 from . import coupled
@@ -54,6 +54,11 @@ def run(scene: Scene, out: str | Path, np: int = 1, force: bool = False, resume:
     """Validate, plan, render, run the engines the scene needs, post-process, report."""
     out = Path(out).resolve()
     plan = make_plan(scene, np)
+    with running(out, plan.output_size()):  # held, and checked for room, from here to the report
+        return _run(scene, plan, out, force, resume, progress)
+
+
+def _run(scene: Scene, plan: Plan, out: Path, force: bool, resume: bool, progress: bool) -> Result:
     status = claim_directory(scene, out, force, resume)
     (out / "plan.json").write_text(json.dumps(plan.to_dict(), indent=2))
     status.setdefault("wall_time_s", {})
@@ -140,9 +145,10 @@ def _run_dem(scene: Scene, plan: Plan, out: Path, status: dict, progress: bool) 
         script = render.render_release(scene, plan, out)
 
     def prune(line: str) -> None:
-        """Keep only the newest complete release restart."""
+        """Keep only the newest complete release restart (all of them while the disk is nearly
+        full: the newest may have been cut short, and the run is about to be stopped)."""
         m = re.search(r"cfdemrun: restart written at step (\d+)", line)
-        if m:
+        if m and not disk.short_of_reserve(out):
             for old in (out / "restart").glob("release_*.restart"):
                 if old.name != f"release_{m.group(1)}.restart":
                     old.unlink()
