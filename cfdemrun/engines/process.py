@@ -188,22 +188,19 @@ def _handle(line, watch, bar, first_step, on_line):
 
 
 def _kill(proc: subprocess.Popen, grace_s: float = GRACE_S) -> None:
-    """Stop an engine and every process it started: SIGTERM to its process group (mpirun passes
-    it on to its ranks), then SIGKILL to whatever is left in its session after the grace period,
-    or at once when interrupted again. OpenMPI puts each rank in a process group of its own, so
-    only the session (the engine was started in a new one) holds them all."""
+    """Stop an engine and every process it started: SIGTERM to its process group and to every
+    process of its session, then SIGKILL to whatever is left after the grace period, or at once
+    when interrupted again. OpenMPI puts each rank in a process group of its own, so only the
+    session (the engine was started in a new one) holds them all."""
     try:
         _signal_group(proc.pid, signal.SIGTERM)
+        _signal_session(proc.pid, signal.SIGTERM)
         deadline = time.monotonic() + grace_s
         while time.monotonic() < deadline and (proc.poll() is None or _session(proc.pid)):
             time.sleep(0.05)
     finally:
         _signal_group(proc.pid, signal.SIGKILL)
-        for pid in _session(proc.pid):
-            try:
-                os.kill(pid, signal.SIGKILL)
-            except ProcessLookupError:
-                pass
+        _signal_session(proc.pid, signal.SIGKILL)
         proc.wait()
 
 
@@ -212,6 +209,14 @@ def _signal_group(pgid: int, sig: int) -> None:
         os.killpg(pgid, sig)
     except (ProcessLookupError, PermissionError):
         pass
+
+
+def _signal_session(sid: int, sig: int) -> None:
+    for pid in _session(sid):
+        try:
+            os.kill(pid, sig)
+        except (ProcessLookupError, PermissionError):
+            pass
 
 
 def _session(sid: int) -> list[int]:
