@@ -5,7 +5,7 @@ directory is written or deleted (``--force`` included) and held until the run ha
 report. The file says who holds it: PID, host, command, start time (and the Slurm job, inside
 one). The lock belongs to the kernel, so a run that crashes or is killed cannot leave its
 directory stuck: the next run finds the lock free and the dead holder's record, and takes the
-claim over with a one-line notice. A run that ends, however it ends, empties the file.
+claim over with a one-line notice. A run that ends (done, failed, interrupted) empties the file.
 
 The file stays inside the directory (``--force`` deletes everything else): deleting it while
 another process waits on it would let two runs lock two different files of the same name.
