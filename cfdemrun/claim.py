@@ -48,6 +48,13 @@ class Claim:
 _HELD: dict[Path, Claim] = {}  # the claims this process holds: a nested claim of one is the same claim
 
 
+def held_fds() -> tuple[int, ...]:
+    """The lock files of the claims this process holds: an engine started with them (pass_fds)
+    holds the claims too, so that engines left running by a killed cfdemrun (SIGKILL, which
+    nothing can catch) keep their directory until they end."""
+    return tuple(c.fd for c in _HELD.values())
+
+
 def this_process(**extra) -> dict:
     """The record this process writes into a directory it claims."""
     record = {"pid": os.getpid(), "host": socket.gethostname(), "command": _command(),
@@ -102,7 +109,15 @@ def refuse_if_held(out: Path) -> None:
     out = Path(out).resolve()
     record = holder(out)
     if record is not None and out not in _HELD:
-        raise SceneError([f"{out}: being run by {describe(record)}"])
+        raise SceneError([_refusal(out, record)])
+
+
+def _refusal(out: Path, record: dict) -> str:
+    """The line that refuses a command into a held directory."""
+    line = f"{out}: being run by {describe(record)}"
+    if record.get("pid") and not _alive(record):
+        line += "; that cfdemrun is gone, its engines still run and hold the directory until they end"
+    return line
 
 
 @contextmanager
@@ -166,7 +181,7 @@ def _lock(fd: int, out: Path) -> None:
         except BlockingIOError:
             record = _read(fd)
             if record.get("pid"):
-                raise SceneError([f"{out}: being run by {describe(record)}"]) from None
+                raise SceneError([_refusal(out, record)]) from None
             time.sleep(0.03)
         except OSError as exc:
             if exc.errno not in NO_LOCKS:
@@ -176,7 +191,7 @@ def _lock(fd: int, out: Path) -> None:
                 raise SceneError([f"{out}: being run by {describe(record)} (this file system has no locks: "
                                   f"remove {out / CLAIM} if that run is gone)"]) from None
             return
-    raise SceneError([f"{out}: being run by {describe({})}"])
+    raise SceneError([_refusal(out, {})])
 
 
 def _holder_of(fd: int) -> dict | None:

@@ -121,6 +121,31 @@ def test_a_claim_whose_process_is_gone_is_taken_over_with_a_one_line_notice(tmp_
     assert f"taking over the claim of PID {holder.pid}" in notices[0] and "that process is gone" in notices[0]
 
 
+ENGINE_HOLD = ("import sys\nfrom pathlib import Path\nfrom cfdemrun.claim import claim\n"
+               "from cfdemrun.engines.process import run_engine\nwith claim(sys.argv[1]):\n"
+               "    run_engine(['bash', '-c', 'echo started; sleep 4'], Path(sys.argv[1]), Path(sys.argv[1]) / 'log',"
+               " 'engine', 1, show_progress=False)\n")
+
+
+def test_engines_of_a_killed_run_hold_its_directory_until_they_end(tmp_path):
+    """SIGKILL cannot be caught: the engines it leaves running still write, so they keep the claim."""
+    out = tmp_path / "run"
+    killed = subprocess.Popen([sys.executable, "-c", ENGINE_HOLD, str(out)])
+    wait_for(lambda: (out / "log").exists() and "started" in (out / "log").read_text(), 30, "the engine")
+    killed.kill()
+    killed.wait(timeout=10)
+    with pytest.raises(SceneError) as refused:
+        with claims.claim(out):
+            pass
+    assert f"being run by PID {killed.pid}" in refused.value.problems[0]
+    assert "that cfdemrun is gone, its engines still run" in refused.value.problems[0]
+    wait_for(lambda: claims.holder(out) is None, 30, "the engine's end")
+    notices = []
+    with claims.claim(out, notice=notices.append):
+        pass
+    assert len(notices) == 1 and f"taking over the claim of PID {killed.pid}" in notices[0]
+
+
 def test_force_deletes_nothing_of_a_run_that_is_live_or_holds_a_live_run(tmp_path):
     scene = build_scene(apply_sets(load_preset("collapse"), as_sets(TINY)))
     out = tmp_path / "run"

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
-from cfdemrun import disk
+from cfdemrun import claim, disk
 from cfdemrun.errors import RunError, Terminated
 
 # The file a study's point reports its engines' progress to (set by the study's worker)
@@ -133,8 +133,9 @@ def run_engine(
     start = time.monotonic()
     room = disk.Watch(cwd)
     with open(log, "w") as out:
+        # the engine holds its run's claim too (cfdemrun.claim.held_fds)
         proc = subprocess.Popen(argv, cwd=cwd, stdout=out, stderr=subprocess.STDOUT,
-                                env=engine_env(), start_new_session=True)
+                                env=engine_env(), start_new_session=True, pass_fds=claim.held_fds())
     bar = None
     reason = None
     try:
