@@ -94,10 +94,8 @@ def holder(out: Path) -> dict | None:
     looks: creates and changes nothing."""
     try:
         fd = os.open(Path(out) / CLAIM, os.O_RDONLY)
-    except (FileNotFoundError, NotADirectoryError):
-        return None
     except OSError:
-        return None  # unreadable: the claim itself will say why
+        return None  # no claim file, or one this user cannot read: the claim itself will say why
     try:
         return _holder_of(fd)
     finally:
