@@ -40,7 +40,8 @@ test: setup
 bench: setup
 	@$(VENV)/bin/cfdemrun bench collapse
 	@$(VENV)/bin/cfdemrun bench dambreak
-	@$(VENV)/bin/cfdemrun bench collapse_submerged
+	@$(VENV)/bin/cfdemrun bench error_budget collapse_submerged
+	@$(VENV)/bin/cfdemrun bench error_budget slide_submerged
 	@$(VENV)/bin/cfdemrun bench static_bed
 	@$(VENV)/bin/cfdemrun bench dem_speed
 	@$(VENV)/bin/cfdemrun bench scaling

@@ -415,20 +415,23 @@ def stress(scene, nranks, out, jobs):
 
 
 @main.command()
-@click.argument("scene", type=click.Choice(["collapse", "dambreak", "collapse_submerged", "static_bed", "dem_speed",
-                                            "scaling", "error_budget"]))
+@click.argument("scene", type=click.Choice(["collapse", "dambreak", "error_budget", "static_bed", "dem_speed",
+                                            "scaling"]))
 @click.argument("of", required=False, type=click.Choice(["collapse_submerged", "slide_submerged"]))
 @click.option("--full-size", is_flag=True, help="error_budget: the preset itself, its seeds only (2 ranks, one at a time)")
 @click.option("--out", type=click.Path(file_okay=False, path_type=Path), default=None,
               help="directory of the points and tables [default: bench-results/bench-<scene>]")
 @click.option("--tolerance", type=click.FloatRange(0, 1, min_open=True), default=0.05, show_default=True,
               help="relative final-runout error allowed for the recommended setting")
-@click.option("--jobs", type=click.IntRange(1, 64), default=1, show_default=True,
-              help="points at once (1 keeps the timings honest)")
+@click.option("--jobs", type=click.IntRange(1, 64), default=None,
+              help="points at once [default: 1, which keeps the timings honest; error_budget 2, its points on "
+                   "1 rank each]")
 def bench(scene, of, full_size, out, tolerance, jobs):
     """Accuracy against wall time: collapse over the DEM step and Young's modulus (recommends the
     cheapest setting); dambreak over the cell size 15/10/5 mm against Lobovsky's measurements;
-    collapse_submerged over the CFD cell, the coupling interval and the exchanges per CFD step;
+    error_budget collapse_submerged|slide_submerged: the headline numbers' scatter over insertion seeds
+    and the effect of each discretisation and model choice against it (the small scene; --full-size
+    the preset's seeds);
     static_bed: a packed column behind a shut gate, dry and under water, must stay at rest;
     dem_speed: the dry release's particle-steps per second per core beside LIGGGHTS alone on the
     same beads, 1 and 2 ranks (LIGGGHTS alone also at thinner neighbour skins);
@@ -441,7 +444,7 @@ def bench(scene, of, full_size, out, tolerance, jobs):
     if scene == "error_budget":
         from cfdemrun.studies.bench_budget import bench_error_budget
 
-        info = _or_fail(bench_error_budget, of, out, full_size, max(jobs, 2), echo=click.echo)
+        info = _or_fail(bench_error_budget, of, out, full_size, jobs or 2, echo=click.echo)
         click.echo(f"results: {out / 'points.csv'}, {out / 'budget.csv'}, {out / 'budget.md'}, {out / 'budget.json'}, "
                    f"{out / 'pareto.png'}")
         if "headline" in info:
@@ -476,16 +479,6 @@ def bench(scene, of, full_size, out, tolerance, jobs):
             click.echo(f"  {name}: {'at rest' if v['passes'] else 'MOVES'} (mean {v['mean_speed_m_s']:.2g}, p99 "
                        f"{v['p99_speed_m_s']:.2g}, water in bed {v['fluid_max_in_bed_m_s']:.2g} m/s from T = 2)")
         return
-    if scene == "collapse_submerged":
-        from cfdemrun.studies.bench_coupled import bench_submerged
-
-        table, info = _or_fail(bench_submerged, out, tolerance, echo=click.echo)
-        click.echo(f"results: {out / 'bench.csv'}, {out / 'pareto.png'}, {out / 'bench.json'}")
-        cols = ["fluid.cell", "fluid.coupling_interval", "fluid.exchanges_per_cfd_step", "final_runout",
-                "runout_error", "runout_error_T4", "runout_error_T8", "wall_time_s", "state"]
-        click.echo(table[cols].to_string(index=False))
-        click.echo(f"  recommended: {info['recommended']}")
-        return
     if scene == "dambreak":
         from cfdemrun.studies.dambreak_bench import CELLS, mesh_study, recommend
 
@@ -499,7 +492,7 @@ def bench(scene, of, full_size, out, tolerance, jobs):
         return
     from cfdemrun.studies.bench import bench_collapse
 
-    table, info = _or_fail(bench_collapse, out, tolerance, jobs, echo=click.echo)
+    table, info = _or_fail(bench_collapse, out, tolerance, jobs or 1, echo=click.echo)
     click.echo(f"results: {out / 'bench.csv'}, {out / 'pareto.png'}, {out / 'bench.json'}")
     cols = ["numerics.rayleigh_fraction", "material.youngs_modulus", "numerics.seed", "final_runout",
             "runout_error", "wall_time_s", "state"]

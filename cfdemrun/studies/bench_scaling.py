@@ -26,7 +26,7 @@ from cfdemrun.io.logs import peak_memory, read_timing
 from cfdemrun.rundir import load_status, save_status
 from cfdemrun.scenefile import apply_sets, deep_merge
 
-from .bench_coupled import SMALL_SUBMERGED
+from .bench_budget import SMALL
 
 SCALING_T = 0.5
 RANKS = (1, 2)
@@ -35,7 +35,7 @@ PHASES = ["DEM", *COUPLING_PHASES, "alpha", "U", "p"]
 OUTPUTS = {"outputs": {"vtk": False, "plots": False, "profiles_T": [0.0], "velocity_T": [], "forces_T": []}}
 # the preset's slab is 3 grains wide (periodic); 12 grains give four times the beads on the same mesh
 SIZES = {
-    "small": deep_merge(SMALL_SUBMERGED, OUTPUTS),
+    "small": deep_merge(SMALL["collapse_submerged"], OUTPUTS),
     "default": OUTPUTS,
     "wide": deep_merge(OUTPUTS, {"geometry": {"width": 0.0096}}),
 }

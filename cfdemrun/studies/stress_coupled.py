@@ -12,12 +12,12 @@ import pandas as pd
 from cfdemrun.families.granular.scene import load_preset
 from cfdemrun.scenefile import deep_merge
 
-from .bench_coupled import SMALL_SUBMERGED
+from .bench_budget import SMALL
 from .stress import stress_map
 
-# The bench's small submerged collapse (~2.4 k beads, 36 x 16 cells) cut at T = 3, packed to
+# The error budget's small submerged collapse (~2.4 k beads, 36 x 16 cells) cut at T = 3, packed to
 # the thesis's 0.61 (settled with low friction): a dense bed is the harder case for the coupling.
-TINY_SUBMERGED = deep_merge(SMALL_SUBMERGED, {"end_T": 3.0, "outputs": {"profiles_T": [0.0, 2.0]},
+TINY_SUBMERGED = deep_merge(SMALL["collapse_submerged"], {"end_T": 3.0, "outputs": {"profiles_T": [0.0, 2.0]},
                                               "numerics": {"settle_friction": 0.05}})
 
 
