@@ -64,5 +64,5 @@ def test_every_change_of_the_budget_passes_the_preflight_and_is_its_own_point(sc
     assert len({p.key for p in points}) == len(rows)
     # every choice the issue lists is tried
     assert {r.group for r in rows} >= {"cell at fixed averaging length", "averaging length", "DEM steps per exchange",
-                                       "exchanges per CFD step", "DEM step / Rayleigh time", "slab width", "drag form",
+                                       "CFD step", "DEM step / Rayleigh time", "slab width", "drag form",
                                        "void fraction model"}

@@ -63,6 +63,7 @@ NUMBERS = {  # column -> what it is, as the tables print it
     "final_height_ratio": "final height / h0", "deposit_angle_deg": "flank [deg]",
 }
 RUNOUTS = ("runout_T2", "runout_T4", "runout_T8", "final_runout")
+BASE_EXCHANGES = 4  # the presets' 'auto' on 2.5 mm cells: a CFD step of 4 exchanges of 10 DEM steps, 4e-4 s
 SIGNIFICANT_SD = 2.0
 SIGNIFICANT_REL = 0.03
 
@@ -78,16 +79,27 @@ class Change:
 
 
 def changes(scene: str) -> list[Change]:
-    """Each choice changed alone. Cells that do not divide the small tank are not tried (1.5, 3 mm)."""
+    """Each choice changed alone. Cells that do not divide the small tank are not tried (1.5, 3 mm).
+    The cell and the coupling interval are changed at the base's CFD step (BASE_CFD_STEP, 4 exchanges
+    of 10 DEM steps): 'auto' would shorten it on finer cells, and the CFD step is a choice of its own."""
     fine_cells = (0.002, 0.00125, 0.001)
-    rows = [Change("cell at fixed averaging length", "5 mm", {"fluid.cell": 0.005})]
-    rows += [Change("cell at fixed averaging length", f"{c * 1e3:g} mm", {"fluid.cell": c}, refined=c == fine_cells[-1])
-             for c in fine_cells]
-    rows += [Change("DEM steps per exchange", "5", {"fluid.coupling_interval": 5}, refined=True),
-             Change("DEM steps per exchange", "20", {"fluid.coupling_interval": 20}),
-             Change("exchanges per CFD step", "1", {"fluid.exchanges_per_cfd_step": 1}, refined=True),
-             Change("exchanges per CFD step", "2", {"fluid.exchanges_per_cfd_step": 2}),
-             Change("exchanges per CFD step", "8", {"fluid.exchanges_per_cfd_step": 8}),
+    at_step = {"fluid.exchanges_per_cfd_step": BASE_EXCHANGES}
+    rows = [Change("cell at fixed averaging length", "5 mm", {"fluid.cell": 0.005} | at_step)]
+    rows += [Change("cell at fixed averaging length", f"{c * 1e3:g} mm", {"fluid.cell": c} | at_step,
+                    refined=c == fine_cells[-1]) for c in fine_cells]
+    rows += [Change("CFD step", "5e-5 s (1 exchange of 5 DEM steps)",
+                    {"fluid.coupling_interval": 5, "fluid.exchanges_per_cfd_step": 1}, refined=True),
+             Change("CFD step", "1e-4 s (1 exchange)", {"fluid.exchanges_per_cfd_step": 1}),
+             Change("CFD step", "1e-4 s (2 exchanges of 5 DEM steps)",
+                    {"fluid.coupling_interval": 5, "fluid.exchanges_per_cfd_step": 2}),
+             Change("CFD step", "2e-4 s (2 exchanges)", {"fluid.exchanges_per_cfd_step": 2}),
+             Change("CFD step", "2e-4 s (1 exchange of 20 DEM steps)",
+                    {"fluid.coupling_interval": 20, "fluid.exchanges_per_cfd_step": 1}),
+             Change("CFD step", "8e-4 s (8 exchanges)", {"fluid.exchanges_per_cfd_step": 8}),
+             Change("DEM steps per exchange", "5 (8 per CFD step)",
+                    {"fluid.coupling_interval": 5, "fluid.exchanges_per_cfd_step": 8}, refined=True),
+             Change("DEM steps per exchange", "20 (2 per CFD step)",
+                    {"fluid.coupling_interval": 20, "fluid.exchanges_per_cfd_step": 2}),
              # the exchange kept at 1e-4 s: the DEM step alone changes
              Change("DEM step / Rayleigh time", "0.1", {"numerics.rayleigh_fraction": 0.1,
                                                         "fluid.coupling_interval": 20}, refined=True),
@@ -100,7 +112,7 @@ def changes(scene: str) -> list[Change]:
              Change("drag form", "cell (the thesis's)", {"fluid.face_drag": False}, numerical=False),
              Change("void fraction model", "bigParticle", {"fluid.void_fraction_model": "bigParticle"}, numerical=False),
              Change("void fraction model", "centre, 5 mm cells",
-                    {"fluid.void_fraction_model": "centre", "fluid.cell": 0.005}, numerical=False,
+                    {"fluid.void_fraction_model": "centre"} | rows[0].params, numerical=False,
                     against=("cell at fixed averaging length", "5 mm"))]
     return rows
 
