@@ -20,13 +20,13 @@ def _table():
     return pd.DataFrame(seeds + [
         _point("1 mm", "cell at fixed averaging length", 0.70),     # 6.3 sd off: counts
         _point("5 mm", "cell at fixed averaging length", 0.61),     # inside: does not
-        _point("cell (the thesis's)", "drag form", 0.90),
+        _point("face", "drag form", 0.40),
     ])
 
 
 ROWS = [Change("cell at fixed averaging length", "1 mm", refined=True),
         Change("cell at fixed averaging length", "5 mm"),
-        Change("drag form", "cell (the thesis's)", numerical=False)]
+        Change("drag form", "face", numerical=False)]
 
 
 def test_seed_scatter_is_the_floor_and_changes_count_only_above_it():

@@ -138,13 +138,16 @@ class Fluid(Strict):
         description="floor of the void fraction; below the densest packing a cell reaches (about 0.28 "
                     "at 2.5 mm): a floor that clips turns the grains' motion into spurious d(eps)/dt")
     drag: Literal["DiFelice", "SchillerNaumann", "Gidaspow"] = "DiFelice"
-    # On by default: the cell form gives a packed bed 0.82 of the drag law it is given and a cell-to-cell
-    # velocity mode that drifts with the packing; the face form 0.97-0.98 of Ergun and no drift
-    # (docs/physics.md). False is the thesis's discretisation, with which its wall friction 0.1 was fitted.
+    # Off by default, measured (docs/physics.md, the error budget): in a flowing dense bed the face form's
+    # runout falls without limit as the coupling tightens (the small collapse at T = 8: 0.45 at a CFD step
+    # of 8e-4 s, 0.37 at the presets' 4e-4, 0.10 with an exchange and a CFD step every DEM step), where
+    # the cell form's stays within 0.56-0.58 from 2e-5 to 8e-4 s. The face form is the consistent one in
+    # steady states (a packed bed 0.97 of Ergun, the cell form 0.82; no cell-to-cell drift).
     face_drag: bool = Field(
-        True,
+        False,
         description="the drag enters the pressure equation at the faces and the cell velocity is the flux's "
-                    "(the face form, docs/physics.md); false: in the cells' 1/A (the cell form, the thesis's)")
+                    "(the face form, the bead scenes' default; docs/physics.md); false: in the cells' 1/A (the "
+                    "cell form, the thesis's, converged in the CFD step in a flowing bed)")
     averaging_length: float = Field(
         4.5, ge=0, le=100,
         description="width of the kernel through which the fluid sees the grains (void fraction and drag), in "
