@@ -64,6 +64,7 @@ NUMBERS = {  # column -> what it is, as the tables print it
 }
 RUNOUTS = ("runout_T2", "runout_T4", "runout_T8", "final_runout")
 BASE_EXCHANGES = 4  # the presets' 'auto' on 2.5 mm cells: a CFD step of 4 exchanges of 10 DEM steps, 4e-4 s
+DRY = ("the same mass dry", "same frictions and packing")
 SIGNIFICANT_SD = 2.0
 SIGNIFICANT_REL = 0.03
 
@@ -113,7 +114,9 @@ def changes(scene: str) -> list[Change]:
              Change("void fraction model", "bigParticle", {"fluid.void_fraction_model": "bigParticle"}, numerical=False),
              Change("void fraction model", "centre, 5 mm cells",
                     {"fluid.void_fraction_model": "centre"} | rows[0].params, numerical=False,
-                    against=("cell at fixed averaging length", "5 mm"))]
+                    against=("cell at fixed averaging length", "5 mm")),
+             # not a choice of the discretisation: the reference the water is compared with
+             Change(DRY[0], DRY[1], {"fluid": None}, numerical=False)]
     return rows
 
 
@@ -137,7 +140,7 @@ def _numbers(run_dir: Path) -> dict:
             "time_of_rest_T": rest["time_of_rest_T"] if rest["at_rest"] else math.nan,
             "cap_reached": bool(rest.get("cap_reached")), "end_T": float(runout["T"].max()),
             "particles_conserved": summary["particles"]["conserved"],
-            "water_volume_change": summary["fluid"]["water_volume"]["relative_change"]}
+            "water_volume_change": ((summary.get("fluid") or {}).get("water_volume") or {}).get("relative_change")}
     return row
 
 
@@ -269,6 +272,9 @@ def bench_error_budget(scene: str, out: Path, full_size: bool = False, jobs: int
         table.to_csv(out / "budget.csv", index=False)
         tot = totals(table, stats)
         info |= {"totals": tot, "headline": headline_sentence(tot)}
+        dry = points_table[(points_table["group"] == DRY[0])]
+        if len(dry):  # the seeds' mean final runout over the same mass's dry one
+            info["submerged_to_dry_final_runout"] = stats["final_runout"]["mean"] / float(dry["final_runout"].iloc[0])
         (out / "budget.md").write_text(markdown(points_table, stats, table, tot, title))
         _plot(points_table, stats, out / "pareto.png", title)
     (out / "budget.json").write_text(json.dumps(info, indent=2, default=float))
