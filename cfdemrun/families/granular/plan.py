@@ -365,6 +365,11 @@ def make_plan(scene: Scene, nranks: int = 1) -> Plan:
 
     if scene.fluid and scene.height_scale > scene.fluid.water_depth:
         warnings.append(f"fluid.water_depth: {scene.fluid.water_depth:.3g} m leaves the top of the mass dry")
+    if scene.fluid and scene.fluid.face_drag and not scene.gate.held:
+        # measured on the small submerged collapse: its runout at T = 8 went from 0.45 to 0.10 as the CFD step
+        # went from 8e-4 s to one DEM step, the cell form's stayed within 0.56-0.58 (docs/physics.md)
+        warnings.append("fluid.face_drag: the face form's runout in a flowing bed depends on the CFD step without "
+                        "converging as it shrinks (docs/physics.md, the CFD step in a flowing bed)")
 
     return Plan(
         engines=["dem", "cfd"] if fluid else ["dem"],
