@@ -3,14 +3,15 @@
 The small scene (the tests' small submerged collapse or slide), every point until the mass is at
 rest, one rank each, two points at a time on the two cores. First the scene as it is with SEEDS
 insertion seeds: their scatter is the noise floor that no setting can beat (the DEM is chaotic,
-so any change of the discretisation also acts as a new seed). Then each choice changed alone, at
-the first seed (CHANGES). The effect of a change on a headline number is its value minus the
-seeds' mean (for a row with `against`, minus that point's value); it counts when it exceeds twice
-the seeds' standard deviation or 3 % of the mean, whichever is larger.
+so any change of the discretisation also acts as a new seed). Then each choice changed alone
+(changes()), at the first seed, the refined points at the first REFINED_SEEDS. The effect of a
+change on a headline number is its value (the mean of its runs) minus the seeds' mean (for a row
+with `against`, minus that point's value); it counts when it exceeds twice the seeds' standard
+deviation (for a single run; less for a mean of several) or 3 % of the mean, whichever is larger.
 
 The numerical error of a discretisation choice is what its refined point (finer cell, shorter
-coupling, one exchange per CFD step, shorter DEM step) moves the number by, less the noise that
-a single run carries against the seeds' mean: sqrt(max(effect^2 - s^2 (1 + 1/n), 0)). The total
+CFD step, shorter coupling, shorter DEM step) moves the number by, less the noise that a mean of m
+runs carries against the mean of n seeds: sqrt(max(effect^2 - s^2 (1/m + 1/n), 0)). The total
 numerical error is the root sum of squares of those and of the seeds' own s. Model choices (the
 averaging length, the drag form, the void fraction model, the slab width) are reported beside it,
 not summed: they change the physics that is solved, not how well it is solved.
@@ -65,6 +66,8 @@ NUMBERS = {  # column -> what it is, as the tables print it
 RUNOUTS = ("runout_T2", "runout_T4", "runout_T8", "final_runout")
 BASE_EXCHANGES = 4  # the presets' 'auto' on 2.5 mm cells: a CFD step of 4 exchanges of 10 DEM steps, 4e-4 s
 DRY = ("the same mass dry", "same frictions and packing")
+# The refined points estimate the numerical error: at 3 seeds each their mean's noise is a third smaller.
+REFINED_SEEDS = 3
 SIGNIFICANT_SD = 2.0
 SIGNIFICANT_REL = 0.03
 
@@ -77,19 +80,21 @@ class Change:
     numerical: bool = True         # a discretisation (summed into the numerical error) or a model choice
     refined: bool = False          # the discretisation's finer point: its effect estimates the error
     against: tuple[str, str] | None = None  # (group, label): compared with that point, not the seeds' mean
+    seeds: int = 1                 # run at this many of the insertion seeds (their mean is the value)
 
 
 def changes(scene: str) -> list[Change]:
     """Each choice changed alone. Cells that do not divide the small tank are not tried (1.5, 3 mm).
-    The cell and the coupling interval are changed at the base's CFD step (BASE_CFD_STEP, 4 exchanges
+    The cell and the coupling interval are changed at the base's CFD step (BASE_EXCHANGES exchanges
     of 10 DEM steps): 'auto' would shorten it on finer cells, and the CFD step is a choice of its own."""
     fine_cells = (0.002, 0.00125, 0.001)
     at_step = {"fluid.exchanges_per_cfd_step": BASE_EXCHANGES}
     rows = [Change("cell at fixed averaging length", "5 mm", {"fluid.cell": 0.005} | at_step)]
     rows += [Change("cell at fixed averaging length", f"{c * 1e3:g} mm", {"fluid.cell": c} | at_step,
-                    refined=c == fine_cells[-1]) for c in fine_cells]
+                    refined=c == fine_cells[-1], seeds=REFINED_SEEDS if c == fine_cells[-1] else 1)
+             for c in fine_cells]
     rows += [Change("CFD step", "5e-5 s (1 exchange of 5 DEM steps)",
-                    {"fluid.coupling_interval": 5, "fluid.exchanges_per_cfd_step": 1}, refined=True),
+                    {"fluid.coupling_interval": 5, "fluid.exchanges_per_cfd_step": 1}, refined=True, seeds=REFINED_SEEDS),
              Change("CFD step", "1e-4 s (1 exchange)", {"fluid.exchanges_per_cfd_step": 1}),
              Change("CFD step", "1e-4 s (2 exchanges of 5 DEM steps)",
                     {"fluid.coupling_interval": 5, "fluid.exchanges_per_cfd_step": 2}),
@@ -98,12 +103,14 @@ def changes(scene: str) -> list[Change]:
                     {"fluid.coupling_interval": 20, "fluid.exchanges_per_cfd_step": 1}),
              Change("CFD step", "8e-4 s (8 exchanges)", {"fluid.exchanges_per_cfd_step": 8}),
              Change("DEM steps per exchange", "5 (8 per CFD step)",
-                    {"fluid.coupling_interval": 5, "fluid.exchanges_per_cfd_step": 8}, refined=True),
+                    {"fluid.coupling_interval": 5, "fluid.exchanges_per_cfd_step": 8}, refined=True,
+                    seeds=REFINED_SEEDS),
              Change("DEM steps per exchange", "20 (2 per CFD step)",
                     {"fluid.coupling_interval": 20, "fluid.exchanges_per_cfd_step": 2}),
              # the exchange kept at 1e-4 s: the DEM step alone changes
              Change("DEM step / Rayleigh time", "0.1", {"numerics.rayleigh_fraction": 0.1,
-                                                        "fluid.coupling_interval": 20}, refined=True),
+                                                        "fluid.coupling_interval": 20}, refined=True,
+                    seeds=REFINED_SEEDS),
              Change("DEM step / Rayleigh time", "0.4", {"numerics.rayleigh_fraction": 0.4,
                                                         "fluid.coupling_interval": 5}),
              Change("averaging length", "0 (the cells alone)", {"fluid.averaging_length": 0.0}, numerical=False),
@@ -159,29 +166,34 @@ def seed_statistics(points: pd.DataFrame) -> dict:
 
 
 def effects(points: pd.DataFrame, stats: dict, rows: list[Change]) -> pd.DataFrame:
-    """One row per change and number: value, effect (absolute, relative, in seed sd) and whether it counts."""
+    """One row per change and number: its value (the mean over the seeds it ran at), its effect
+    (absolute, relative, in seed sd) and whether it counts: beyond twice the noise of the difference
+    (2 sd for a single run; 2 sd sqrt((1/m + 1/n) / (1 + 1/n)) for the mean of m runs) or 3 % of the mean."""
     by_label = {(r.group, r.label): r for r in rows}
     out = []
-    for _, p in points[points["change"] != "seed"].iterrows():
-        change = by_label[(p["group"], p["change"])]
-        ref_row = None
+    changed = points[points["change"] != "seed"]
+    for (group, label), runs in changed.groupby(["group", "change"], sort=False):
+        change, m = by_label[(group, label)], len(runs)
+        ref_rows = None
         if change.against:
-            ref_row = points[(points["group"] == change.against[0]) & (points["change"] == change.against[1])]
+            ref_rows = points[(points["group"] == change.against[0]) & (points["change"] == change.against[1])]
         for col in NUMBERS:
             s = stats[col]
-            ref = float(ref_row[col].iloc[0]) if ref_row is not None and len(ref_row) else s["mean"]
-            value = float(p[col])
+            n = max(s["n"], 1)
+            ref = float(ref_rows[col].mean()) if ref_rows is not None and len(ref_rows) else s["mean"]
+            value = float(runs[col].mean())
             diff = value - ref
-            floor = max(SIGNIFICANT_SD * s["sd"], SIGNIFICANT_REL * abs(s["mean"])) if col != "time_of_rest_T" \
-                else SIGNIFICANT_SD * s["sd"]
-            error = math.sqrt(max(diff**2 - s["sd"] ** 2 * (1 + 1 / max(s["n"], 1)), 0.0)) \
-                if change.refined and not math.isnan(diff) else math.nan
-            out.append({"group": change.group, "change": change.label, "number": col, "value": value,
+            noise = s["sd"] * math.sqrt(1 / m + 1 / n)
+            floor = SIGNIFICANT_SD * s["sd"] * math.sqrt((1 / m + 1 / n) / (1 + 1 / n))
+            if col != "time_of_rest_T":
+                floor = max(floor, SIGNIFICANT_REL * abs(s["mean"]))
+            error = math.sqrt(max(diff**2 - noise**2, 0.0)) if change.refined and not math.isnan(diff) else math.nan
+            out.append({"group": change.group, "change": change.label, "runs": m, "number": col, "value": value,
                         "reference": ref, "effect": diff, "effect_rel": diff / ref if ref else math.nan,
                         "effect_in_sd": diff / s["sd"] if s["sd"] else math.nan,
                         "counts": bool(abs(diff) > floor) if not math.isnan(diff) else None,
                         "numerical": change.numerical, "refined": change.refined, "error_estimate": error,
-                        "wall_time_s": float(p["wall_time_s"])})
+                        "wall_time_s": float(runs["wall_time_s"].mean())})
     return pd.DataFrame(out)
 
 
@@ -227,7 +239,9 @@ def markdown(points: pd.DataFrame, stats: dict, table: pd.DataFrame, tot: dict, 
             mark = "*" if r["counts"] else ""
             rel = r["effect_rel"]
             cells.append(f"{fmt(r['value'], c)} ({'-' if rel != rel else f'{100 * rel:+.0f} %'}{mark})")
-        lines.append(f"| {group} | {change} | " + " | ".join(cells) + f" | {sub['wall_time_s'].iloc[0]:.0f} |")
+        runs = int(sub["runs"].iloc[0])
+        lines.append(f"| {group} | {change}{f' ({runs} seeds)' if runs > 1 else ''} | " + " | ".join(cells)
+                     + f" | {sub['wall_time_s'].iloc[0]:.0f} |")
     lines.append("| numerical error | root sum of squares | "
                  + " | ".join(f"+- {fmt(tot[c]['numerical_error'], c)} ({tot[c]['largest']})" for c in cols) + " | |")
     return "\n".join(lines) + "\n"
@@ -239,8 +253,9 @@ def bench_error_budget(scene: str, out: Path, full_size: bool = False, jobs: int
     seeds = FULL_SEEDS if full_size else SEEDS
     params = [{"numerics.seed": s} | ({"end_T": FULL_SEED_END_T} if full_size and k else {})
               for k, s in enumerate(seeds)]
-    params += [{"numerics.seed": seeds[0]} | r.params for r in rows]
-    labels = [("seed", "seed", f"seed {s}") for s in seeds] + [(r.group, r.label, None) for r in rows]
+    runs_of = [(r, s) for r in rows for s in seeds[:r.seeds]]
+    params += [{"numerics.seed": s} | r.params for r, s in runs_of]
+    labels = [("seed", "seed", f"seed {s}") for s in seeds] + [(r.group, r.label, None) for r, _ in runs_of]
     nranks = 2 if full_size else 1
     points = resolve(base, params, nranks)
     refused = [(p, lab) for p, lab in zip(points, labels) if p.problems]
