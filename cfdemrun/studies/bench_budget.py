@@ -21,8 +21,8 @@ until at rest, the others to FULL_SEED_END_T.
 
 Results: points.csv (every point's headline numbers and wall time), budget.csv (each change's
 effect on each number), budget.md (the table of docs/physics.md), budget.json (the seeds'
-statistics, the totals and the headline sentence), pareto.png (wall time against the largest
-runout effect of the discretisation rows).
+statistics, the totals and the headline sentence), pareto.png (wall time per unit of T against the
+largest runout effect of the discretisation rows).
 """
 from __future__ import annotations
 
@@ -298,7 +298,8 @@ def bench_error_budget(scene: str, out: Path, full_size: bool = False, jobs: int
 
 def _plot(points: pd.DataFrame, stats: dict, path: Path, title: str) -> None:
     """Wall time against the largest relative deviation of the runouts from the seeds' mean, the
-    seeds' own band shaded: the discretisation rows labelled by their value."""
+    seeds' own band shaded: the discretisation rows (the model choices and the dry reference are in
+    the table), each run labelled by its value."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -309,19 +310,26 @@ def _plot(points: pd.DataFrame, stats: dict, path: Path, title: str) -> None:
 
     fig, ax = plt.subplots(figsize=(7, 4.5))
     seeds = points[points["change"] == "seed"]
-    ax.scatter(seeds["wall_time_s"], [worst(r) for _, r in seeds.iterrows()], facecolors="none", edgecolors="k",
+    # wall time per unit of T run: a run to rest lasts as long as its mass moves, which the seed sets as much
+    # as any setting
+    def cost(frame):
+        return frame["wall_time_s"] / frame["end_T"]
+
+    ax.scatter(cost(seeds), [worst(r) for _, r in seeds.iterrows()], facecolors="none", edgecolors="k",
                s=60, label="the scene as it is, other seeds")
     band = 100 * SIGNIFICANT_SD * max(stats[c]["rel_sd"] for c in RUNOUTS)
     ax.axhspan(0, band, color="0.88", zorder=0, label="2 seed sd (largest over the runouts)")
-    for k, (group, sub) in enumerate(points[points["change"] != "seed"].groupby("group", sort=False)):
-        ax.scatter(sub["wall_time_s"], [worst(r) for _, r in sub.iterrows()], color=f"C{k}", label=group)
+    numerical = {r.group for r in changes("") if r.numerical}
+    rows = points[(points["change"] != "seed") & points["group"].isin(numerical)]
+    for k, (group, sub) in enumerate(rows.groupby("group", sort=False)):
+        ax.scatter(cost(sub), [worst(r) for _, r in sub.iterrows()], color=f"C{k}", label=group)
         for _, r in sub.iterrows():
-            ax.annotate(r["change"].split(" (")[0], (r["wall_time_s"], worst(r)), xytext=(3, 3),
+            ax.annotate(r["change"].split(" (")[0], (r["wall_time_s"] / r["end_T"], worst(r)), xytext=(3, 3),
                         textcoords="offset points", fontsize=7)
-    ax.set_xlabel("wall time of the point [s] (1 rank, two points at a time on 2 cores)")
+    ax.set_xlabel("wall time per unit of T run [s] (1 rank, two points at a time on 2 cores)")
     ax.set_ylabel("largest runout deviation from the seeds' mean [%]\n(T = 2, 4, 8 and final)")
-    ax.set_title(f"error budget, {title}", fontsize=9)
-    ax.legend(fontsize=6, loc="upper right")
+    ax.set_title(f"run time against error, {title}: the discretisation changed alone", fontsize=9)
+    ax.legend(fontsize=6, loc="best")
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
