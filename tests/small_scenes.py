@@ -58,3 +58,15 @@ def start_interruptible(cmd):
 
     return subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True,
                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+
+
+def wait_until(done, timeout_s: float = 300, what: str = "the jobs", every_s: float = 0.2) -> None:
+    """Poll done() until it is true; fail the test naming what did not happen in time."""
+    import time
+
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < timeout_s:
+        if done():
+            return
+        time.sleep(every_s)
+    pytest.fail(f"{what}: not within {timeout_s} s")

@@ -25,7 +25,7 @@ from cfdemrun.families.granular import stages
 from cfdemrun.families.granular.scene import build_scene, load_preset
 from cfdemrun.scenefile import apply_sets
 
-from small_scenes import TINY, as_sets, needs_liggghts, start_interruptible
+from small_scenes import TINY, as_sets, needs_liggghts, start_interruptible, wait_until
 
 TINY_SETS = [a for s in as_sets(TINY) for a in ("--set", s)]
 # The tiny collapse to T = 4: a release of ~6 s with a restart every T = 1, to stop in the middle
@@ -51,15 +51,6 @@ def engines_under(root: Path) -> list[str]:
         if any(name in cmd for name in ENGINES) and (str(root) in cmd or cwd.startswith(str(root))):
             found.append(f"{pid}: {cmd.strip()} (in {cwd})")
     return found
-
-
-def wait_for(done, timeout_s: float, what: str, every_s: float = 0.1) -> None:
-    t0 = time.monotonic()
-    while time.monotonic() - t0 < timeout_s:
-        if done():
-            return
-        time.sleep(every_s)
-    pytest.fail(f"{what}: not within {timeout_s} s")
 
 
 def restart_written(out: Path) -> bool:
@@ -131,7 +122,7 @@ def test_engines_of_a_killed_run_hold_its_directory_until_they_end(tmp_path):
     """SIGKILL cannot be caught: the engines it leaves running still write, so they keep the claim."""
     out = tmp_path / "run"
     killed = subprocess.Popen([sys.executable, "-c", ENGINE_HOLD, str(out)])
-    wait_for(lambda: (out / "log").exists() and "started" in (out / "log").read_text(), 30, "the engine")
+    wait_until(lambda: (out / "log").exists() and "started" in (out / "log").read_text(), 30, "the engine")
     killed.kill()
     killed.wait(timeout=10)
     with pytest.raises(SceneError) as refused:
@@ -139,7 +130,7 @@ def test_engines_of_a_killed_run_hold_its_directory_until_they_end(tmp_path):
             pass
     assert f"being run by PID {killed.pid}" in refused.value.problems[0]
     assert "that cfdemrun is gone, its engines still run" in refused.value.problems[0]
-    wait_for(lambda: claims.holder(out) is None, 30, "the engine's end")
+    wait_until(lambda: claims.holder(out) is None, 30, "the engine's end")
     notices = []
     with claims.claim(out, notice=notices.append):
         pass
@@ -334,7 +325,7 @@ def test_a_second_run_into_a_live_run_is_refused_naming_the_holder(tmp_path, alo
         flags = ["--force"]
     holder = subprocess.Popen(cli(out, *TINY_SETS, *flags), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
-        wait_for(lambda: claims.holder(out) is not None, 60, "the first run's claim")
+        wait_until(lambda: claims.holder(out) is not None, 60, "the first run's claim")
         for second in ([], ["--force"], ["--resume"]):
             t0 = time.monotonic()
             res = subprocess.run(cli(out, *TINY_SETS, *second), capture_output=True, text=True, timeout=60)
@@ -360,7 +351,7 @@ def test_a_signal_stops_every_engine_and_resume_finishes_the_run(tmp_path, sig, 
     out = tmp_path / "run"
     proc = start_interruptible(cli(out, *LONGER))
     try:
-        wait_for(lambda: restart_written(out) or proc.poll() is not None, 120, "the release's first restart")
+        wait_until(lambda: restart_written(out) or proc.poll() is not None, 120, "the release's first restart")
         assert proc.poll() is None, "the run ended before it could be stopped"
         os.kill(proc.pid, sig)
         proc.wait(timeout=30)  # the engines get 10 s to stop, then are killed
@@ -388,7 +379,7 @@ def test_a_disk_that_fills_during_a_run_stops_it_in_one_line_and_resume_finishes
         out = mnt / "run"
         proc = subprocess.Popen(cli(out, *LONGER), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         try:
-            wait_for(lambda: restart_written(out) or proc.poll() is not None, 120, "the release's first restart")
+            wait_until(lambda: restart_written(out) or proc.poll() is not None, 120, "the release's first restart")
             fill(mnt, leave=disk.MIN_RESERVE // 2)  # another program takes the disk: half the reserve left
             stdout, stderr = proc.communicate(timeout=120)
         finally:

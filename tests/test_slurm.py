@@ -3,7 +3,6 @@ Debian's slurm-wlm and munge), started for this module and stopped after it."""
 import os
 import socket
 import subprocess
-import time
 from pathlib import Path
 
 import pandas as pd
@@ -15,7 +14,7 @@ from cfdemrun.cli import main
 from cfdemrun.engines.slurm import ACTIVE, job_states
 from cfdemrun.studies.sweep import RUN, load_sweep, resolve
 
-from small_scenes import TINY, as_sets, needs_liggghts
+from small_scenes import TINY, as_sets, needs_liggghts, wait_until
 
 SCRIPT = Path(__file__).resolve().parents[1] / "scripts" / "local_slurm.sh"
 TINY_SETS = as_sets(TINY)
@@ -58,15 +57,6 @@ def write_sweep(tmp_path, grid):
     path = tmp_path / "sweep.yaml"
     path.write_text(yaml.safe_dump({"name": "t", "base": TINY, "grid": grid}))
     return path
-
-
-def wait_until(done, timeout_s=300, every_s=1.0, what="the jobs"):
-    t0 = time.monotonic()
-    while time.monotonic() - t0 < timeout_s:
-        if done():
-            return
-        time.sleep(every_s)
-    pytest.fail(f"{what} did not finish in {timeout_s} s")
 
 
 def jobs_idle(*job_ids) -> bool:
@@ -150,10 +140,10 @@ def test_a_cancelled_scene_job_resumes_from_its_last_restart_when_submitted_agai
     assert again.exit_code == 2 and f"being run by Slurm job {job}" in again.output, again.output
 
     log = out / "log.release"
-    wait_until(lambda: log.exists() and log.read_text().count("restart written at step") >= 4, 120, 0.5,
-               "the release's fourth restart")
+    wait_until(lambda: log.exists() and log.read_text().count("restart written at step") >= 4, 120,
+               "the release's fourth restart", every_s=0.5)
     subprocess.run(["scancel", job], check=True)
-    wait_until(lambda: jobs_idle(job), 60, 0.5, "the cancel")
+    wait_until(lambda: jobs_idle(job), 60, "the cancel", every_s=0.5)
     assert not (out / "summary.json").exists()
     assert job_states([job])[job] == "CANCELLED"
 
