@@ -14,6 +14,7 @@ from contextlib import contextmanager
 from pathlib import Path
 
 import pytest
+import yaml
 from click.testing import CliRunner
 
 from cfdemrun import claim as claims
@@ -165,6 +166,19 @@ def test_a_second_command_into_a_held_directory_exits_2_in_one_line(tmp_path):
             assert f"PID {holder.pid}" in res.output
         res = CliRunner().invoke(main, ["validate", "--out", str(out)])
         assert res.exit_code == 2 and "being run by PID" in res.output, res.output
+
+
+def test_a_sweep_whose_point_another_run_holds_exits_2_before_any_point_runs(tmp_path):
+    sweep, out = tmp_path / "sweep.yaml", tmp_path / "out"
+    sweep.write_text(yaml.safe_dump({"name": "t", "base": TINY, "grid": {"material.friction_wall": [0.2, 0.4]}}))
+    # the Slurm executor writes the points and runs nothing: their directories, to hold one of
+    assert CliRunner().invoke(main, ["sweep", str(sweep), "--out", str(out), "--executor", "slurm"]).exit_code == 0
+    held, free = sorted(p for p in out.iterdir() if p.is_dir())
+    with held_by_another_process(held / "run") as holder:
+        res = CliRunner().invoke(main, ["sweep", str(sweep), "--out", str(out)])
+    assert res.exit_code == 2, res.output
+    assert f"error: {held / 'run'}: being run by PID {holder.pid}" in res.output
+    assert not (free / "run").exists() and not (free / "status.json").exists()
 
 
 # ---- disk: room and write permission ------------------------------------------------------------

@@ -27,7 +27,7 @@ import pandas as pd
 
 import yaml
 
-from cfdemrun.claim import claim
+from cfdemrun.claim import claim, refuse_if_held
 from cfdemrun.engines.process import PROGRESS_FILE, stop_on_sigterm
 from cfdemrun.errors import RunError, SceneError
 from cfdemrun.pipeline import FAMILIES, Family, family_of, headline, load_scene_file
@@ -313,6 +313,14 @@ def run_points(points: list[Point], out: Path, nranks: int = 1, jobs: int | None
                 statuses[d] = read_status(d) | {"state": "stale", "error": "scene differs in " + ", ".join(changed)}
         else:
             echo(f"  {d.name}: done before, skipped")
+    held = []
+    for d in todo:  # a point another live run holds refuses the sweep before anything starts
+        try:
+            refuse_if_held(d / RUN)
+        except SceneError as exc:
+            held += exc.problems
+    if held:
+        raise SceneError(held)
     if todo:
         workers = min(jobs or parallel_points(nranks), len(todo))
         echo(f"  running {len(todo)} point(s), {workers} at a time, {nranks} rank(s) each "
