@@ -463,7 +463,8 @@ def stress(scene, nranks, out, jobs):
 @click.argument("scene", type=click.Choice(["collapse", "dambreak", "error_budget", "static_bed", "dem_speed",
                                             "scaling"]))
 @click.argument("of", required=False, type=click.Choice(["collapse_submerged", "slide_submerged"]))
-@click.option("--full-size", is_flag=True, help="error_budget: the preset itself, its seeds only (2 ranks, one at a time)")
+@click.option("--full-size", is_flag=True,
+              help="error_budget: the preset itself, its seeds only, each to T = 10 (2 ranks, one at a time)")
 @click.option("--out", type=click.Path(file_okay=False, path_type=Path), default=None,
               help="directory of the points and tables [default: bench-results/bench-<scene>]")
 @click.option("--tolerance", type=click.FloatRange(0, 1, min_open=True), default=0.05, show_default=True,

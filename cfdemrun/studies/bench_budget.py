@@ -16,8 +16,8 @@ numerical error is the root sum of squares of those and of the seeds' own s. Mod
 averaging length, the drag form, the void fraction model, the slab width) are reported beside it,
 not summed: they change the physics that is solved, not how well it is solved.
 
-With full_size the preset itself runs with FULL_SEEDS seeds on 2 ranks, one at a time: the first
-until at rest, the others to FULL_SEED_END_T.
+With full_size the preset itself runs with FULL_SEEDS seeds on 2 ranks, one at a time, each to
+FULL_SEED_END_T (the preset's own run to rest is `cfdemrun collapse --submerged`).
 
 Results: points.csv (every point's headline numbers and wall time), budget.csv (each change's
 effect on each number), budget.md (the table of docs/physics.md), budget.json (the seeds'
@@ -251,8 +251,7 @@ def bench_error_budget(scene: str, out: Path, full_size: bool = False, jobs: int
     base = budget_base(scene, full_size)
     rows = [] if full_size else changes(scene)
     seeds = FULL_SEEDS if full_size else SEEDS
-    params = [{"numerics.seed": s} | ({"end_T": FULL_SEED_END_T} if full_size and k else {})
-              for k, s in enumerate(seeds)]
+    params = [{"numerics.seed": s} | ({"end_T": FULL_SEED_END_T} if full_size else {}) for s in seeds]
     runs_of = [(r, s) for r in rows for s in seeds[:r.seeds]]
     params += [{"numerics.seed": s} | r.params for r, s in runs_of]
     labels = [("seed", "seed", f"seed {s}") for s in seeds] + [(r.group, r.label, None) for r, _ in runs_of]
