@@ -491,8 +491,8 @@ def bench(scene, of, full_size, out, tolerance, jobs):
         from cfdemrun.studies.bench_budget import bench_error_budget
 
         info = _or_fail(bench_error_budget, of, out, full_size, jobs or 2, echo=click.echo)
-        click.echo(f"results: {out / 'points.csv'}, {out / 'budget.csv'}, {out / 'budget.md'}, {out / 'budget.json'}, "
-                   f"{out / 'pareto.png'}")
+        written = [out / f for f in ("points.csv", "budget.csv", "budget.md", "budget.json", "pareto.png")]
+        click.echo("results: " + ", ".join(str(f) for f in written if f.exists()))  # --full-size: no table
         if "headline" in info:
             click.echo(f"  {info['headline']}")
         for col, st in info["seed_statistics"].items():
