@@ -8,15 +8,25 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 NP     ?= 2
 
-.PHONY: setup system solver venv demo test bench clean
+.PHONY: setup system liggghts_choice engine solver venv demo test bench clean
 
-setup: system solver venv
+setup: system liggghts_choice solver venv
 
 system:
 	@bash scripts/setup_system.sh $(BUILD)
 
-# The coupled CFD-DEM solver, built with wmake against Debian's OpenFOAM (skipped when up to date).
-solver: system
+# Debian's LIGGGHTS unless `make engine` built one for this CPU (about 8 min, cached outside the
+# work tree) and found it faster here; then the solver links against that one.
+liggghts_choice: system
+	@bash scripts/build_liggghts.sh $(BUILD)
+
+engine: system
+	@CFDEMRUN_NATIVE_LIGGGHTS=1 bash scripts/build_liggghts.sh $(BUILD)
+	@bash scripts/build_solver.sh $(BUILD)
+
+# The coupled CFD-DEM solver, built with wmake against Debian's OpenFOAM and the engine in use
+# (skipped when up to date).
+solver: system liggghts_choice
 	@bash scripts/build_solver.sh $(BUILD)
 
 venv: $(STAMP)

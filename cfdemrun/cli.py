@@ -483,7 +483,7 @@ def stress(scene, nranks, out, jobs):
 
 @main.command()
 @click.argument("scene", type=click.Choice(["collapse", "dambreak", "error_budget", "static_bed", "dem_speed",
-                                            "scaling", "waves"]))
+                                            "dem_limit", "scaling", "waves"]))
 @click.argument("of", required=False, type=click.Choice(["collapse_submerged", "slide_submerged"]))
 @click.option("--full-size", is_flag=True,
               help="error_budget: the preset itself, its seeds only, each to T = 10 (2 ranks, one at a time)")
@@ -502,7 +502,9 @@ def bench(scene, of, full_size, out, tolerance, jobs):
     the preset's seeds);
     static_bed: a packed column behind a shut gate, dry and under water, must stay at rest;
     dem_speed: the dry release's particle-steps per second per core beside LIGGGHTS alone on the
-    same beads, 1 and 2 ranks (LIGGGHTS alone also at thinner neighbour skins);
+    same beads, 1 and 2 ranks (LIGGGHTS alone also at thinner neighbour skins, and Debian's engine);
+    dem_limit: the default submerged collapse to rest on 2 ranks, its wall time per stage against a
+    run that did nothing but the DEM at the engine's own rate;
     scaling: the coupled step's wall time by phase for 3 particle counts (2.5e3 to 1.1e5) on 1 and
     2 ranks;
     waves: the column collapsing into water over 4 water depths (spanning the front Froude number) and
@@ -549,6 +551,14 @@ def bench(scene, of, full_size, out, tolerance, jobs):
         click.echo(f"results: {out / 'dem_speed.csv'}, {out / 'dem_speed.json'}")
         click.echo(table[["run", "ranks", "grid", "loop_s", "particle_steps_per_s_per_core", "of_plain"]]
                    .to_string(index=False))
+        return
+    if scene == "dem_limit":
+        from cfdemrun.studies.bench_dem_limit import bench_dem_limit
+
+        table, info = _or_fail(bench_dem_limit, out, echo=click.echo)
+        click.echo(f"results: {out / 'dem_limit.csv'}, {out / 'dem_limit.json'}")
+        click.echo(table.to_string(index=False))
+        click.echo(f"  final runout {info['final_runout']:.3f}, at rest from T = {info['time_of_rest_T']}")
         return
     if scene == "static_bed":
         from cfdemrun.studies.bench_static import bench_static_bed

@@ -10,7 +10,8 @@ if [ "$(id -u)" != 0 ]; then SUDO="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
 
 packages="python3 python3-venv python3-pip make g++ dpkg-dev xz-utils
-          openfoam libopenfoam liggghts libliggghts-dev openmpi-bin libopenmpi-dev flex bison"
+          openfoam libopenfoam liggghts libliggghts-dev openmpi-bin libopenmpi-dev flex bison
+          cmake patch"
 missing=""
 for p in $packages; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "ok installed" || missing="$missing $p"

@@ -171,3 +171,32 @@ def test_bead_case_refuses_bad_values_before_launch_and_keeps_the_old_run(tmp_pa
     lines = [l for l in res.output.splitlines() if l.startswith("error:")]
     assert len(lines) == 1 and field in lines[0], res.output
     assert (out / "system" / "controlDict").read_text() == "a finished bead run"
+
+
+def test_doctor_names_the_dem_engine_in_use_and_why():
+    from cfdemrun.engines import liggghts
+
+    res = invoke("doctor")
+    row = next(line for line in res.output.splitlines() if "DEM engine in use" in line)
+    assert row.startswith("[ok]") and liggghts.choice()["why"] in row, res.output
+
+
+def test_a_chosen_engine_build_that_is_gone_falls_back_to_debians(tmp_path, monkeypatch):
+    from cfdemrun.engines import liggghts
+
+    choice = tmp_path / "liggghts.json"
+    choice.write_text(json.dumps({"engine": "native", "binary": str(tmp_path / "gone" / "liggghts"), "why": "faster"}))
+    monkeypatch.setattr(liggghts, "CHOICE", choice)
+    assert liggghts.choice()["engine"] == "debian" and "gone" in liggghts.choice()["why"]
+    assert liggghts.command("-in", "in.x")[0] == "liggghts"
+    monkeypatch.setenv("CFDEMRUN_LIGGGHTS", str(tmp_path / "mine"))
+    assert liggghts.command("-in", "in.x") == [str(tmp_path / "mine"), "-in", "in.x", "-log", "none", "-nocite"]
+
+
+def test_a_run_launches_the_dem_engine_in_use_and_names_it_when_it_is_missing(tmp_path):
+    from tests.small_scenes import SMALL_COLLAPSE
+
+    sets = [a for s in SMALL_COLLAPSE for a in ("--set", s)]
+    res = invoke("collapse", *sets, "--out", str(tmp_path / "r"),
+                 env={"CFDEMRUN_LIGGGHTS": str(tmp_path / "no-such-liggghts")})
+    assert res.exit_code != 0 and "no-such-liggghts" in res.output, res.output

@@ -7,6 +7,7 @@ import subprocess
 import tempfile
 from pathlib import Path
 
+from . import liggghts
 from .cfdem import CHECKOUT, solver_path
 from .process import engine_env
 
@@ -41,6 +42,9 @@ def checks() -> list[dict]:
 
     lig = shutil.which("liggghts") and _version(["liggghts", "-h"], _first_line_with("LIGGGHTS"))
     add("liggghts (DEM)", lig, lig, "liggghts")
+    engine = liggghts.choice()
+    rows.append({"name": "DEM engine in use", "ok": bool(shutil.which(engine["binary"])),
+                 "detail": f"{engine['binary']}: {engine['why']}"})
     mpi = shutil.which("mpirun") and _version(["mpirun", "--version"], _first_line_with("Open MPI"))
     add("mpirun (OpenMPI)", mpi, mpi, "openmpi-bin")
     foam_etc = Path(os.environ.get("WM_PROJECT_DIR", "/usr/share/openfoam")) / "etc" / "controlDict"

@@ -271,6 +271,8 @@ def _first_error(log: Path) -> str:
                     "contact stiffness, or a wall leaks")
         if "ERROR" in line or "FOAM FATAL" in line:
             return line.strip()
+        if "failed to run command" in line or "command not found" in line:  # stdbuf, mpirun: no such engine
+            return line.strip()
     for line in lines:
         if "Segmentation fault" in line or "signal" in line.lower():
             return line.strip()

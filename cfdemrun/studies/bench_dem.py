@@ -3,7 +3,8 @@ the DEM inside the submerged collapse (cfdemSolverVOF), beside LIGGGHTS alone on
 settled beads (same contact law, walls and processor grid, the gate shut, no fix but gravity
 and the walls, no output), on 1 and 2 ranks, one run after the other. LIGGGHTS alone also runs
 serially with thinner neighbour skins (the one setting of its own that could speed it up and
-that changes no physics: lists are rebuilt as soon as a grain has moved half the skin).
+that changes no physics: lists are rebuilt as soon as a grain has moved half the skin), and
+the same plain steps run on every other engine of this machine (Debian's, `make engine`'s builds).
 
 The releases run to a fixed T (the gate's rise and the flow, where neighbour lists are rebuilt
 most often); a rate is the sum of LIGGGHTS' own "Loop time" lines of the log (the coupled run's
@@ -17,6 +18,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from cfdemrun.engines import liggghts
 from cfdemrun.engines.process import mpi_command, run_engine
 from cfdemrun.families.granular import geometry
 from cfdemrun.families.granular import stages as granular
@@ -74,11 +76,12 @@ def _plain_script(scene, plan, run: Path, skin_fraction: float | None = None) ->
     return script
 
 
-def _run_plain(script: Path, n: int) -> dict:
-    """Run a plain script (in.X, log.X beside it) on n ranks; its loop rate."""
-    log = script.with_name("log." + script.name.removeprefix("in."))
-    run_engine(mpi_command(n, ["liggghts", "-in", script.name, "-log", "none", "-nocite"]), script.parent, log,
-               "plain LIGGGHTS", PLAIN_STEPS, show_progress=False)
+def _run_plain(script: Path, n: int, binary: str | None = None) -> dict:
+    """Run a plain script (in.X, log.X beside it) on n ranks, with the engine in use or binary;
+    its loop rate."""
+    log = script.with_name("log." + script.name.removeprefix("in.") + ("" if binary is None else "." + Path(binary).parents[1].name))
+    argv = liggghts.command("-in", script.name) if binary is None else [binary, "-in", script.name, "-log", "none", "-nocite"]
+    run_engine(mpi_command(n, argv), script.parent, log, "plain LIGGGHTS", PLAIN_STEPS, show_progress=False)
     return loop_rate(log)
 
 
@@ -92,6 +95,12 @@ def bench_dem_speed(out: Path, echo=print, sets: tuple[str, ...] = ()) -> tuple[
         f"end_T={COUPLED_T:g}", "outputs.vtk=false", "outputs.plots=false", "outputs.profiles_T=[0,1]",
         "outputs.velocity_T=[1]", "outputs.forces_T=[]", *sets]))
     rows = []
+    engine = liggghts.choice()
+    echo(f"  the engine in use: {engine['binary']} ({engine['why']})")
+    # the plain steps also on every other engine here, side by side with the one in use
+    others = {f"build {Path(b).parents[1].name}": b for b in liggghts.cached_builds() if b != engine["binary"]}
+    if engine["engine"] != "debian":
+        others["Debian's engine"] = liggghts.debian_binary()
     for n in RANKS:
         run = out / f"collapse_np{n}"
         echo(f"  dry collapse release to T = {RELEASE_T:g} on {n} rank(s)")
@@ -100,7 +109,11 @@ def bench_dem_speed(out: Path, echo=print, sets: tuple[str, ...] = ()) -> tuple[
         rows.append({"run": "release", "grid": _release_grid(plan)} | loop_rate(run / "log.release"))
         grid = rows[-1]["grid"]
         echo(f"  LIGGGHTS alone, {PLAIN_STEPS} steps on the settled column, {n} rank(s)")
-        rows.append({"run": "plain", "grid": grid} | _run_plain(_plain_script(scene, plan, run), n))
+        plain_in = _plain_script(scene, plan, run)
+        rows.append({"run": "plain", "grid": grid} | _run_plain(plain_in, n))
+        for name, other in others.items():
+            echo(f"  {name} alone, the same {PLAIN_STEPS} steps, {n} rank(s)")
+            rows.append({"run": f"plain, {name}", "grid": grid} | _run_plain(plain_in, n, other))
         for skin in PLAIN_SKINS if n == 1 else ():
             echo(f"  LIGGGHTS alone, skin {skin:g} d, {PLAIN_STEPS} steps, 1 rank")
             rows.append({"run": f"plain, skin {skin:g} d", "grid": grid}
@@ -113,7 +126,7 @@ def bench_dem_speed(out: Path, echo=print, sets: tuple[str, ...] = ()) -> tuple[
     plain = table[table["run"] == "plain"].set_index("ranks")["particle_steps_per_s_per_core"]
     table["of_plain"] = table["particle_steps_per_s_per_core"] / table["ranks"].map(plain)
     table.to_csv(out / "dem_speed.csv", index=False)
-    info = {"release_T": RELEASE_T, "coupled_T": COUPLED_T, "plain_steps": PLAIN_STEPS,
+    info = {"engine": engine, "release_T": RELEASE_T, "coupled_T": COUPLED_T, "plain_steps": PLAIN_STEPS,
             "skin_fraction": scene.numerics.skin_fraction, "plain_skins": PLAIN_SKINS, "rows": table.to_dict(orient="records")}
     (out / "dem_speed.json").write_text(json.dumps(info, indent=2))
     return table, info

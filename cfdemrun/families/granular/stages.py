@@ -9,6 +9,7 @@ import time
 from pathlib import Path
 
 from cfdemrun import disk, physics
+from cfdemrun.engines import liggghts
 from cfdemrun.engines.process import Watch, mpi_command, run_engine
 from cfdemrun.errors import RunError, SceneError
 from cfdemrun.io.logs import latest_release_restart, rest_step
@@ -94,7 +95,7 @@ def _settle(scene: Scene, plan: Plan, out: Path, status: dict, progress: bool) -
         save_status(out, status)
         script = render.render_settle(scene, plan, out)
         wall = run_engine(mpi_command(settle.grid[0] * settle.grid[1] * settle.grid[2],
-                                      ["liggghts", "-in", script.name, "-log", "none", "-nocite"]),
+                                      liggghts.command("-in", script.name)),
                           out, out / "log.settle", "settle (DEM)", settle.steps, watch=watch,
                           show_progress=progress, seconds_per_step=plan.timestep)
         status["wall_time_s"]["settle"] = wall
@@ -153,7 +154,7 @@ def _run_dem(scene: Scene, plan: Plan, out: Path, status: dict, progress: bool) 
                 if old.name != f"release_{m.group(1)}.restart":
                     old.unlink()
 
-    wall = run_engine(mpi_command(plan.np, ["liggghts", "-in", script.name, "-log", "none", "-nocite"]),
+    wall = run_engine(mpi_command(plan.np, liggghts.command("-in", script.name)),
                       out, log, "release (DEM)", release.steps, first_step=0, watch=watch,
                       on_line=prune, show_progress=progress, seconds_per_step=plan.timestep)
     status["wall_time_s"]["release"] = status["wall_time_s"].get("release", 0.0) + wall

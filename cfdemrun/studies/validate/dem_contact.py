@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from cfdemrun import physics
+from cfdemrun.engines import liggghts
 from cfdemrun.engines.process import run_engine
 from cfdemrun.families.granular.case import common_context
 from cfdemrun.families.granular.plan import make_plan
@@ -34,7 +35,7 @@ def dem_contact(out: Path, quick: bool) -> list[Check]:
     }
     out.mkdir(parents=True, exist_ok=True)
     (out / "in.impact").write_text(environment().get_template("liggghts/in.impact.j2").render(ctx))
-    run_engine(["liggghts", "-in", "in.impact", "-log", "none", "-nocite"], out, out / "log.liggghts",
+    run_engine(liggghts.command("-in", "in.impact"), out, out / "log.liggghts",
                "two-bead impact (DEM)", 1, show_progress=False)
     t, gap, v1, v2 = np.loadtxt(out / "impact.dat", comments="#", unpack=True)
     touching = gap < m.diameter
