@@ -54,6 +54,7 @@ bench: setup
 	@$(VENV)/bin/cfdemrun bench error_budget slide_submerged
 	@$(VENV)/bin/cfdemrun bench static_bed
 	@$(VENV)/bin/cfdemrun bench dem_speed
+	@$(VENV)/bin/cfdemrun bench dem_limit
 	@$(VENV)/bin/cfdemrun bench scaling
 	@$(VENV)/bin/cfdemrun bench waves
 

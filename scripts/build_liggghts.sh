@@ -31,7 +31,7 @@ debian_choice() {  # why
 }
 
 if [ "${CFDEMRUN_NATIVE_LIGGGHTS:-0}" != 1 ]; then
-    kept=$(sed -n 's/.*"binary": "\([^"]*\)".*/\1/p' "$choice" 2>/dev/null | head -1)
+    kept=$(sed -n 's/.*"binary": "\([^"]*\)".*/\1/p' "$choice" 2>/dev/null | head -1 || true)
     if grep -q '"engine": "native"' "$choice" 2>/dev/null && [ -x "$kept" ]; then
         echo "build_liggghts: keeping the build for this CPU chosen by make engine ($kept)"
     else

@@ -14,7 +14,7 @@ if [ ! -f "$build/openfoam-src/.ready" ]; then
 fi
 # Linked against the LIGGGHTS that runs the DEM (scripts/build_liggghts.sh chose it), found by
 # rpath: the solver and the stand-alone stages then step the same engine.
-field() { sed -n "s/.*\"$1\": \"\([^\"]*\)\".*/\1/p" "$build/liggghts.json" 2>/dev/null | head -1; }
+field() { sed -n "s/.*\"$1\": \"\([^\"]*\)\".*/\1/p" "$build/liggghts.json" 2>/dev/null | head -1 || true; }
 inc="$(field include_dir)"
 lib_dir="$(field library_dir)"
 export LIGGGHTS_INC="${inc:-/usr/include/liggghts}"
