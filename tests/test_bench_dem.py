@@ -16,6 +16,6 @@ def test_the_dem_limit_counts_every_particle_step_and_holds_the_dem_inside_the_w
     assert release["particle_steps"] == plan["stages"][1]["steps"] * info["particles"]["final"]
     assert release["limit_s"] == release["particle_steps"] / (info["ranks"] * info["engine_rate_per_core"])
     for row in rows.values():  # the DEM's loops run inside the stage's wall time
-        assert row["dem_loop_s"] <= row["wall_s"]
+        assert row["dem_loop_s"] <= row["wall_s"] and row["wall_over_dem"] >= 1
     assert rows["whole run"]["limit_s"] == rows["settle"]["dem_loop_s"] + release["limit_s"]
     assert (tmp_path / "dem_limit.csv").exists() and list(table["stage"]) == list(rows)

@@ -5,8 +5,10 @@ its particle-steps / (ranks x r), the time a run that did nothing but the DEM wo
 ratio is the stage's wall time over it. Rows: the settling (LIGGGHTS alone already, its own loop
 time the limit), the coupled
 release (cfdemSolverVOF), and the whole run (both, the OpenFOAM tools and the post-processing).
-The release row also gives the DEM's own rate inside the solver (its "Loop time" lines) as a
-fraction of r. The run is resumable (--resume semantics); the plain steps re-run each time.
+The release row also gives the DEM's own time inside the solver (its "Loop time" lines), its
+rate as a fraction of r, and the wall time over that DEM time (what the fluid and the coupling
+add). Measured (docs/design.md): a spreading mass has fewer contacts per grain than the packed
+column, so the DEM inside the collapse outruns r and wall / DEM time is the stricter ratio. The run is resumable (--resume semantics); the plain steps re-run each time.
 Results: dem_limit.csv, dem_limit.json, beside the run's own summary.json.
 """
 from __future__ import annotations
@@ -49,7 +51,8 @@ def bench_dem_limit(out: Path, echo=print, sets: tuple[str, ...] = ()) -> tuple[
 
     def row(stage: str, wall_s: float, particle_steps: float, dem_loop_s: float, limit: float) -> dict:
         return {"stage": stage, "wall_s": wall_s, "particle_steps": particle_steps, "limit_s": limit,
-                "wall_over_limit": wall_s / limit, "dem_loop_s": dem_loop_s, "dem_of_engine": limit / dem_loop_s}
+                "wall_over_limit": wall_s / limit, "dem_loop_s": dem_loop_s, "dem_of_engine": limit / dem_loop_s,
+                "wall_over_dem": wall_s / dem_loop_s}
 
     # The settling is LIGGGHTS alone: its own loop is its limit (a loose, then settling column in a
     # box of its own size steps faster than the settled column in the tank).
