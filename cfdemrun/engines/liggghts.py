@@ -1,4 +1,4 @@
-"""Which LIGGGHTS runs the DEM: the build for this CPU where `make setup` found it faster than
+"""Which LIGGGHTS runs the DEM: the build for this CPU where `make engine` found it faster than
 Debian's, else Debian's (scripts/build_liggghts.sh writes the choice, with its measurement, to
 build/liggghts.json). $CFDEMRUN_LIGGGHTS names another binary. The coupled solver is linked
 against the same engine's library by scripts/build_solver.sh."""
@@ -15,8 +15,8 @@ DEBIAN = {"engine": "debian", "binary": "liggghts", "why": "no build/liggghts.js
 
 
 def choice() -> dict:
-    """The engine in use: engine ('native', 'debian' or 'env'), binary, why, and where measured
-    the speed check's rates and ratio."""
+    """The engine in use: engine ('native', 'debian' or 'env'), binary, why, and, where the speed
+    check ran, its rates and ratio."""
     if "CFDEMRUN_LIGGGHTS" in os.environ:
         return {"engine": "env", "binary": os.environ["CFDEMRUN_LIGGGHTS"], "why": "$CFDEMRUN_LIGGGHTS"}
     try:
@@ -24,7 +24,7 @@ def choice() -> dict:
     except (OSError, ValueError):
         return dict(DEBIAN)
     if chosen.get("engine") == "native" and not os.access(chosen.get("binary", ""), os.X_OK):
-        return DEBIAN | {"why": f"the chosen build {chosen.get('binary')} is gone; make setup rebuilds it"}
+        return DEBIAN | {"why": f"the chosen build {chosen.get('binary')} is gone; make engine rebuilds it"}
     return chosen
 
 
@@ -32,10 +32,10 @@ def binary() -> str:
     return choice()["binary"]
 
 
-def command(*args: str) -> list[str]:
-    """argv of a LIGGGHTS run of an input script, with no log file of its own and no citation
-    notice (the caller captures the output)."""
-    return [binary(), *args, "-log", "none", "-nocite"]
+def command(*args: str, engine: str | None = None) -> list[str]:
+    """argv of a LIGGGHTS run (the engine in use, or the binary engine) of an input script, with
+    no log file of its own and no citation notice (the caller captures the output)."""
+    return [engine or binary(), *args, "-log", "none", "-nocite"]
 
 
 def debian_binary() -> str:

@@ -76,12 +76,12 @@ def _plain_script(scene, plan, run: Path, skin_fraction: float | None = None) ->
     return script
 
 
-def _run_plain(script: Path, n: int, binary: str | None = None) -> dict:
-    """Run a plain script (in.X, log.X beside it) on n ranks, with the engine in use or binary;
-    its loop rate."""
-    log = script.with_name("log." + script.name.removeprefix("in.") + ("" if binary is None else "." + Path(binary).parents[1].name))
-    argv = liggghts.command("-in", script.name) if binary is None else [binary, "-in", script.name, "-log", "none", "-nocite"]
-    run_engine(mpi_command(n, argv), script.parent, log, "plain LIGGGHTS", PLAIN_STEPS, show_progress=False)
+def _run_plain(script: Path, n: int, engine: str | None = None, tag: str = "") -> dict:
+    """Run a plain script (in.X, log.X<tag> beside it) on n ranks, with the engine in use or the
+    binary engine; its loop rate."""
+    log = script.with_name("log." + script.name.removeprefix("in.") + tag)
+    run_engine(mpi_command(n, liggghts.command("-in", script.name, engine=engine)), script.parent, log,
+               "plain LIGGGHTS", PLAIN_STEPS, show_progress=False)
     return loop_rate(log)
 
 
@@ -111,9 +111,9 @@ def bench_dem_speed(out: Path, echo=print, sets: tuple[str, ...] = ()) -> tuple[
         echo(f"  LIGGGHTS alone, {PLAIN_STEPS} steps on the settled column, {n} rank(s)")
         plain_in = _plain_script(scene, plan, run)
         rows.append({"run": "plain", "grid": grid} | _run_plain(plain_in, n))
-        for name, other in others.items():
+        for k, (name, other) in enumerate(others.items()):
             echo(f"  {name} alone, the same {PLAIN_STEPS} steps, {n} rank(s)")
-            rows.append({"run": f"plain, {name}", "grid": grid} | _run_plain(plain_in, n, other))
+            rows.append({"run": f"plain, {name}", "grid": grid} | _run_plain(plain_in, n, other, f".engine{k}"))
         for skin in PLAIN_SKINS if n == 1 else ():
             echo(f"  LIGGGHTS alone, skin {skin:g} d, {PLAIN_STEPS} steps, 1 rank")
             rows.append({"run": f"plain, skin {skin:g} d", "grid": grid}
