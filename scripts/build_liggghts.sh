@@ -73,8 +73,9 @@ if [ ! -f "$cache/.ready" ]; then
     rm -rf "$cache" && mkdir -p "$cache"
     started=$(date +%s)
     tar -xf "$orig" -C "$cache"
-    src=$(ls -d "$cache"/LIGGGHTS-*/src)
-    patch -s -d "$src/.." -p1 <"$patch_file"
+    tree=$(ls -d "$cache"/LIGGGHTS-*)
+    src="$tree/src"
+    patch -s -d "$tree" -p1 <"$patch_file"
     # VTK's mesh dump includes VTK's headers unguarded; cfdemrun writes no VTK from LIGGGHTS.
     rm -f "$src/dump_mesh_vtk.cpp" "$src/dump_mesh_vtk.h"
     mkdir -p "$cache/build"
@@ -91,7 +92,7 @@ if [ ! -f "$cache/.ready" ]; then
     cp "$cache/build/liggghts" "$cache/bin/"
     cp "$cache/build/libliggghts.so" "$cache/lib/"
     cp "$src"/*.h "$cache/include/"
-    rm -rf "$cache/build" "$src/.."   # 300 MB of objects and sources
+    rm -rf "$cache/build" "$tree"   # 300 MB of objects and sources
     echo "$(( $(date +%s) - started ))" >"$cache/build_seconds"
     touch "$cache/.ready"
     echo "build_liggghts: built in $(cat "$cache/build_seconds") s"
