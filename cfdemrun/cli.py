@@ -502,7 +502,8 @@ def bench(scene, of, full_size, out, tolerance, jobs):
     the preset's seeds);
     static_bed: a packed column behind a shut gate, dry and under water, must stay at rest;
     dem_speed: the dry release's particle-steps per second per core beside LIGGGHTS alone on the
-    same beads, 1 and 2 ranks (LIGGGHTS alone also at thinner neighbour skins, and Debian's engine);
+    same beads, 1 and 2 ranks (LIGGGHTS alone also at thinner neighbour skins, and on every
+    other engine of the machine);
     dem_limit: the default submerged collapse to rest on 2 ranks, its wall time per stage against a
     run that did nothing but the DEM at the engine's own rate;
     scaling: the coupled step's wall time by phase for 3 particle counts (2.5e3 to 1.1e5) on 1 and

@@ -3,13 +3,13 @@
 and ranks (bench_dem's plain script), which gives the engine's own rate r. A stage's limit is
 its particle-steps / (ranks x r), the time a run that did nothing but the DEM would take; the
 ratio is the stage's wall time over it. Rows: the settling (LIGGGHTS alone already, its own loop
-time the limit), the coupled
-release (cfdemSolverVOF), and the whole run (both, the OpenFOAM tools and the post-processing).
-The release row also gives the DEM's own time inside the solver (its "Loop time" lines), its
-rate as a fraction of r, and the wall time over that DEM time (what the fluid and the coupling
-add). Measured (docs/design.md): a spreading mass has fewer contacts per grain than the packed
-column, so the DEM inside the collapse outruns r and wall / DEM time is the stricter ratio. The run is resumable (--resume semantics); the plain steps re-run each time.
-Results: dem_limit.csv, dem_limit.json, beside the run's own summary.json.
+time the limit), the coupled release (cfdemSolverVOF), and the whole run (both, the OpenFOAM
+tools and the post-processing). The release row also gives the DEM's own time inside the solver
+(its "Loop time" lines), its rate as a fraction of r, and the wall time over that DEM time (what
+the fluid and the coupling add). Measured (docs/design.md): a spreading mass has fewer contacts
+per grain than the packed column, so the DEM inside the collapse outruns r and wall / DEM time
+is the stricter ratio. The run is resumable (--resume semantics); the plain steps re-run each
+time. Results: dem_limit.csv, dem_limit.json, beside the run's own summary.json.
 """
 from __future__ import annotations
 
