@@ -501,9 +501,10 @@ def bench(scene, of, full_size, out, tolerance, jobs):
     and the effect of each discretisation and model choice against it (the small scene; --full-size
     the preset's seeds);
     static_bed: a packed column behind a shut gate, dry and under water, must stay at rest;
-    dem_speed: the dry release's particle-steps per second per core beside LIGGGHTS alone on the
-    same beads, 1 and 2 ranks (LIGGGHTS alone also at thinner neighbour skins, and on every
-    other engine of the machine);
+    dem_speed: the DEM of the dry release and of the submerged collapse, while the gate rises and
+    after, in particle-steps per second per core beside LIGGGHTS alone on the same beads doing the
+    same, 1 and 2 ranks (LIGGGHTS alone also on the settled column, at thinner neighbour skins and
+    on every other engine of the machine);
     dem_limit: the default submerged collapse to rest on 2 ranks, its wall time per stage against a
     run that did nothing but the DEM at the engine's own rate;
     scaling: the coupled step's wall time by phase for 3 particle counts (2.5e3 to 1.1e5) on 1 and
@@ -550,7 +551,7 @@ def bench(scene, of, full_size, out, tolerance, jobs):
 
         table, _ = _or_fail(bench_dem_speed, out, echo=click.echo)
         click.echo(f"results: {out / 'dem_speed.csv'}, {out / 'dem_speed.json'}")
-        click.echo(table[["run", "ranks", "grid", "loop_s", "particle_steps_per_s_per_core", "of_plain"]]
+        click.echo(table[["run", "ranks", "grid", "loop_s", "particle_steps_per_s_per_core", "of_engine", "of_plain"]]
                    .to_string(index=False))
         return
     if scene == "dem_limit":

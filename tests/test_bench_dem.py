@@ -1,8 +1,33 @@
-"""The DEM-limit bench: a coupled run's wall time against LIGGGHTS alone on the same beads."""
+"""The DEM benches: the DEM inside a run and a coupled run's wall time, against LIGGGHTS alone on
+the same beads."""
 import json
 
+from cfdemrun.families.granular import stages as granular
+from cfdemrun.families.granular.plan import make_plan
+from cfdemrun.families.granular.scene import build_scene, load_preset
+from cfdemrun.scenefile import apply_sets
+from cfdemrun.studies.bench_dem import _in_run_rows, gate_stop_step
 from cfdemrun.studies.bench_dem_limit import bench_dem_limit
-from tests.small_scenes import SMALL_SUBMERGED_COLLAPSE
+from tests.small_scenes import SMALL_SUBMERGED_COLLAPSE, TINY, as_sets
+
+
+def test_the_in_run_dem_is_cut_where_the_gate_stops_and_each_part_has_the_engine_alone_beside_it(tmp_path):
+    scene = build_scene(apply_sets(load_preset("collapse"), as_sets(TINY)))
+    granular.run(scene, tmp_path, np=1, force=True, progress=False)
+    plan = make_plan(scene, 1)
+    rows = {r["run"]: r for r in _in_run_rows("release", scene, plan, tmp_path, tmp_path / "log.release", 1)}
+    rising, flowing, whole = rows["release, gate rising"], rows["release, flowing"], rows["release"]
+    beads = json.loads((tmp_path / "summary.json").read_text())["particles"]["final"]
+    stop = gate_stop_step(plan)
+    assert rising["particle_steps"] == stop * beads
+    assert rising["particle_steps"] + flowing["particle_steps"] == whole["particle_steps"] == plan.stages[1].steps * beads
+    # the references: the gate rising from the settled column, then the run's beads in motion
+    assert "move/mesh" in (tmp_path / "in.plain_rising").read_text()
+    flowing_in = (tmp_path / "in.plain_flowing").read_text()
+    assert f"release_{plan.stages[1].steps}.restart" in flowing_in and "gate" not in flowing_in.split("read_restart")[1]
+    # the whole release against the engine alone is a weighted mean of its two parts
+    low, high = sorted((rising["of_engine"], flowing["of_engine"]))
+    assert low <= whole["of_engine"] <= high
 
 
 def test_the_dem_limit_counts_every_particle_step_and_holds_the_dem_inside_the_wall_time(tmp_path):

@@ -60,6 +60,8 @@ def test_dem_rate_sums_every_loop_of_a_log(tmp_path):
     rate = loop_rate(log)
     assert rate["particle_steps"] == 110_000 and rate["loop_s"] == 3
     assert rate["particle_steps_per_s_per_core"] == pytest.approx(110_000 / 3 / 2)
+    # a stretch of steps: the loops that lie within it, counted from the first
+    assert loop_rate(log, (100, 110))["particle_steps"] == 10_000 and loop_rate(log, (0, 100))["loop_s"] == 2
     log.write_text("ERROR: Lost atoms\n")
     with pytest.raises(ValueError, match="no 'Loop time'"):
         loop_rate(log)

@@ -1,18 +1,26 @@
 """How fast is the DEM: particle-steps per second per core of the dry collapse's release and of
-the DEM inside the submerged collapse (cfdemSolverVOF), beside LIGGGHTS alone on the same
-settled beads (same contact law, walls and processor grid, the gate shut, no fix but gravity
-and the walls, no output), on 1 and 2 ranks, one run after the other. LIGGGHTS alone also runs
-serially with thinner neighbour skins (the one setting of its own that could speed it up and
-that changes no physics: lists are rebuilt as soon as a grain has moved half the skin), and
-the same plain steps run on every other engine of this machine (Debian's, `make engine`'s builds).
+the DEM inside the submerged collapse (cfdemSolverVOF), each beside LIGGGHTS alone on the same
+beads doing the same thing (same contact law, walls and processor grid, no fix but gravity, the
+walls and the gate, no output), on 1 and 2 ranks, one run after the other.
 
-The releases run to a fixed T (the gate's rise and the flow, where neighbour lists are rebuilt
-most often); a rate is the sum of LIGGGHTS' own "Loop time" lines of the log (the coupled run's
-DEM is stepped between couplings, each stretch prints one). Results: dem_speed.csv, .json.
+A run is cut where its gate stops: while the gate rises every step of the mesh forces a
+neighbour rebuild about every 10 steps; after it the moving grains do (about every 15 steps at
+the front's speed). Its references: LIGGGHTS alone from the settled column with the gate
+rising, and from the run's last restart (the mass in motion, the gate gone as in the run). The
+ratio of_engine is the in-run rate over that reference, the whole release's over the time the
+engine alone would take for both parts. of_plain compares every row with LIGGGHTS alone on the
+settled column, the gate shut (the rate the issue of Dec 2026 compared against). LIGGGHTS alone
+also runs serially with thinner neighbour skins (the one setting of its own that could speed it
+up and changes no physics: lists are rebuilt as soon as a grain has moved half the skin), and
+the settled steps run on every other engine of this machine (Debian's, `make engine`'s builds).
+
+A rate is the sum of LIGGGHTS' own "Loop time" lines of the log (the coupled run's DEM is
+stepped between couplings, each stretch prints one). Results: dem_speed.csv, .json.
 """
 from __future__ import annotations
 
 import json
+import math
 import re
 from pathlib import Path
 
@@ -37,18 +45,22 @@ RANKS = (1, 2)
 LOOP = re.compile(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
 
 
-def loop_rate(log: Path) -> dict:
-    """Particle-steps per second per core over every "Loop time" line of a LIGGGHTS log."""
+def loop_rate(log: Path, steps: tuple[int, float] = (0, math.inf)) -> dict:
+    """Particle-steps per second per core over the "Loop time" lines of a LIGGGHTS log, those
+    whose stretch lies within steps (counted from the log's first run)."""
     seconds = work = 0.0
-    ranks = 1
+    ranks, step = 1, 0
     for line in log.read_text(errors="replace").splitlines():
         m = LOOP.match(line)
         if m:
-            seconds += float(m[1])
-            ranks = int(m[2])
-            work += int(m[3]) * int(m[4])
+            n = int(m[3])
+            if steps[0] <= step and step + n <= steps[1]:
+                seconds += float(m[1])
+                ranks = int(m[2])
+                work += n * int(m[4])
+            step += n
     if seconds == 0:
-        raise ValueError(f"no 'Loop time' line in {log}")
+        raise ValueError(f"no 'Loop time' line in {log} within steps {steps}")
     return {"loop_s": seconds, "particle_steps": work, "ranks": ranks,
             "particle_steps_per_s_per_core": work / seconds / ranks}
 
@@ -57,21 +69,33 @@ def _release_grid(plan) -> str:
     return "x".join(map(str, plan.stages[1].grid))
 
 
-def _plain_script(scene, plan, run: Path, skin_fraction: float | None = None) -> Path:
-    """LIGGGHTS alone on run's settled column: the release's set-up without its gate motion,
-    rest check, front dump and events (at another neighbour skin / diameter if given)."""
+def gate_stop_step(plan) -> int:
+    return next(ev.step for ev in plan.events if "gate_stop" in ev.actions)
+
+
+def _plain_script(scene, plan, run: Path, kind: str = "settled", skin_fraction: float | None = None) -> Path:
+    """LIGGGHTS alone on run's beads, without the release's rest check, front dump and events:
+    kind "settled" the settled column, gate shut; "rising" the same with the gate rising, for as
+    long as it rises (PLAIN_STEPS at most); "flowing" from the release's last restart, the gate
+    gone (at another neighbour skin / diameter if given)."""
     meshes = geometry.write_meshes(scene, plan, run)
+    static = geometry.static_meshes(scene, "release", meshes)
+    flowing = kind == "flowing"
     ctx = common_context(scene, plan) | {
+        "what": {"settled": "the settled column, the gate shut", "rising": "the settled column, the gate rising",
+                 "flowing": "the release's last restart, the mass in motion, the gate gone"}[kind],
         "walls": geometry.walls(scene, "release"),
-        "static_meshes": geometry.static_meshes(scene, "release", meshes),
-        "gate_stl": meshes["gate"],
+        "static_meshes": static,
+        "gate_stl": meshes["gate_raised"] if flowing and static else "" if flowing else meshes["gate"],
+        "gate_speed": scene.gate.speed if kind == "rising" else 0,
         "grid": plan.stages[1].grid,
-        "restart_in": "restart/settle.restart",
-        "steps": PLAIN_STEPS,
+        "restart_in": f"restart/release_{plan.stages[1].steps}.restart" if flowing else "restart/settle.restart",
+        "steps": min(gate_stop_step(plan), PLAIN_STEPS) if kind == "rising" else PLAIN_STEPS,
     }
     if skin_fraction is not None:
         ctx["skin"] = skin_fraction * scene.material.diameter
-    script = run / ("in.plain" if skin_fraction is None else f"in.plain_skin{skin_fraction:g}")
+    name = "in.plain" + ("" if kind == "settled" else f"_{kind}") + ("" if skin_fraction is None else f"_skin{skin_fraction:g}")
+    script = run / name
     script.write_text(environment().get_template("liggghts/in.plain.j2").render(ctx))
     return script
 
@@ -83,6 +107,24 @@ def _run_plain(script: Path, n: int, engine: str | None = None, tag: str = "") -
     run_engine(mpi_command(n, liggghts.command("-in", script.name, engine=engine)), script.parent, log,
                "plain LIGGGHTS", PLAIN_STEPS, show_progress=False)
     return loop_rate(log)
+
+
+def _in_run_rows(name: str, scene, plan, run: Path, log: Path, n: int) -> list[dict]:
+    """The run's DEM while the gate rises, after it and in all, each against LIGGGHTS alone on
+    the same beads doing the same (rows "plain, <name> rising" and "... flowing")."""
+    stop, grid = gate_stop_step(plan), _release_grid(plan)
+    refs = {kind: {"run": f"plain, {name} {kind}", "grid": grid} | _run_plain(_plain_script(scene, plan, run, kind), n)
+            for kind in ("rising", "flowing")}
+    parts = {"rising": loop_rate(log, (0, stop)), "flowing": loop_rate(log, (stop, math.inf))}
+    rows = []
+    for kind, part in parts.items():
+        rows.append({"run": f"{name}, gate {kind}" if kind == "rising" else f"{name}, {kind}", "grid": grid} | part
+                    | {"of_engine": part["particle_steps_per_s_per_core"] / refs[kind]["particle_steps_per_s_per_core"]})
+    whole = loop_rate(log)
+    engine_s = sum(part["particle_steps"] / (n * refs[kind]["particle_steps_per_s_per_core"])
+                   for kind, part in parts.items())
+    rows.append({"run": name, "grid": grid} | whole | {"of_engine": engine_s / whole["loop_s"]})
+    return rows + list(refs.values())
 
 
 def bench_dem_speed(out: Path, echo=print, sets: tuple[str, ...] = ()) -> tuple[pd.DataFrame, dict]:
@@ -103,11 +145,11 @@ def bench_dem_speed(out: Path, echo=print, sets: tuple[str, ...] = ()) -> tuple[
         others["Debian's engine"] = liggghts.debian_binary()
     for n in RANKS:
         run = out / f"collapse_np{n}"
-        echo(f"  dry collapse release to T = {RELEASE_T:g} on {n} rank(s)")
+        echo(f"  dry collapse release to T = {RELEASE_T:g} on {n} rank(s), then LIGGGHTS alone on its beads")
         granular.run(scene, run, np=n, force=True, progress=False)
         plan = make_plan(scene, n)
-        rows.append({"run": "release", "grid": _release_grid(plan)} | loop_rate(run / "log.release"))
-        grid = rows[-1]["grid"]
+        rows += _in_run_rows("release", scene, plan, run, run / "log.release", n)
+        grid = _release_grid(plan)
         echo(f"  LIGGGHTS alone, {PLAIN_STEPS} steps on the settled column, {n} rank(s)")
         plain_in = _plain_script(scene, plan, run)
         rows.append({"run": "plain", "grid": grid} | _run_plain(plain_in, n))
@@ -117,11 +159,11 @@ def bench_dem_speed(out: Path, echo=print, sets: tuple[str, ...] = ()) -> tuple[
         for skin in PLAIN_SKINS if n == 1 else ():
             echo(f"  LIGGGHTS alone, skin {skin:g} d, {PLAIN_STEPS} steps, 1 rank")
             rows.append({"run": f"plain, skin {skin:g} d", "grid": grid}
-                        | _run_plain(_plain_script(scene, plan, run, skin), n))
-        echo(f"  submerged collapse to T = {COUPLED_T:g} on {n} rank(s)")
+                        | _run_plain(_plain_script(scene, plan, run, skin_fraction=skin), n))
+        echo(f"  submerged collapse to T = {COUPLED_T:g} on {n} rank(s), then LIGGGHTS alone on its beads")
         wet = out / f"collapse_submerged_np{n}"
         granular.run(wet_scene, wet, np=n, force=True, progress=False)
-        rows.append({"run": "coupled", "grid": _release_grid(make_plan(wet_scene, n))} | loop_rate(wet / CFD_DIR / "log.liggghts"))
+        rows += _in_run_rows("coupled", wet_scene, make_plan(wet_scene, n), wet, wet / CFD_DIR / "log.liggghts", n)
     table = pd.DataFrame(rows)
     plain = table[table["run"] == "plain"].set_index("ranks")["particle_steps_per_s_per_core"]
     table["of_plain"] = table["particle_steps_per_s_per_core"] / table["ranks"].map(plain)

@@ -11,6 +11,8 @@ from cfdemrun.templates import environment
 from . import geometry
 from .plan import Plan
 from .scene import Scene
+from .shape import gate_span
+
 
 def _matrix(pp: float, pw: float, pg: float) -> str:
     """3x3 type-pair matrix: 1 particle, 2 walls, 3 gate (wall-gate pairs never meet)."""
@@ -94,13 +96,17 @@ def render_release(scene: Scene, plan: Plan, case: Path, start_step: int = 0, re
         previous = ev.step
     gate_stop = next((ev.step for ev in plan.events if "gate_stop" in ev.actions), None)
     gate_moving = gate_stop is not None and start_step < gate_stop
-    gate_stl = "" if scene.closed_box else meshes["gate" if gate_stop is None or gate_moving else "gate_raised"]
+    static_meshes = geometry.static_meshes(scene, "release", meshes)
+    # a gate that is the only mesh leaves the DEM where it stops (events.j2): a resumed run has none
+    gate_leaves = not static_meshes
+    gate_gone = gate_stop is not None and not gate_moving
+    gate_stl = "" if scene.closed_box or (gate_gone and gate_leaves) else meshes["gate" if not gate_gone else "gate_raised"]
     for sub in ("front", "snapshots", "forces", "restart"):
         (case / sub).mkdir(exist_ok=True)
     io = "" if coupled_dir is None else os.path.relpath(case, coupled_dir) + "/"
     ctx = common_context(scene, plan) | {
         "walls": geometry.walls(scene, "release"),
-        "static_meshes": [m | {"stl": io + m["stl"]} for m in geometry.static_meshes(scene, "release", meshes)],
+        "static_meshes": [m | {"stl": io + m["stl"]} for m in static_meshes],
         "grid": release.grid,
         "resume": start_step > 0,
         "start_step": start_step,
@@ -108,6 +114,8 @@ def render_release(scene: Scene, plan: Plan, case: Path, start_step: int = 0, re
         "gate_moving": gate_moving,
         "gate_stl": io + gate_stl if gate_stl else "",
         "gate_speed": scene.gate.speed,
+        "gate_leaves": gate_leaves,
+        "gate_edge": gate_span(scene)[0] + plan.gate_lift,
         "front_every": plan.runout_every_steps,
         "events": events,
         "coupled": coupled_dir is not None,
