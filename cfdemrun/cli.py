@@ -483,7 +483,7 @@ def stress(scene, nranks, out, jobs):
 
 @main.command()
 @click.argument("scene", type=click.Choice(["collapse", "dambreak", "error_budget", "static_bed", "dem_speed",
-                                            "dem_limit", "scaling", "waves"]))
+                                            "dem_limit", "balance", "scaling", "waves"]))
 @click.argument("of", required=False, type=click.Choice(["collapse_submerged", "slide_submerged"]))
 @click.option("--full-size", is_flag=True,
               help="error_budget: the preset itself, its seeds only, each to T = 10 (2 ranks, one at a time)")
@@ -507,6 +507,8 @@ def bench(scene, of, full_size, out, tolerance, jobs):
     on every other engine of the machine);
     dem_limit: the default submerged collapse to rest on 2 ranks, its wall time per stage against a
     run that did nothing but the DEM at the engine's own rate;
+    balance: the dry slide to rest on 2 ranks, then every T its grains binned onto the processor grids
+    of 2-64 ranks: the plan's fixed grid and the best one for that moment, their speed-up bounds;
     scaling: the coupled step's wall time by phase for 3 particle counts (2.5e3 to 1.1e5) on 1 and
     2 ranks;
     waves: the column collapsing into water over 4 water depths (spanning the front Froude number) and
@@ -561,6 +563,17 @@ def bench(scene, of, full_size, out, tolerance, jobs):
         click.echo(f"results: {out / 'dem_limit.csv'}, {out / 'dem_limit.json'}")
         click.echo(table.to_string(index=False))
         click.echo(f"  final runout {info['final_runout']:.3f}, at rest from T = {info['time_of_rest_T']}")
+        return
+    if scene == "balance":
+        from cfdemrun.studies.bench_balance import bench_balance
+
+        table, info = _or_fail(bench_balance, out, echo=click.echo)
+        click.echo(f"results: {out / 'balance.csv'}, {out / 'balance.json'}")
+        click.echo(table[["T", "ranks", "plan_grid", "plan_speedup", "best_grid", "best_speedup"]]
+                   .to_string(index=False, float_format="%.2f"))
+        for n, m in info["mean_speedup"].items():
+            click.echo(f"  {n} ranks, mean over the release: plan's grid {m['plan_speedup']:.2f}x, "
+                       f"re-chosen every T {m['best_speedup']:.2f}x")
         return
     if scene == "static_bed":
         from cfdemrun.studies.bench_static import bench_static_bed

@@ -27,17 +27,25 @@ def test_dry_run_prints_a_short_plan_and_launches_nothing(tmp_path):
 
 
 def test_the_plans_wall_time_follows_the_measured_cost_model():
-    """The estimate printed by --dry-run against the runs it was fitted on (plan.py): the default
-    submerged collapse to T = 4, 301.5 s serial and 160 s on 2 ranks, within 15 %."""
+    """The estimate printed by --dry-run against the runs it was fitted on (plan.py, Dec 20-21):
+    the default submerged collapse to rest on 2 ranks (settling 165 s, release 3,045 s to T = 40.5)
+    within 15 %, its first T = 1 on 1 and 2 ranks (169 and 81 s) and the dry release to T = 2
+    (203 and 126 s) within 30 %, the machine's spread from one hour to the next included."""
     from cfdemrun.families.granular.plan import make_plan
     from cfdemrun.families.granular.scene import build_scene, load_preset
     from cfdemrun.scenefile import apply_sets
 
-    sets = ["end_T=4", "outputs.profiles_T=[0,2,4]", "outputs.velocity_T=[2,4]", "outputs.forces_T=[2]"]
-    scene = build_scene(apply_sets(load_preset("collapse_submerged"), sets))
-    for np_, measured in ((1, 301.5), (2, 160.0)):
-        release = make_plan(scene, np_).estimated_wall_s()["release"]
-        assert abs(release / measured - 1) < 0.15, (np_, release)
+    def estimate(preset, sets, np_):
+        return make_plan(build_scene(apply_sets(load_preset(preset), sets)), np_).estimated_wall_s()
+
+    to_rest = estimate("collapse_submerged", ["end_T=40.54"], 2)
+    assert abs(to_rest["release"] / 3045 - 1) < 0.15 and abs(to_rest["settle"] / 165 - 1) < 0.15, to_rest
+    first_T = ["end_T=1", "outputs.profiles_T=[0,1]", "outputs.velocity_T=[1]", "outputs.forces_T=[]"]
+    dry = ["end_T=2", "outputs.profiles_T=[0,1,2]", "outputs.velocity_T=[1,2]", "outputs.forces_T=[]"]
+    for preset, sets, measured in (("collapse_submerged", first_T, {1: 169, 2: 81}), ("collapse", dry, {1: 203, 2: 126})):
+        for np_, seconds in measured.items():
+            release = estimate(preset, sets, np_)["release"]
+            assert abs(release / seconds - 1) < 0.3, (preset, np_, release)
 
 
 def test_bad_scene_exit_code_2_one_line_each(tmp_path):

@@ -94,7 +94,7 @@ class Plan:
         below; a release that stops at rest takes at most its estimate."""
         settle, release = self.stages
         ranks = settle.grid[0] * settle.grid[1] * settle.grid[2]
-        out = {"settle": self.particles_inserted * settle.steps / _dem_rate(ranks)}
+        out = {"settle": self.particles_inserted * settle.steps / _settle_rate(ranks)}
         out["release"] = self.particles_kept * release.steps / _dem_rate(self.np)
         if self.fluid is not None:
             f = self.fluid
@@ -181,17 +181,25 @@ class Plan:
 
 ENGINE_NAMES = {"dem": "LIGGGHTS (DEM)", "cfd": "cfdemSolverVOF (OpenFOAM VOF coupled to the DEM)"}
 
-# The cost model of estimated_wall_s, measured on the 2-core reference machine (Dec 2026,
-# `cfdemrun bench dem_speed` and `cfdemrun bench scaling`): the DEM does about 2.6e6
-# particle-steps/s per core (dry release 2.43-2.81e6, inside cfdemSolverVOF 1.92-2.55e6) and 2
-# ranks do 0.9 of twice that. In a coupled release the fluid costs ~5.3e-6 core-s per cell and CFD
-# step and the coupling ~4.1e-7 core-s per particle and exchange (default submerged collapse,
-# T = 0-4 on 2 ranks: 23.7 s outside the DEM, 9.4 % of it coupling). The model against that run:
-# 174 s for 160 s measured on 2 ranks, 314 s for 301.5 s serial.
-DEM_RATE_PER_CORE = 2.6e6
-PARALLEL_EFFICIENCY = 0.9
-CFD_CELL_STEP_S = 5.3e-6
-EXCHANGE_PARTICLE_S = 4.1e-7
+# The cost model of estimated_wall_s, measured on the 2-core reference machine (Dec 20-21 2026,
+# Debian's engine). The DEM of a release does about 1.4e6 particle-steps/s per core and 2 ranks do
+# 0.95 of twice that: the default submerged collapse to rest on 2 ranks (`bench dem_limit`, T =
+# 0-40.5) ran its DEM at 1.40e6 per core, and `bench dem_speed` gave 2-rank / 1-rank ratios of
+# 0.81-1.09 (dry release, coupled). In a coupled release the fluid costs ~8.3e-6 core-s per cell and
+# CFD step and the coupling ~6.4e-7 core-s per particle and exchange: that run's 382 s outside the
+# DEM, split as measured at T = 0-4 (9.4 % of it coupling). The settling, a loose fill, steps at
+# 2.6e6 per core serially (2.4-2.9e6 measured) and 0.7 of twice that on 2 ranks (1.65-2.05e6 per
+# core). The model against its runs: release to rest 3,043 s for 3,045 s measured; the first T = 1
+# of the submerged collapse 143 / 75 s on 1 / 2 ranks for 169 / 81 s; the dry release to T = 2
+# 257 / 135 s for 203 / 126 s; the machine's own spread is +-15-20 % from one hour to the next.
+# (Fitted Dec 2026 on the first T = 4 alone, 2.6e6 per core, the model took 1.7x too little for a
+# run to rest on the machine of Dec 20.)
+DEM_RATE_PER_CORE = 1.4e6
+PARALLEL_EFFICIENCY = 0.95
+SETTLE_RATE_PER_CORE = 2.6e6
+SETTLE_PARALLEL_EFFICIENCY = 0.7
+CFD_CELL_STEP_S = 8.3e-6
+EXCHANGE_PARTICLE_S = 6.4e-7
 
 
 # What a run writes, measured with du -sb (Dec 2026) on the tiny dry collapse of the tests (771
@@ -220,6 +228,10 @@ RUN_FIXED_BYTES = 500e3  # scene, plan, the DEM logs, the tables
 
 def _dem_rate(ranks: int) -> float:
     return DEM_RATE_PER_CORE * ranks * (PARALLEL_EFFICIENCY if ranks > 1 else 1.0)
+
+
+def _settle_rate(ranks: int) -> float:
+    return SETTLE_RATE_PER_CORE * ranks * (SETTLE_PARALLEL_EFFICIENCY if ranks > 1 else 1.0)
 
 
 def _grid(grid, sep: str = "x") -> str:
