@@ -81,12 +81,14 @@ def _plain_script(scene, plan, run: Path, kind: str = "settled", skin_fraction: 
     meshes = geometry.write_meshes(scene, plan, run)
     static = geometry.static_meshes(scene, "release", meshes)
     flowing = kind == "flowing"
+    # after the stop as in the run: a collapse's gate has left the DEM, a slide's stays raised (events.j2)
+    gate = (meshes["gate_raised"] if static else "") if flowing else meshes["gate"]
     ctx = common_context(scene, plan) | {
         "what": {"settled": "the settled column, the gate shut", "rising": "the settled column, the gate rising",
                  "flowing": "the release's last restart, the mass in motion, the gate gone"}[kind],
         "walls": geometry.walls(scene, "release"),
         "static_meshes": static,
-        "gate_stl": meshes["gate_raised"] if flowing and static else "" if flowing else meshes["gate"],
+        "gate_stl": gate,
         "gate_speed": scene.gate.speed if kind == "rising" else 0,
         "grid": plan.stages[1].grid,
         "restart_in": f"restart/release_{plan.stages[1].steps}.restart" if flowing else "restart/settle.restart",
