@@ -6,7 +6,7 @@ from cfdemrun.families.granular import stages as granular
 from cfdemrun.families.granular.plan import make_plan
 from cfdemrun.families.granular.scene import build_scene, load_preset
 from cfdemrun.scenefile import apply_sets
-from cfdemrun.studies.bench_dem import _in_run_rows, gate_stop_step
+from cfdemrun.studies.bench_dem import _in_run_rows
 from cfdemrun.studies.bench_dem_limit import bench_dem_limit
 from tests.small_scenes import SMALL_SUBMERGED_COLLAPSE, TINY, as_sets
 
@@ -18,7 +18,7 @@ def test_the_in_run_dem_is_cut_where_the_gate_stops_and_each_part_has_the_engine
     rows = {r["run"]: r for r in _in_run_rows("release", scene, plan, tmp_path, tmp_path / "log.release", 1)}
     rising, flowing, whole = rows["release, gate rising"], rows["release, flowing"], rows["release"]
     beads = json.loads((tmp_path / "summary.json").read_text())["particles"]["final"]
-    stop = gate_stop_step(plan)
+    stop = plan.gate_stop_step()
     assert rising["particle_steps"] == stop * beads
     assert rising["particle_steps"] + flowing["particle_steps"] == whole["particle_steps"] == plan.stages[1].steps * beads
     # the references: the gate rising from the settled column, then the run's beads in motion

@@ -66,6 +66,7 @@ def balance_rows(scene, run: Path, ranks=RANKS, every_T: float = EVERY_T) -> lis
     plan = json.loads((run / "plan.json").read_text())
     box, cutoff, t_unit, dt = plan["stages"][1]["box"], plan["cutoff"], plan["time_unit"], plan["timestep"]
     lo, hi = box["lo"], box["hi"]
+    fixed = {n: tuple(make_plan(scene, n).stages[1].grid) for n in ranks}
     rows, next_T = [], 0.0
     for path in frames(run / "front"):
         step, cols = read_frame(path)
@@ -76,11 +77,10 @@ def balance_rows(scene, run: Path, ranks=RANKS, every_T: float = EVERY_T) -> lis
         xyz = np.column_stack([cols["x"], cols["y"], cols["z"]])
         serial = rank_loads(xyz, lo, hi, (1, 1, 1), cutoff)[0]
         for n in ranks:
-            fixed = tuple(make_plan(scene, n).stages[1].grid)
             options = {g: rank_loads(xyz, lo, hi, g, cutoff).max() for g in grids(n, lo, hi, cutoff)}
             best = min(options, key=options.get)
             rows.append({"T": round(T, 3), "grains": len(xyz), "ranks": n,
-                         "plan_grid": "x".join(map(str, fixed)), "plan_speedup": serial / options[fixed],
+                         "plan_grid": "x".join(map(str, fixed[n])), "plan_speedup": serial / options[fixed[n]],
                          "best_grid": "x".join(map(str, best)), "best_speedup": serial / options[best],
                          "front_x": float(xyz[:, 0].max()), "back_x": float(xyz[:, 0].min())})
     return rows

@@ -30,7 +30,7 @@ from cfdemrun.engines import liggghts
 from cfdemrun.engines.process import mpi_command, run_engine
 from cfdemrun.families.granular import geometry
 from cfdemrun.families.granular import stages as granular
-from cfdemrun.families.granular.case import common_context
+from cfdemrun.families.granular.case import common_context, gate_after_stop
 from cfdemrun.families.granular.fluid_case import CFD_DIR
 from cfdemrun.families.granular.plan import make_plan
 from cfdemrun.families.granular.scene import build_scene, load_preset
@@ -69,10 +69,6 @@ def _release_grid(plan) -> str:
     return "x".join(map(str, plan.stages[1].grid))
 
 
-def gate_stop_step(plan) -> int:
-    return next(ev.step for ev in plan.events if "gate_stop" in ev.actions)
-
-
 def _plain_script(scene, plan, run: Path, kind: str = "settled", skin_fraction: float | None = None) -> Path:
     """LIGGGHTS alone on run's beads, without the release's rest check, front dump and events:
     kind "settled" the settled column, gate shut; "rising" the same with the gate rising, for as
@@ -81,18 +77,16 @@ def _plain_script(scene, plan, run: Path, kind: str = "settled", skin_fraction: 
     meshes = geometry.write_meshes(scene, plan, run)
     static = geometry.static_meshes(scene, "release", meshes)
     flowing = kind == "flowing"
-    # after the stop as in the run: a collapse's gate has left the DEM, a slide's stays raised (events.j2)
-    gate = (meshes["gate_raised"] if static else "") if flowing else meshes["gate"]
     ctx = common_context(scene, plan) | {
         "what": {"settled": "the settled column, the gate shut", "rising": "the settled column, the gate rising",
                  "flowing": "the release's last restart, the mass in motion, the gate gone"}[kind],
         "walls": geometry.walls(scene, "release"),
         "static_meshes": static,
-        "gate_stl": gate,
+        "gate_stl": gate_after_stop(meshes, static) if flowing else meshes["gate"],
         "gate_speed": scene.gate.speed if kind == "rising" else 0,
         "grid": plan.stages[1].grid,
         "restart_in": f"restart/release_{plan.stages[1].steps}.restart" if flowing else "restart/settle.restart",
-        "steps": min(gate_stop_step(plan), PLAIN_STEPS) if kind == "rising" else PLAIN_STEPS,
+        "steps": min(plan.gate_stop_step(), PLAIN_STEPS) if kind == "rising" else PLAIN_STEPS,
     }
     if skin_fraction is not None:
         ctx["skin"] = skin_fraction * scene.material.diameter
@@ -114,7 +108,7 @@ def _run_plain(script: Path, n: int, engine: str | None = None, tag: str = "") -
 def _in_run_rows(name: str, scene, plan, run: Path, log: Path, n: int) -> list[dict]:
     """The run's DEM while the gate rises, after it and in all, each against LIGGGHTS alone on
     the same beads doing the same (rows "plain, <name> rising" and "... flowing")."""
-    stop, grid = gate_stop_step(plan), _release_grid(plan)
+    stop, grid = plan.gate_stop_step(), _release_grid(plan)
     refs = {kind: {"run": f"plain, {name} {kind}", "grid": grid} | _run_plain(_plain_script(scene, plan, run, kind), n)
             for kind in ("rising", "flowing")}
     parts = {"rising": loop_rate(log, (0, stop)), "flowing": loop_rate(log, (stop, math.inf))}

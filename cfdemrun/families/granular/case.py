@@ -32,6 +32,12 @@ def _box(stage) -> list[float]:
 NEEDS_SETUP = {"gate_stop", "restart", "forces"}
 
 
+def gate_after_stop(meshes: dict[str, str], static_meshes: list[dict]) -> str:
+    """The gate's mesh once it has stopped: none where it was the only mesh (it left the DEM,
+    events.j2), else raised (LIGGGHTS allows one mesh wall fix: a slide's gate stays)."""
+    return meshes["gate_raised"] if static_meshes else ""
+
+
 def common_context(scene: Scene, plan: Plan) -> dict:
     m = scene.material
     return {
@@ -94,13 +100,15 @@ def render_release(scene: Scene, plan: Plan, case: Path, start_step: int = 0, re
         events.append({"step": ev.step, "delta": ev.step - previous, "actions": ev.actions, "setup": setup})
         setup = (setup and ev.step == previous) or bool(set(ev.actions) & NEEDS_SETUP)
         previous = ev.step
-    gate_stop = next((ev.step for ev in plan.events if "gate_stop" in ev.actions), None)
+    gate_stop = plan.gate_stop_step()
     gate_moving = gate_stop is not None and start_step < gate_stop
     static_meshes = geometry.static_meshes(scene, "release", meshes)
-    # a gate that is the only mesh leaves the DEM where it stops (events.j2): a resumed run has none
-    gate_leaves = not static_meshes
-    gate_gone = gate_stop is not None and not gate_moving
-    gate_stl = "" if scene.closed_box or (gate_gone and gate_leaves) else meshes["gate" if not gate_gone else "gate_raised"]
+    if scene.closed_box:
+        gate_stl = ""
+    elif gate_stop is None or gate_moving:
+        gate_stl = meshes["gate"]
+    else:  # resumed after the stop
+        gate_stl = gate_after_stop(meshes, static_meshes)
     for sub in ("front", "snapshots", "forces", "restart"):
         (case / sub).mkdir(exist_ok=True)
     io = "" if coupled_dir is None else os.path.relpath(case, coupled_dir) + "/"
@@ -114,7 +122,7 @@ def render_release(scene: Scene, plan: Plan, case: Path, start_step: int = 0, re
         "gate_moving": gate_moving,
         "gate_stl": io + gate_stl if gate_stl else "",
         "gate_speed": scene.gate.speed,
-        "gate_leaves": gate_leaves,
+        "gate_leaves": not gate_after_stop(meshes, static_meshes),
         "gate_edge": gate_span(scene)[0] + plan.gate_lift,
         "front_every": plan.runout_every_steps,
         "events": events,

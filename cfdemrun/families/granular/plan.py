@@ -89,20 +89,24 @@ class Plan:
     def to_dict(self) -> dict:
         return asdict(self)
 
+    def gate_stop_step(self) -> int | None:
+        """The release step where the gate stops (None for a held gate)."""
+        return next((ev.step for ev in self.events if "gate_stop" in ev.actions), None)
+
     def estimated_wall_s(self) -> dict[str, float]:
         """Wall time [s] of each stage on a machine like the reference one, by the cost model
         below; a release that stops at rest takes at most its estimate."""
         settle, release = self.stages
         ranks = settle.grid[0] * settle.grid[1] * settle.grid[2]
-        out = {"settle": self.particles_inserted * settle.steps / _settle_rate(ranks)}
-        out["release"] = self.particles_kept * release.steps / _dem_rate(self.np)
+        out = {"settle": self.particles_inserted * settle.steps / _rate(ranks, SETTLE_RATE_PER_CORE, SETTLE_PARALLEL_EFFICIENCY)}
+        out["release"] = self.particles_kept * release.steps / _rate(self.np)
         if self.fluid is not None:
             f = self.fluid
             cfd_steps = release.steps / (f.coupling_interval * f.exchanges_per_cfd_step)
             exchanges = release.steps / f.coupling_interval
             work = (f.cells[0] * f.cells[1] * f.cells[2] * cfd_steps * CFD_CELL_STEP_S
                     + self.particles_kept * exchanges * EXCHANGE_PARTICLE_S)
-            out["release"] += work / (_dem_rate(self.np) / DEM_RATE_PER_CORE)
+            out["release"] += work / (_rate(self.np) / DEM_RATE_PER_CORE)
         return out
 
     def output_size(self) -> OutputSize:
@@ -226,12 +230,9 @@ FIGURE_BYTES = 100e3
 RUN_FIXED_BYTES = 500e3  # scene, plan, the DEM logs, the tables
 
 
-def _dem_rate(ranks: int) -> float:
-    return DEM_RATE_PER_CORE * ranks * (PARALLEL_EFFICIENCY if ranks > 1 else 1.0)
-
-
-def _settle_rate(ranks: int) -> float:
-    return SETTLE_RATE_PER_CORE * ranks * (SETTLE_PARALLEL_EFFICIENCY if ranks > 1 else 1.0)
+def _rate(ranks: int, per_core: float = DEM_RATE_PER_CORE, efficiency: float = PARALLEL_EFFICIENCY) -> float:
+    """Particle-steps/s on ranks ranks: per_core serially, efficiency of ranks times that on more."""
+    return per_core * ranks * (efficiency if ranks > 1 else 1.0)
 
 
 def _grid(grid, sep: str = "x") -> str:
