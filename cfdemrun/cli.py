@@ -567,13 +567,14 @@ def bench(scene, of, full_size, out, tolerance, jobs):
     if scene == "balance":
         from cfdemrun.studies.bench_balance import bench_balance
 
-        table, info = _or_fail(bench_balance, out, echo=click.echo)
-        click.echo(f"results: {out / 'balance.csv'}, {out / 'balance.json'}")
-        click.echo(table[["T", "ranks", "plan_grid", "plan_speedup", "best_grid", "best_speedup"]]
-                   .to_string(index=False, float_format="%.2f"))
+        table, info, segments = _or_fail(bench_balance, out, echo=click.echo)
+        click.echo(f"results: {out / 'balance.csv'}, {out / 'segments.csv'}, {out / 'balance.json'}")
+        click.echo(f"  the release's segments on {info['run_ranks']} ranks:")
+        click.echo(segments.to_string(index=False, float_format="%.2f"))
         for n, m in info["mean_speedup"].items():
-            click.echo(f"  {n} ranks, mean over the release: plan's grid {m['plan_speedup']:.2f}x, "
-                       f"re-chosen every T {m['best_speedup']:.2f}x")
+            click.echo(f"  {n} ranks, mean speed-up bound over the release: the plan's grid {m['plan_speedup']:.2f}x, "
+                       f"re-chosen at the restarts {m['regrid_speedup']:.2f}x, the best of each moment "
+                       f"{m['best_speedup']:.2f}x")
         return
     if scene == "static_bed":
         from cfdemrun.studies.bench_static import bench_static_bed

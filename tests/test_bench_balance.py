@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from cfdemrun.studies.bench_balance import grids, rank_loads
+from cfdemrun.families.granular.balance import grids, rank_loads
 
 
 def test_a_rank_owns_its_cell_and_copies_the_grains_within_the_cutoff_beyond_it():

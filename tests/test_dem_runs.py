@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from cfdemrun.families.granular import stages as api
+from cfdemrun.families.granular.plan import make_plan
 from cfdemrun.families.granular.scene import build_scene, load_preset
 from cfdemrun.scenefile import apply_sets
 
@@ -77,9 +78,16 @@ def test_dry_scene_starts_no_openfoam(collapse_run):
     assert not (collapse_run.path / "system").exists()
 
 
-def test_slide_runs_and_the_front_travels_down_the_incline(tmp_path):
+def test_a_slide_on_four_ranks_follows_its_mass_with_the_grid_and_its_front_travels_down_the_incline(tmp_path):
+    """Cut in 4 along x, the settled incline's elements once had to skip a rank when the box grew
+    to the release's ("Mesh elements have been lost"); the release re-chooses its grid at each
+    restart (tests/test_regrid.py)."""
     scene = build_scene(apply_sets(load_preset("slide"), SMALL_SLIDE))
-    res = api.run(scene, tmp_path / "slide", np=1, progress=False)
+    assert make_plan(scene, 4).stages[0].grid == (4, 1, 1)
+    res = api.run(scene, tmp_path / "slide", np=4, progress=False)
+    segments = json.loads((tmp_path / "slide" / "status.json").read_text())["segments"]
+    assert len({s["grid"] for s in segments}) > 1, "the mass moved on, and the grid with it"
+    assert all(s["speedup_bound"] >= s["kept_grid_bound"] for s in segments[1:])
     r = res.runout
     assert res.summary["particles"]["conserved"]
     assert (np.diff(r["front_x"].values) > -8 * D).all()

@@ -291,6 +291,7 @@ class Progress:
         self.tty = enabled and sys.stderr.isatty()
         self.next_report = 0.1
         self.start = time.monotonic()
+        self.first_frac = None
         if self.tty:
             from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
@@ -302,6 +303,10 @@ class Progress:
 
     def update(self, done: int) -> None:
         frac = min(max(done / self.total, 0.0), 1.0)
+        if self.first_frac is None:
+            self.first_frac = frac
+            if frac > 0:  # next line at the next tenth it reaches
+                self.next_report = math.floor(frac * 10 + 1) / 10
         self._report(frac, done)
         if not self.enabled:
             return
@@ -310,7 +315,9 @@ class Progress:
             self.rich.update(self.task, completed=done, description=self.label + sim)
         elif frac >= self.next_report:
             elapsed = time.monotonic() - self.start
-            eta = elapsed * (1 - frac) / frac if frac > 0 else float("nan")
+            # a resumed run (or a release's later segment) starts part way: its rate is its own
+            ran = frac - self.first_frac
+            eta = elapsed * (1 - frac) / ran if ran > 0 else float("nan")
             print(f"  {self.label}: {frac:5.1%}{sim}  elapsed {elapsed:6.0f} s  ETA {eta:6.0f} s",
                   file=sys.stderr, flush=True)
             self.next_report = math.floor(frac * 10 + 1) / 10

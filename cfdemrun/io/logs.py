@@ -21,6 +21,19 @@ def rest_step(log: Path) -> int | None:
     return min(steps) if steps else None
 
 
+_REST_CHECK = re.compile(r"^cfdemrun: rest check at step (\d+): quiet (\S+) seen (\S+) front (\S+)", re.M)
+
+
+def rest_state(log: Path, step: int) -> dict | None:
+    """The rest check's state after its last check at or before step (events.j2), from a LIGGGHTS
+    log and its resumed parts: what a release resumed at step goes on with (rest.j2); None: no
+    check yet."""
+    checks = {int(m[1]): {"quiet": int(float(m[2])), "seen": int(float(m[3])), "front": m[4]}
+              for part in log_parts(log) for m in _REST_CHECK.finditer(part.read_text(errors="replace"))}
+    done = [s for s in checks if s <= step]
+    return checks[max(done)] if done else None
+
+
 _MEMORY = re.compile(r"^Memory: peak resident memory per rank ([0-9.]+) MB max, ([0-9.]+) MB mean", re.M)
 
 

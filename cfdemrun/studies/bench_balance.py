@@ -1,28 +1,30 @@
-"""How evenly a fixed processor grid shares a moving mass, and what choosing it again at a restart
-would give. The dry slide (its whole mass moves down the incline along x) runs to rest on 2 ranks;
-then every front dump of its release (all grains, every runout sample) is binned onto every
-uniform grid of the release box for 2-64 ranks, as LIGGGHTS 3.8 would cut it (it has no balancer).
+"""How evenly a fixed processor grid shares a moving mass, and what re-choosing it at the restarts
+gives. The dry slide (its whole mass moves down the incline along x) runs to rest on 2 ranks in
+segments, each on the grid that shares the grains best where they are at its restart
+(families/granular/balance.py); the table of its segments says the grid each took, the model's
+speed-up bound and the grains LIGGGHTS found per rank at the segment's start.
 
-A rank's load is the grains it owns plus the ghosts it copies: grains within the cutoff beyond
-its faces, periodic images across the width included (a single rank copies those too). A DEM
-step waits for the busiest rank, so a grid's speed-up bound is the serial load (grains and their
-periodic images) over the busiest rank's, and its efficiency that over the ranks. Per sample and
-rank count: the plan's grid (chosen on the initial mass, kept for the whole release) and the best
-grid for that sample (cells no thinner than the cutoff, as the plan allows), i.e. what a release
-that re-chose its grid at a restart there would have until the mass moved on. Results:
-balance.csv, balance.json.
+Then every front dump of its release (all grains, every EVERY_T) is binned onto every uniform
+grid of the release box for 2-64 ranks, as LIGGGHTS 3.8 would cut it (it has no balancer), by
+the same model: a rank's load is the grains it owns plus the ghosts it copies, a step waits for
+the busiest rank, a grid's speed-up bound is the serial load over the busiest rank's. Per sample
+and rank count: the plan's grid (chosen on the initial mass, kept for the whole release), the
+grid the segmented release would be on (re-chosen at each restart, kept to the next), and the
+best grid of that moment (a bound on any scheme that cuts uniformly). Results: balance.csv,
+segments.csv, balance.json.
 """
 from __future__ import annotations
 
-import itertools
 import json
 import math
+import re
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 from cfdemrun.families.granular import stages as granular
+from cfdemrun.families.granular.balance import busiest, choose, rank_loads
 from cfdemrun.families.granular.plan import make_plan
 from cfdemrun.families.granular.scene import build_scene, load_preset
 from cfdemrun.io.dumps import frames, read_frame
@@ -31,34 +33,7 @@ from cfdemrun.scenefile import apply_sets
 PRESET = "slide"
 RUN_RANKS = 2
 RANKS = (2, 4, 8, 16, 32, 64)
-EVERY_T = 1.0  # one sample per unit of T
-
-
-def rank_loads(xyz: np.ndarray, lo, hi, grid, cutoff: float, periodic=(False, True, False)) -> np.ndarray:
-    """Grains owned plus ghosts copied, per rank of a uniform grid of the box [lo, hi]."""
-    size = np.subtract(hi, lo)
-    images = [xyz]
-    for a in range(3):  # periodic images within the cutoff of the box's faces
-        if periodic[a]:
-            shift = np.zeros(3)
-            shift[a] = size[a]
-            images = [im + s * shift for im in images for s in (-1, 0, 1)]
-    pts = np.concatenate(images)
-    width = size / np.asarray(grid)
-    loads = np.empty(int(np.prod(grid)))
-    for k, cell in enumerate(itertools.product(*(range(g) for g in grid))):
-        c_lo = np.asarray(lo) + np.asarray(cell) * width
-        inside = np.all((pts >= c_lo - cutoff) & (pts < c_lo + width + cutoff), axis=1)
-        loads[k] = inside.sum()
-    return loads
-
-
-def grids(n: int, lo, hi, cutoff: float):
-    """Every grid of n ranks whose cells are no thinner than the cutoff."""
-    size = np.subtract(hi, lo)
-    for grid in itertools.product(range(1, n + 1), repeat=3):
-        if math.prod(grid) == n and np.all(size / np.asarray(grid) >= cutoff):
-            yield grid
+EVERY_T = 0.25  # samples per segment (restarts come every T): what a grid chosen at one meets later
 
 
 def balance_rows(scene, run: Path, ranks=RANKS, every_T: float = EVERY_T) -> list[dict]:
@@ -66,41 +41,78 @@ def balance_rows(scene, run: Path, ranks=RANKS, every_T: float = EVERY_T) -> lis
     plan = json.loads((run / "plan.json").read_text())
     box, cutoff, t_unit, dt = plan["stages"][1]["box"], plan["cutoff"], plan["time_unit"], plan["timestep"]
     lo, hi = box["lo"], box["hi"]
+    restarts = [ev["step"] for ev in plan["events"] if "restart" in ev["actions"]]
     fixed = {n: tuple(make_plan(scene, n).stages[1].grid) for n in ranks}
-    rows, next_T = [], 0.0
+    segmented = dict(fixed)
+    rows, next_T, next_restart = [], 0.0, 0
     for path in frames(run / "front"):
         step, cols = read_frame(path)
         T = step * dt / t_unit
-        if T < next_T - 1e-9:
+        at_restart = next_restart < len(restarts) and step >= restarts[next_restart]
+        if T < next_T - 1e-9 and not at_restart:
             continue
         next_T = math.floor(T / every_T + 1e-9) * every_T + every_T
         xyz = np.column_stack([cols["x"], cols["y"], cols["z"]])
         serial = rank_loads(xyz, lo, hi, (1, 1, 1), cutoff)[0]
         for n in ranks:
-            options = {g: rank_loads(xyz, lo, hi, g, cutoff).max() for g in grids(n, lo, hi, cutoff)}
+            options = busiest(xyz, lo, hi, n, cutoff)
+            if at_restart:
+                segmented[n] = choose(options, segmented[n])
             best = min(options, key=options.get)
             rows.append({"T": round(T, 3), "grains": len(xyz), "ranks": n,
-                         "plan_grid": "x".join(map(str, fixed[n])), "plan_speedup": serial / options[fixed[n]],
-                         "best_grid": "x".join(map(str, best)), "best_speedup": serial / options[best],
+                         "plan_grid": _name(fixed[n]), "plan_speedup": serial / options[fixed[n]],
+                         "regrid_grid": _name(segmented[n]), "regrid_speedup": serial / options[segmented[n]],
+                         "best_grid": _name(best), "best_speedup": serial / options[best],
                          "front_x": float(xyz[:, 0].max()), "back_x": float(xyz[:, 0].min())})
+        while next_restart < len(restarts) and step >= restarts[next_restart]:
+            next_restart += 1
     return rows
 
 
-def bench_balance(out: Path, echo=print, sets: tuple[str, ...] = (), ranks=RANKS) -> tuple[pd.DataFrame, dict]:
+_NLOCAL = re.compile(r"^(Nlocal|Nghost):\s+(\S+) ave (\S+) max", re.M)
+
+
+def segment_rows(run: Path) -> list[dict]:
+    """The segmented release's segments: grid, the model's bound on it and on the grid it
+    replaced, and the grains per rank LIGGGHTS counted after its first run (owned, ghosts)."""
+    status = json.loads((run / "status.json").read_text())
+    plan = json.loads((run / "plan.json").read_text())
+    t_unit, dt = plan["time_unit"], plan["timestep"]
+    rows = []
+    for seg in status.get("segments", []):
+        log = run / ("log.release" if seg is status["segments"][-1] else f"log.release.until_{seg['to_step']}")
+        text = log.read_text(errors="replace") if log.exists() else ""  # a crashed try leaves other parts
+        counts = {name: (float(ave), float(mx)) for name, ave, mx in _NLOCAL.findall(text)[:2]}
+        rows.append({"from_T": round(seg["from_step"] * dt / t_unit, 3), "to_T": round(seg["to_step"] * dt / t_unit, 3),
+                     "grid": seg["grid"], "speedup_bound": seg.get("speedup_bound", math.nan),
+                     "kept_grid_bound": seg.get("kept_grid_bound", math.nan), "wall_s": seg["wall_s"],
+                     "owned_max_over_mean": counts["Nlocal"][1] / counts["Nlocal"][0] if "Nlocal" in counts else math.nan,
+                     "ghosts_max": counts.get("Nghost", (math.nan, math.nan))[1]})
+    return rows
+
+
+def _name(grid) -> str:
+    return "x".join(map(str, grid))
+
+
+def bench_balance(out: Path, echo=print, sets: tuple[str, ...] = (),
+                  ranks=RANKS) -> tuple[pd.DataFrame, dict, pd.DataFrame]:
     """sets: --set lines on the slide preset (a smaller mass for a quick look)."""
     out.mkdir(parents=True, exist_ok=True)
     scene = build_scene(apply_sets(load_preset(PRESET), list(sets)))
     run = out / "run"
-    echo(f"  {PRESET} to rest on {RUN_RANKS} ranks in {run}")
-    granular.run(scene, run, np=RUN_RANKS, resume=(run / "status.json").exists(), progress=True)
+    echo(f"  {PRESET} to rest on {RUN_RANKS} ranks in {run}, its grid re-chosen at every restart")
+    granular.run(scene, run, np=RUN_RANKS, resume=(run / "status.json").exists(), progress=True, regrid=True)
+    segments = pd.DataFrame(segment_rows(run))
+    segments.to_csv(out / "segments.csv", index=False)
     echo(f"  its release binned onto the grids of {', '.join(map(str, ranks))} ranks, every T = {EVERY_T:g}")
     table = pd.DataFrame(balance_rows(scene, run, ranks))
-    table["plan_efficiency"] = table["plan_speedup"] / table["ranks"]
-    table["best_efficiency"] = table["best_speedup"] / table["ranks"]
+    for scheme in ("plan", "regrid", "best"):
+        table[f"{scheme}_efficiency"] = table[f"{scheme}_speedup"] / table["ranks"]
     table.to_csv(out / "balance.csv", index=False)
-    mean = table.groupby("ranks")[["plan_speedup", "best_speedup"]].mean()
+    mean = table.groupby("ranks")[["plan_speedup", "regrid_speedup", "best_speedup"]].mean()
     info = {"preset": PRESET, "sets": list(sets), "run_ranks": RUN_RANKS, "every_T": EVERY_T,
             "mean_speedup": {int(n): r for n, r in mean.to_dict(orient="index").items()},
-            "rows": table.to_dict(orient="records")}
+            "segments": segments.to_dict(orient="records"), "rows": table.to_dict(orient="records")}
     (out / "balance.json").write_text(json.dumps(info, indent=2))
-    return table, info
+    return table, info, segments

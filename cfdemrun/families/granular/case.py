@@ -84,8 +84,12 @@ def render_settle(scene: Scene, plan: Plan, case: Path) -> Path:
 
 
 def render_release(scene: Scene, plan: Plan, case: Path, start_step: int = 0, restart_in: str | None = None,
-                   coupled_dir: Path | None = None) -> Path:
+                   coupled_dir: Path | None = None, grid=None, until_step: int | None = None,
+                   rest_state: dict | None = None) -> Path:
     """The release script from step 0 (after settling) or resumed from a later restart.
+
+    A dry release may run in segments (stages.py): until_step ends this one there (a restart
+    event), on grid (else the plan's), and rest_state carries the rest check on (logs.rest_state).
 
     With coupled_dir (a submerged scene) the script goes there for cfdemSolverVOF, which runs
     the DEM as a library from that directory: no "run" commands, the events go to dem_events,
@@ -97,6 +101,8 @@ def render_release(scene: Scene, plan: Plan, case: Path, start_step: int = 0, re
     for ev in plan.events:
         if ev.step <= start_step and start_step > 0:
             continue
+        if until_step is not None and ev.step > until_step:
+            break
         events.append({"step": ev.step, "delta": ev.step - previous, "actions": ev.actions, "setup": setup})
         setup = (setup and ev.step == previous) or bool(set(ev.actions) & NEEDS_SETUP)
         previous = ev.step
@@ -115,8 +121,10 @@ def render_release(scene: Scene, plan: Plan, case: Path, start_step: int = 0, re
     ctx = common_context(scene, plan) | {
         "walls": geometry.walls(scene, "release"),
         "static_meshes": [m | {"stl": io + m["stl"]} for m in static_meshes],
-        "grid": release.grid,
+        "grid": grid or release.grid,
         "resume": start_step > 0,
+        "until_step": until_step,
+        "rest_state": rest_state,
         "start_step": start_step,
         "restart_in": restart_in or "restart/settle.restart",
         "gate_moving": gate_moving,

@@ -18,7 +18,7 @@ from cfdemrun.engines.process import ThermoTail, Watch, mpi_command, run_engine
 from cfdemrun.engines.watch import FoamLogWatch
 from cfdemrun.errors import RunError
 from cfdemrun.io.foam import drop_times_after, field_roots, time_directories
-from cfdemrun.io.logs import reported_restarts
+from cfdemrun.io.logs import reported_restarts, rest_state
 from cfdemrun.physics import G
 from cfdemrun.templates import environment, render_templates
 
@@ -180,7 +180,8 @@ def prepare_release(scene: Scene, plan: Plan, out: Path, start_step: int = 0) ->
     for old in (out / "log.release", case / "log.liggghts"):
         if old.exists():
             old.rename(old.with_name(f"{old.name}.until_{start_step}"))
-    render.render_release(scene, plan, out, start_step, f"restart/release_{start_step}.restart", coupled_dir=case)
+    render.render_release(scene, plan, out, start_step, f"restart/release_{start_step}.restart", coupled_dir=case,
+                          rest_state=rest_state(case / "log.liggghts", start_step))
     return case, {}
 
 

@@ -27,6 +27,10 @@ RELAX_TIME = 0.02  # s of settling after the top is trimmed flat
 # Diameters between the raised gate's lower edge and the column top: the gate stops there
 # and stays (LIGGGHTS loses a mesh wall that is re-created mid-run, so it is never removed).
 GATE_CLEARANCE = 5
+# Ranks from which a dry release re-chooses its processor grid at every restart, as its mass moves
+# (balance.py): each choice costs a fresh engine start; on 2 ranks the best grid of the moment
+# beats the plan's by 1.5 % over a slide to rest, on 4 by 10 % (bench balance, docs/design.md).
+REGRID_MIN_RANKS = 4
 
 
 @dataclass(frozen=True)
@@ -85,6 +89,7 @@ class Plan:
     outputs: dict
     fluid: FluidPlan | None = None
     warnings: list[str] = field(default_factory=list)
+    regrid: bool = False  # a dry release re-chooses its processor grid at every restart (stages.py)
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -327,7 +332,8 @@ def settle_fall_height(scene: Scene) -> float:
     return insertion(scene)[2] - _mass_box(scene)[1][0]
 
 
-def make_plan(scene: Scene, nranks: int = 1) -> Plan:
+def make_plan(scene: Scene, nranks: int = 1, regrid: bool | None = None) -> Plan:
+    """regrid: force a dry release's re-gridding on or off (None: on from REGRID_MIN_RANKS)."""
     check_scene(scene, nranks)
     m, g, num = scene.material, scene.geometry, scene.numerics
     d = m.diameter
@@ -423,6 +429,7 @@ def make_plan(scene: Scene, nranks: int = 1) -> Plan:
         },
         fluid=fluid,
         warnings=warnings,
+        regrid=fluid is None and nranks > 1 and (nranks >= REGRID_MIN_RANKS if regrid is None else regrid),
     )
 
 

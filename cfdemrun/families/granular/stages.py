@@ -8,13 +8,17 @@ import shutil
 import time
 from pathlib import Path
 
+import numpy as np
+
 from cfdemrun import disk, physics
 from cfdemrun.engines import liggghts
 from cfdemrun.engines.process import Watch, mpi_command, run_engine
 from cfdemrun.errors import RunError, SceneError
-from cfdemrun.io.logs import latest_release_restart, rest_step
+from cfdemrun.io.dumps import frames, read_frame
+from cfdemrun.io.logs import latest_release_restart, rest_state, rest_step
 from cfdemrun.rundir import Result, load_status, prepare_directory, running, save_status
 
+from . import balance
 from . import case as render
 from . import coupled
 from .fluid_case import CFD_DIR
@@ -51,10 +55,11 @@ def _extend(scene: Scene, out: Path, scene_file: Path) -> dict:
 
 
 def run(scene: Scene, out: str | Path, np: int = 1, force: bool = False, resume: bool = False,
-        progress: bool = True) -> Result:
-    """Validate, plan, render, run the engines the scene needs, post-process, report."""
+        progress: bool = True, regrid: bool | None = None) -> Result:
+    """Validate, plan, render, run the engines the scene needs, post-process, report. regrid:
+    whether a dry release re-chooses its processor grid at its restarts (None: the plan's rule)."""
     out = Path(out).resolve()
-    plan = make_plan(scene, np)
+    plan = make_plan(scene, np, regrid)
     with running(out, plan.output_size()):  # held, and checked for room, from here to the report
         return _run(scene, plan, out, force, resume, progress)
 
@@ -130,6 +135,9 @@ def _run_coupled(scene: Scene, plan: Plan, out: Path, status: dict, progress: bo
 
 
 def _run_dem(scene: Scene, plan: Plan, out: Path, status: dict, progress: bool) -> None:
+    """The dry release, from the settled column or from its newest restart. With plan.regrid it
+    runs in segments from restart to restart, each on the grid that shares the grains best where
+    they are then (balance.py); else in one."""
     release = plan.stages[1]
     watch = Watch(_max_kinetic_energy(scene, plan))
     log = out / "log.release"
@@ -139,11 +147,9 @@ def _run_dem(scene: Scene, plan: Plan, out: Path, status: dict, progress: bool) 
     status["state"] = "releasing"
     status["release_started"] = True
     save_status(out, status)
-    if done_step > 0:
-        log.rename(out / f"log.release.until_{done_step}")
-        script = render.render_release(scene, plan, out, done_step, f"restart/release_{done_step}.restart")
-    else:
-        script = render.render_release(scene, plan, out)
+    ends = [ev.step for ev in plan.events if "restart" in ev.actions] if plan.regrid else [release.steps]
+    segments = status.get("segments")  # a resumed release goes on on the grid it had
+    grid = tuple(map(int, segments[-1]["grid"].split("x"))) if segments else tuple(release.grid)
 
     def prune(line: str) -> None:
         """Keep only the newest complete release restart (all of them while the disk is nearly
@@ -154,13 +160,41 @@ def _run_dem(scene: Scene, plan: Plan, out: Path, status: dict, progress: bool) 
                 if old.name != f"release_{m.group(1)}.restart":
                     old.unlink()
 
-    wall = run_engine(mpi_command(plan.np, liggghts.command("-in", script.name)),
-                      out, log, "release (DEM)", release.steps, first_step=0, watch=watch,
-                      on_line=prune, show_progress=progress, seconds_per_step=plan.timestep)
-    status["wall_time_s"]["release"] = status["wall_time_s"].get("release", 0.0) + wall
-    save_status(out, status)
-    if latest_release_restart(out, log) < release.steps and not _stopped_at_rest(plan, log):
-        raise RunError(f"release: LIGGGHTS ended before the end time; log: {log}")
+    while True:
+        until = next(step for step in ends if step > done_step)
+        last = None if until == release.steps else until  # a segment ends there, the release at its end
+        segment = {"from_step": done_step, "grid": "x".join(map(str, grid))}
+        if done_step > 0:
+            log.rename(out / f"log.release.until_{done_step}")
+            if plan.regrid:
+                grid, bound, kept = balance.regrid(_grains_at(out, done_step), release.box.lo, release.box.hi, grid,
+                                                   plan.cutoff)
+                segment |= {"grid": "x".join(map(str, grid)), "speedup_bound": bound, "kept_grid_bound": kept}
+            script = render.render_release(scene, plan, out, done_step, f"restart/release_{done_step}.restart",
+                                           grid=grid, until_step=last,
+                                           rest_state=rest_state(log, done_step))
+        else:
+            script = render.render_release(scene, plan, out, grid=grid, until_step=last)
+        wall = run_engine(mpi_command(plan.np, liggghts.command("-in", script.name)),
+                          out, log, "release (DEM)", release.steps, first_step=0, watch=watch,
+                          on_line=prune, show_progress=progress, seconds_per_step=plan.timestep)
+        status["wall_time_s"]["release"] = status["wall_time_s"].get("release", 0.0) + wall
+        if plan.regrid:
+            status.setdefault("segments", []).append(segment | {"to_step": until, "wall_s": wall})
+        save_status(out, status)
+        done_step = latest_release_restart(out, log)
+        if done_step >= release.steps or _stopped_at_rest(plan, log):
+            return
+        if done_step < until:
+            raise RunError(f"release: LIGGGHTS ended before {'the end time' if last is None else f'step {until}'}; "
+                           f"log: {log}")
+
+
+def _grains_at(out: Path, step: int) -> np.ndarray:
+    """Where the grains were at step: the newest front dump at or before it."""
+    path = [p for p in frames(out / "front") if int(re.findall(r"\d+", p.stem)[-1]) <= step][-1]
+    _, cols = read_frame(path)
+    return np.column_stack([cols["x"], cols["y"], cols["z"]])
 
 
 def _stopped_at_rest(plan: Plan, log: Path) -> bool:
