@@ -31,14 +31,18 @@ def test_grids_have_every_factorisation_with_cells_no_thinner_than_the_cutoff():
     assert set(grids(4, (0, 0, 0), (1, 0.1, 1), 0.06)) == {(4, 1, 1), (1, 1, 4), (2, 1, 2)}
 
 
-def test_the_best_grid_of_a_moment_is_never_worse_than_the_plans_and_no_grid_beats_its_ranks(tmp_path):
+def test_no_scheme_beats_the_best_grid_of_each_moment_nor_its_ranks_and_the_segments_are_tabled(tmp_path):
     from cfdemrun.studies.bench_balance import bench_balance
     from tests.small_scenes import SMALL_SLIDE
 
-    table, info = bench_balance(tmp_path, echo=lambda *_: None, sets=tuple(SMALL_SLIDE), ranks=(2, 4))
-    assert len(set(table["T"])) >= 8  # one sample per unit of T over T = 0-8
-    assert (table["best_speedup"] >= table["plan_speedup"] - 1e-12).all()
+    table, info, segments = bench_balance(tmp_path, echo=lambda *_: None, sets=tuple(SMALL_SLIDE), ranks=(2, 4))
+    assert len(set(table["T"])) >= 32  # four samples per unit of T over T = 0-8
+    for scheme in ("plan", "regrid"):
+        assert (table["best_speedup"] >= table[f"{scheme}_speedup"] - 1e-12).all()
     assert (table["best_speedup"] <= table["ranks"]).all() and (table["plan_speedup"] > 0).all()
     # the slide's front moves down the incline: the mass a fixed grid was chosen on is gone
     assert table["front_x"].iloc[-1] > 2 * table["front_x"].iloc[0]
     assert set(info["mean_speedup"]) == {2, 4}
+    # the run itself: one segment per restart (every T), each with the grains LIGGGHTS counted per rank
+    assert len(segments) == 8 and segments["to_T"].iloc[-1] == pytest.approx(8, abs=0.01)
+    assert (segments["owned_max_over_mean"].between(1, 2)).all()

@@ -31,12 +31,15 @@ def read_frame(path: Path) -> tuple[int, dict[str, np.ndarray]]:
     return step, {c: data[:, i] for i, c in enumerate(columns)}
 
 
+def frame_step(path: Path) -> int:
+    """The timestep in a dump file's name (front_1200.txt: 1200; -1 if it has none)."""
+    m = re.findall(r"\d+", path.stem)
+    return int(m[-1]) if m else -1
+
+
 def frames(directory: Path, pattern: str = "*.txt") -> list[Path]:
     """Dump files sorted by the integer timestep in their names (not as strings)."""
-    def step_of(p: Path) -> int:
-        m = re.findall(r"\d+", p.stem)
-        return int(m[-1]) if m else -1
-    return sorted(Path(directory).glob(pattern), key=step_of)
+    return sorted(Path(directory).glob(pattern), key=frame_step)
 
 
 def read_print_file(path: Path, what: str) -> np.ndarray:

@@ -27,31 +27,33 @@ from cfdemrun.families.granular import stages as granular
 from cfdemrun.families.granular.balance import busiest, choose, rank_loads
 from cfdemrun.families.granular.plan import make_plan
 from cfdemrun.families.granular.scene import build_scene, load_preset
-from cfdemrun.io.dumps import frames, read_frame
+from cfdemrun.io.dumps import frame_step, frames, read_frame
 from cfdemrun.scenefile import apply_sets
 
 PRESET = "slide"
 RUN_RANKS = 2
 RANKS = (2, 4, 8, 16, 32, 64)
-EVERY_T = 0.25  # samples per segment (restarts come every T): what a grid chosen at one meets later
+EVERY_T = 0.2  # samples per segment (restarts come every T): what a grid chosen at one meets later
 
 
 def balance_rows(scene, run: Path, ranks=RANKS, every_T: float = EVERY_T) -> list[dict]:
-    """One row per front dump every every_T and rank count, of scene's run in run."""
+    """One row per rank count and front dump every every_T, and at each restart the dump the
+    segmented release chose its grid from (the newest at or before it), of scene's run in run."""
     plan = json.loads((run / "plan.json").read_text())
     box, cutoff, t_unit, dt = plan["stages"][1]["box"], plan["cutoff"], plan["time_unit"], plan["timestep"]
     lo, hi = box["lo"], box["hi"]
     restarts = [ev["step"] for ev in plan["events"] if "restart" in ev["actions"]]
     fixed = {n: tuple(make_plan(scene, n).stages[1].grid) for n in ranks}
     segmented = dict(fixed)
-    rows, next_T, next_restart = [], 0.0, 0
-    for path in frames(run / "front"):
-        step, cols = read_frame(path)
-        T = step * dt / t_unit
-        at_restart = next_restart < len(restarts) and step >= restarts[next_restart]
-        if T < next_T - 1e-9 and not at_restart:
+    paths = frames(run / "front")
+    steps = [frame_step(p) for p in paths] + [math.inf]
+    every = max(1, round(every_T / plan["outputs"]["runout_every_T"]))
+    rows = []
+    for k, path in enumerate(paths):
+        at_restart = any(steps[k] <= r < steps[k + 1] for r in restarts)
+        if k % every and not at_restart:
             continue
-        next_T = math.floor(T / every_T + 1e-9) * every_T + every_T
+        step, cols = read_frame(path)
         xyz = np.column_stack([cols["x"], cols["y"], cols["z"]])
         serial = rank_loads(xyz, lo, hi, (1, 1, 1), cutoff)[0]
         for n in ranks:
@@ -59,13 +61,11 @@ def balance_rows(scene, run: Path, ranks=RANKS, every_T: float = EVERY_T) -> lis
             if at_restart:
                 segmented[n] = choose(options, segmented[n])
             best = min(options, key=options.get)
-            rows.append({"T": round(T, 3), "grains": len(xyz), "ranks": n,
+            rows.append({"T": round(step * dt / t_unit, 3), "grains": len(xyz), "ranks": n,
                          "plan_grid": _name(fixed[n]), "plan_speedup": serial / options[fixed[n]],
                          "regrid_grid": _name(segmented[n]), "regrid_speedup": serial / options[segmented[n]],
                          "best_grid": _name(best), "best_speedup": serial / options[best],
                          "front_x": float(xyz[:, 0].max()), "back_x": float(xyz[:, 0].min())})
-        while next_restart < len(restarts) and step >= restarts[next_restart]:
-            next_restart += 1
     return rows
 
 

@@ -28,8 +28,9 @@ RELAX_TIME = 0.02  # s of settling after the top is trimmed flat
 # and stays (LIGGGHTS loses a mesh wall that is re-created mid-run, so it is never removed).
 GATE_CLEARANCE = 5
 # Ranks from which a dry release re-chooses its processor grid at every restart, as its mass moves
-# (balance.py): each choice costs a fresh engine start; on 2 ranks the best grid of the moment
-# beats the plan's by 1.5 % over a slide to rest, on 4 by 10 % (bench balance, docs/design.md).
+# (balance.py). Each segment costs a fresh engine, 0.6-1.0 s: 1.5 % of the slide to rest on 2
+# ranks, where the best grid of each moment would win 2 %; on 4 ranks it wins 10 % (bench
+# balance, docs/design.md).
 REGRID_MIN_RANKS = 4
 
 
@@ -157,7 +158,9 @@ class Plan:
                               + (" at most (stops at rest)" if self.rest.get("stop") else ""))]
         for st in self.stages:
             rows.append((f"{st.name} stage", f"{st.steps:,} DEM steps on {_grid(st.grid)} ranks "
-                                             f"(load balance {st.balance:.2f}; 1 is even)"))
+                                             f"(load balance {st.balance:.2f}; 1 is even)"
+                                             + ("; the grid re-chosen at every restart from where the grains are"
+                                                if st is release and self.regrid else "")))
         if self.fluid is not None:
             f = self.fluid
             x0, x1 = f.water_x

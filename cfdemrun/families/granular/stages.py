@@ -14,7 +14,7 @@ from cfdemrun import disk, physics
 from cfdemrun.engines import liggghts
 from cfdemrun.engines.process import Watch, mpi_command, run_engine
 from cfdemrun.errors import RunError, SceneError
-from cfdemrun.io.dumps import frames, read_frame
+from cfdemrun.io.dumps import frame_step, frames, read_frame
 from cfdemrun.io.logs import latest_release_restart, rest_state, rest_step
 from cfdemrun.rundir import Result, load_status, prepare_directory, running, save_status
 
@@ -192,7 +192,7 @@ def _run_dem(scene: Scene, plan: Plan, out: Path, status: dict, progress: bool) 
 
 def _grains_at(out: Path, step: int) -> np.ndarray:
     """Where the grains were at step: the newest front dump at or before it."""
-    path = [p for p in frames(out / "front") if int(re.findall(r"\d+", p.stem)[-1]) <= step][-1]
+    path = [p for p in frames(out / "front") if frame_step(p) <= step][-1]
     _, cols = read_frame(path)
     return np.column_stack([cols["x"], cols["y"], cols["z"]])
 
