@@ -42,6 +42,13 @@ def frames(directory: Path, pattern: str = "*.txt") -> list[Path]:
     return sorted(Path(directory).glob(pattern), key=frame_step)
 
 
+def positions_at(directory: Path, step: int) -> np.ndarray:
+    """The x, y, z columns of the newest dump in directory written at or before step."""
+    path = [p for p in frames(directory) if frame_step(p) <= step][-1]
+    _, cols = read_frame(path)
+    return np.column_stack([cols["x"], cols["y"], cols["z"]])
+
+
 def read_print_file(path: Path, what: str) -> np.ndarray:
     """The rows of a LIGGGHTS 'fix print' file ('#' header), one per step: a resumed or restarted
     print repeats steps, so the first row of each step is kept."""

@@ -8,13 +8,11 @@ import shutil
 import time
 from pathlib import Path
 
-import numpy as np
-
 from cfdemrun import disk, physics
 from cfdemrun.engines import liggghts
 from cfdemrun.engines.process import Watch, mpi_command, run_engine
 from cfdemrun.errors import RunError, SceneError
-from cfdemrun.io.dumps import frame_step, frames, read_frame
+from cfdemrun.io.dumps import positions_at
 from cfdemrun.io.logs import latest_release_restart, rest_state, rest_step
 from cfdemrun.rundir import Result, load_status, prepare_directory, running, save_status
 
@@ -167,8 +165,8 @@ def _run_dem(scene: Scene, plan: Plan, out: Path, status: dict, progress: bool) 
         if done_step > 0:
             log.rename(out / f"log.release.until_{done_step}")
             if plan.regrid:
-                grid, bound, kept = balance.regrid(_grains_at(out, done_step), release.box.lo, release.box.hi, grid,
-                                                   plan.cutoff)
+                grains = positions_at(out / "front", done_step)
+                grid, bound, kept = balance.regrid(grains, release.box.lo, release.box.hi, grid, plan.cutoff)
                 segment |= {"grid": "x".join(map(str, grid)), "speedup_bound": bound, "kept_grid_bound": kept}
             script = render.render_release(scene, plan, out, done_step, f"restart/release_{done_step}.restart",
                                            grid=grid, until_step=last,
@@ -188,13 +186,6 @@ def _run_dem(scene: Scene, plan: Plan, out: Path, status: dict, progress: bool) 
         if done_step < until:
             raise RunError(f"release: LIGGGHTS ended before {'the end time' if last is None else f'step {until}'}; "
                            f"log: {log}")
-
-
-def _grains_at(out: Path, step: int) -> np.ndarray:
-    """Where the grains were at step: the newest front dump at or before it."""
-    path = [p for p in frames(out / "front") if frame_step(p) <= step][-1]
-    _, cols = read_frame(path)
-    return np.column_stack([cols["x"], cols["y"], cols["z"]])
 
 
 def _stopped_at_rest(plan: Plan, log: Path) -> bool:
