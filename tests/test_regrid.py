@@ -37,9 +37,10 @@ def test_the_rest_check_goes_on_from_the_last_check_at_or_before_the_restart(tmp
         "cfdemrun: rest check at step 100: quiet 0 seen 0 front 0.05\n"
         "cfdemrun: rest check at step 200: quiet 1 seen 0 front 0.0612345678901234\n"
         "cfdemrun: rest check at step 400: quiet 3 seen 0 front 0.07\n")  # after the restart: lost work
-    (tmp_path / "log.release").write_text("cfdemrun: rest check at step 500: quiet 2 seen 0 front 0.07\n")
+    (tmp_path / "log.release").write_text("cfdemrun: rest check at step 400: quiet 2 seen 0 front 0.07\n")
     log = tmp_path / "log.release"
     assert rest_state(log, 300) == {"quiet": 1, "seen": 0, "front": "0.0612345678901234"}
+    assert rest_state(log, 400)["quiet"] == 2  # the check the resumed part did again
     assert rest_state(log, 50) is None
 
 
