@@ -62,7 +62,7 @@ def test_a_release_run_in_segments_on_one_grid_is_the_release_run_whole_to_the_b
     monkeypatch.setattr(balance, "REGRID_GAIN", 1.0)  # no grid is ever better: the plan's stays
     cut = api.run(scene, tmp_path / "cut", np=2, progress=False, regrid=True)
     segments = json.loads((tmp_path / "cut" / "status.json").read_text())["segments"]
-    assert len(segments) >= 5 and {s["grid"] for s in segments} == {"x".join(map(str, make_plan(scene, 2).stages[1].grid))}
+    assert len(segments) >= 5 and {s["grid"] for s in segments} == {balance.grid_name(make_plan(scene, 2).stages[1].grid)}
     assert whole.summary["rest"]["stopped_at_rest"] and 5 < whole.summary["rest"]["detected_T"] < 8
     assert cut.summary["rest"]["detected_T"] == whole.summary["rest"]["detected_T"]
     assert (tmp_path / "cut" / "runout.csv").read_bytes() == (tmp_path / "whole" / "runout.csv").read_bytes()

@@ -24,7 +24,7 @@ import numpy as np
 import pandas as pd
 
 from cfdemrun.families.granular import stages as granular
-from cfdemrun.families.granular.balance import busiest, choose, rank_loads
+from cfdemrun.families.granular.balance import busiest, choose, grid_name, rank_loads
 from cfdemrun.families.granular.plan import make_plan
 from cfdemrun.families.granular.scene import build_scene, load_preset
 from cfdemrun.io.dumps import frame_step, frames, read_frame
@@ -62,9 +62,9 @@ def balance_rows(scene, run: Path, ranks=RANKS, every_T: float = EVERY_T) -> lis
                 segmented[n] = choose(options, segmented[n])
             best = min(options, key=options.get)
             rows.append({"T": round(step * dt / t_unit, 3), "grains": len(xyz), "ranks": n,
-                         "plan_grid": _name(fixed[n]), "plan_speedup": serial / options[fixed[n]],
-                         "regrid_grid": _name(segmented[n]), "regrid_speedup": serial / options[segmented[n]],
-                         "best_grid": _name(best), "best_speedup": serial / options[best],
+                         "plan_grid": grid_name(fixed[n]), "plan_speedup": serial / options[fixed[n]],
+                         "regrid_grid": grid_name(segmented[n]), "regrid_speedup": serial / options[segmented[n]],
+                         "best_grid": grid_name(best), "best_speedup": serial / options[best],
                          "front_x": float(xyz[:, 0].max()), "back_x": float(xyz[:, 0].min())})
     return rows
 
@@ -89,10 +89,6 @@ def segment_rows(run: Path) -> list[dict]:
                      "owned_max_over_mean": counts["Nlocal"][1] / counts["Nlocal"][0] if "Nlocal" in counts else math.nan,
                      "ghosts_max": counts.get("Nghost", (math.nan, math.nan))[1]})
     return rows
-
-
-def _name(grid) -> str:
-    return "x".join(map(str, grid))
 
 
 def bench_balance(out: Path, echo=print, sets: tuple[str, ...] = (),

@@ -18,6 +18,11 @@ import numpy as np
 REGRID_GAIN = 0.05
 
 
+def grid_name(grid) -> str:
+    """(1, 2, 4) as "1x2x4", as status.json and the bench tables keep it."""
+    return "x".join(map(str, grid))
+
+
 def rank_loads(xyz: np.ndarray, lo, hi, grid, cutoff: float, periodic=(False, True, False)) -> np.ndarray:
     """Grains owned plus ghosts copied, per rank of a uniform grid of the box [lo, hi]."""
     size = np.subtract(hi, lo)

@@ -161,13 +161,13 @@ def _run_dem(scene: Scene, plan: Plan, out: Path, status: dict, progress: bool) 
     while True:
         until = next(step for step in ends if step > done_step)
         last = None if until == release.steps else until  # a segment ends there, the release at its end
-        segment = {"from_step": done_step, "grid": "x".join(map(str, grid))}
+        segment = {"from_step": done_step, "grid": balance.grid_name(grid)}
         if done_step > 0:
             log.rename(out / f"log.release.until_{done_step}")
             if plan.regrid:
                 grains = positions_at(out / "front", done_step)
                 grid, bound, kept = balance.regrid(grains, release.box.lo, release.box.hi, grid, plan.cutoff)
-                segment |= {"grid": "x".join(map(str, grid)), "speedup_bound": bound, "kept_grid_bound": kept}
+                segment |= {"grid": balance.grid_name(grid), "speedup_bound": bound, "kept_grid_bound": kept}
             script = render.render_release(scene, plan, out, done_step, f"restart/release_{done_step}.restart",
                                            grid=grid, until_step=last,
                                            rest_state=rest_state(log, done_step))
