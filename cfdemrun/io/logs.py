@@ -10,8 +10,11 @@ AT_REST = re.compile(r"^cfdemrun: at rest at step (\d+)", re.M)
 
 
 def log_parts(log: Path) -> list[Path]:
-    """A log and the parts of it that resumed runs set aside (log.NAME.until_STEP)."""
-    return sorted(log.parent.glob(log.name + "*"))
+    """A log and the parts of it that resumed runs set aside (log.NAME.until_STEP), in the order
+    they ran: the parts by step, the current log last."""
+    def ran(part: Path) -> float:
+        return int(part.name.rsplit("_", 1)[1]) if ".until_" in part.name else math.inf
+    return sorted(log.parent.glob(log.name + "*"), key=ran)
 
 
 def rest_step(log: Path) -> int | None:
@@ -28,13 +31,9 @@ def rest_state(log: Path, step: int) -> dict | None:
     """The rest check's state after its last check at or before step (events.j2), from a LIGGGHTS
     log and its resumed parts: what a release resumed at step goes on with (rest.j2); None: no
     check yet."""
-    def age(part: Path) -> float:  # log.NAME.until_STEP ran before the parts after it
-        return int(part.name.rsplit("_", 1)[1]) if ".until_" in part.name else math.inf
-
     # a part that went on past its last restart did work its successor did again: the newest wins
     checks = {int(m[1]): {"quiet": int(float(m[2])), "seen": int(float(m[3])), "front": m[4]}
-              for part in sorted(log_parts(log), key=age)
-              for m in _REST_CHECK.finditer(part.read_text(errors="replace"))}
+              for part in log_parts(log) for m in _REST_CHECK.finditer(part.read_text(errors="replace"))}
     done = [s for s in checks if s <= step]
     return checks[max(done)] if done else None
 

@@ -13,8 +13,7 @@ RECONSTRUCTED = "(alpha.water U voidfraction)"
 
 def release_logs(out: Path) -> list[Path]:
     """The solver logs of the release in order: resumed parts first, then the current one."""
-    parts = sorted(out.glob("log.release.until_*"), key=lambda p: int(p.name.rsplit("_", 1)[1]))
-    return [log for log in [*parts, out / "log.release"] if log.exists()]
+    return logs.log_parts(out / "log.release")
 
 
 def clipped_steps(out: Path) -> int:
