@@ -92,7 +92,8 @@ def test_real_tiny_runs_classified(tmp_path):
             for rf in (0.5, 1.0, 3.0)]
     table = stress_collapse(tmp_path / "s", jobs=1, points=spec, echo=lambda *_: None).set_index("value")
     assert table.loc[3.0, "outcome"] == "refused" and table.loc[3.0, "preflight"] == "refused"
-    assert table.loc[0.5, "outcome"] == "stable" and not table.loc[0.5, "false_accept"]
+    stable = table.loc[0.5]
+    assert stable["outcome"] == "stable" and not stable["false_accept"], stable["detail"]
     at_limit = table.loc[1.0]
     if at_limit["preflight"] == "refused":  # the preflight was tightened: then it must not run
         assert at_limit["outcome"] == "refused" and pd.isna(at_limit["wall_time_s"])
