@@ -1,6 +1,8 @@
 """Small versions of the presets that run in about a minute on 2 cores."""
 import json
+import os
 import shutil
+from pathlib import Path
 
 import pytest
 
@@ -47,6 +49,25 @@ SMALL_SUBMERGED_SLIDE = SMALL_SLIDE + [
     "fluid.tank_height=0.08", "fluid.water_depth=0.07", "outputs.profiles_T=[1,2,3]", "outputs.velocity_T=[2]",
     "outputs.forces_T=[2]",
 ]
+
+
+ENGINES = ("liggghts", "cfdemSolverVOF", "mpirun")
+
+
+def engines_under(root: Path) -> list[str]:
+    """The engine processes (LIGGGHTS, cfdemSolverVOF, mpirun) running in or on a directory under
+    root: their command line names it or their working directory lies in it (zombies, already
+    gone, have neither)."""
+    found = []
+    for pid in filter(str.isdigit, os.listdir("/proc")):
+        try:
+            cmd = Path(f"/proc/{pid}/cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace")
+            cwd = os.readlink(f"/proc/{pid}/cwd")
+        except OSError:
+            continue
+        if any(name in cmd for name in ENGINES) and (str(root) in cmd or cwd.startswith(str(root))):
+            found.append(f"{pid}: {cmd.strip()} (in {cwd})")
+    return found
 
 
 def start_interruptible(cmd):

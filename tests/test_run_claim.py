@@ -26,32 +26,13 @@ from cfdemrun.families.granular import stages
 from cfdemrun.families.granular.scene import build_scene, load_preset
 from cfdemrun.scenefile import apply_sets
 
-from small_scenes import TINY, as_sets, needs_liggghts, start_interruptible, wait_until
+from small_scenes import TINY, as_sets, engines_under, needs_liggghts, start_interruptible, wait_until
 
 TINY_SETS = [a for s in as_sets(TINY) for a in ("--set", s)]
 # The tiny collapse to T = 4: a release of ~6 s with a restart every T = 1, to stop in the middle
 LONGER = TINY_SETS + ["--set", "end_T=4"]
-ENGINES = ("liggghts", "cfdemSolverVOF", "mpirun")
-
-
 def cli(out: Path, *args: str) -> list[str]:
     return [sys.executable, "-m", "cfdemrun.cli", "collapse", "--out", str(out), "--np", "1", *args]
-
-
-def engines_under(root: Path) -> list[str]:
-    """The engine processes (LIGGGHTS, cfdemSolverVOF, mpirun) running in or on a directory under
-    root: their command line names it or their working directory lies in it (zombies, already
-    gone, have neither)."""
-    found = []
-    for pid in filter(str.isdigit, os.listdir("/proc")):
-        try:
-            cmd = Path(f"/proc/{pid}/cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace")
-            cwd = os.readlink(f"/proc/{pid}/cwd")
-        except OSError:
-            continue
-        if any(name in cmd for name in ENGINES) and (str(root) in cmd or cwd.startswith(str(root))):
-            found.append(f"{pid}: {cmd.strip()} (in {cwd})")
-    return found
 
 
 def restart_written(out: Path) -> bool:
@@ -113,29 +94,44 @@ def test_a_claim_whose_process_is_gone_is_taken_over_with_a_one_line_notice(tmp_
     assert f"taking over the claim of PID {holder.pid}" in notices[0] and "that process is gone" in notices[0]
 
 
-ENGINE_HOLD = ("import sys\nfrom pathlib import Path\nfrom cfdemrun.claim import claim\n"
-               "from cfdemrun.engines.process import run_engine\nwith claim(sys.argv[1]):\n"
-               "    run_engine(['bash', '-c', 'echo started; sleep 4'], Path(sys.argv[1]), Path(sys.argv[1]) / 'log',"
-               " 'engine', 1, show_progress=False)\n")
+def engine_holder(command: str) -> str:
+    """A cfdemrun-like process that claims a directory and runs one engine in it (bash -c command)."""
+    return ("import sys\nfrom pathlib import Path\nfrom cfdemrun.claim import claim\n"
+            "from cfdemrun.engines.process import run_engine\nwith claim(sys.argv[1]):\n"
+            f"    run_engine(['bash', '-c', {command!r}], Path(sys.argv[1]), Path(sys.argv[1]) / 'log',"
+            " 'engine', 1, show_progress=False)\n")
 
 
-def test_engines_of_a_killed_run_hold_its_directory_until_they_end(tmp_path):
-    """SIGKILL cannot be caught: the engines it leaves running still write, so they keep the claim."""
-    out = tmp_path / "run"
-    killed = subprocess.Popen([sys.executable, "-c", ENGINE_HOLD, str(out)])
+def killed_holder(out: Path, command: str) -> subprocess.Popen:
+    """The holder of out, SIGKILLed once its engine has started."""
+    killed = subprocess.Popen([sys.executable, "-c", engine_holder(command), str(out)])
     wait_until(lambda: (out / "log").exists() and "started" in (out / "log").read_text(), 30, "the engine")
     killed.kill()
     killed.wait(timeout=10)
+    return killed
+
+
+def test_the_engine_of_a_killed_cfdemrun_ends_with_it_and_frees_the_directory(tmp_path):
+    """SIGKILL cannot be caught, but the kernel tells the engine its parent died (SIGTERM)."""
+    out = tmp_path / "run"
+    killed = killed_holder(out, "echo started; exec sleep 60")
+    wait_until(lambda: claims.holder(out) is None, 10, "the engine's end after its cfdemrun was killed")
+    notices = []
+    with claims.claim(out, notice=notices.append):
+        pass
+    assert len(notices) == 1 and f"taking over the claim of PID {killed.pid}" in notices[0]
+
+
+def test_an_engine_that_outlives_its_killed_cfdemrun_holds_the_directory_until_it_ends(tmp_path):
+    """One that ignores SIGTERM goes on writing: it keeps the claim, and the refusal says why."""
+    out = tmp_path / "run"
+    killed = killed_holder(out, "trap '' TERM; echo started; sleep 4")
     with pytest.raises(SceneError) as refused:
         with claims.claim(out):
             pass
     assert f"being run by PID {killed.pid}" in refused.value.problems[0]
     assert "that cfdemrun is gone, its engines still run" in refused.value.problems[0]
     wait_until(lambda: claims.holder(out) is None, 30, "the engine's end")
-    notices = []
-    with claims.claim(out, notice=notices.append):
-        pass
-    assert len(notices) == 1 and f"taking over the claim of PID {killed.pid}" in notices[0]
 
 
 def test_force_deletes_nothing_of_a_run_that_is_live_or_holds_a_live_run(tmp_path):
@@ -383,6 +379,38 @@ def test_a_signal_stops_every_engine_and_resume_finishes_the_run(tmp_path, sig, 
     assert list(out.glob("log.release.until_*")), "the release went on from its restart"
     assert json.loads((out / "summary.json").read_text())["particles"]["conserved"]
     assert engines_under(tmp_path) == []
+
+
+@pytest.fixture(scope="module")
+def alone_to_T4(tmp_path_factory):
+    """The tiny collapse to T = 4 run uninterrupted: what a killed and resumed one must give."""
+    out = tmp_path_factory.mktemp("alone_to_T4") / "run"
+    subprocess.run(cli(out, *LONGER), capture_output=True, text=True, timeout=300, check=True)
+    return out
+
+
+@needs_liggghts
+@pytest.mark.engine
+@pytest.mark.parametrize("whom", ["cfdemrun alone", "its process group"])
+def test_the_engines_of_a_killed_run_end_within_10_s_and_resume_finishes_it(tmp_path, alone_to_T4, whom):
+    out = tmp_path / "run"
+    proc = start_interruptible(cli(out, *LONGER))  # a session of its own: its group is its PID
+    try:
+        wait_until(lambda: restart_written(out) or proc.poll() is not None, 120, "the release's first restart")
+        assert proc.poll() is None, "the run ended before it could be killed"
+        (os.kill if whom == "cfdemrun alone" else os.killpg)(proc.pid, signal.SIGKILL)
+        proc.wait(timeout=10)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    wait_until(lambda: engines_under(tmp_path) == [], 10, "the engines' end after SIGKILL")
+    res = subprocess.run(cli(out, *LONGER, "--resume"), capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    assert "taking over the claim of PID" in res.stderr
+    assert list(out.glob("log.release.until_*")), "the release went on from its restart"
+    resumed, whole = summary(out), summary(alone_to_T4)
+    assert resumed["particles"] == whole["particles"]
+    assert resumed["final_runout"] == pytest.approx(whole["final_runout"], rel=0.02)
 
 
 @needs_liggghts

@@ -13,7 +13,8 @@ from cfdemrun.engines.cfdem import solver_path
 from cfdemrun.families.granular.scene import build_scene, load_preset
 from cfdemrun.scenefile import apply_sets
 
-from small_scenes import SMALL_COLLAPSE, SMALL_SUBMERGED_COLLAPSE, SMALL_SUBMERGED_SLIDE, needs_liggghts, start_interruptible
+from small_scenes import (SMALL_COLLAPSE, SMALL_SUBMERGED_COLLAPSE, SMALL_SUBMERGED_SLIDE, engines_under,
+                          needs_liggghts, start_interruptible, wait_until)
 
 pytestmark = [needs_liggghts, pytest.mark.engine,
               pytest.mark.skipif(not solver_path().exists(), reason="cfdemSolverVOF not built (make setup)")]
@@ -114,7 +115,9 @@ def test_regime_numbers_and_fluid_outputs(runs):
     assert json.loads((out / "plan.json").read_text())["fluid"]["gate"] is not None
 
 
-def test_interrupted_coupled_run_resumes_from_its_last_restart(tmp_path):
+def test_a_killed_coupled_run_leaves_no_engine_and_resumes_from_its_last_restart(tmp_path, runs):
+    """SIGKILL of cfdemrun's whole process group: the solver (in a session of its own) is told its
+    parent died and ends; --resume goes on from the newest restart to the uninterrupted result."""
     import os
     import signal
     import subprocess
@@ -131,9 +134,10 @@ def test_interrupted_coupled_run_resumes_from_its_last_restart(tmp_path):
         if log.exists() and log.read_text(errors="replace").count("restart written at step") >= 2:
             break
         time.sleep(0.5)
-    os.killpg(proc.pid, signal.SIGINT)
-    proc.wait(timeout=60)
-    assert proc.returncode == 130
+    assert proc.poll() is None, "the run ended before it could be killed"
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait(timeout=10)
+    wait_until(lambda: engines_under(tmp_path) == [], 10, "the engines' end after SIGKILL")
     res = subprocess.run(cmd + ["--resume"], capture_output=True, text=True, timeout=900)
     assert res.returncode == 0, res.stderr
     summary = json.loads((out / "summary.json").read_text())
@@ -144,6 +148,7 @@ def test_interrupted_coupled_run_resumes_from_its_last_restart(tmp_path):
     # runout continues where it stopped: one sample per output step, no gap
     r = pd.read_csv(out / "runout.csv")
     assert np.diff(r["T"]).max() < 0.2
+    assert summary["final_runout"] == pytest.approx(runs["serial"].summary["final_runout"], rel=0.02)
 
 
 def test_submerged_slide_with_k_epsilon_writes_its_end_off_the_write_interval(tmp_path):

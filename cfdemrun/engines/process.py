@@ -1,7 +1,10 @@
 """Launches engines, streams their logs to files, shows progress and stops a diverging run, a run
-whose disk is filling, and every engine of a run that is interrupted (Ctrl-C, SIGTERM)."""
+whose disk is filling, every engine of a run that is interrupted (Ctrl-C, SIGTERM), and every
+engine of a cfdemrun that dies (SIGKILL, the kernel's out-of-memory killer)."""
 from __future__ import annotations
 
+import ctypes
+import functools
 import json
 import math
 import os
@@ -26,6 +29,26 @@ THERMO = re.compile(r"^\s*(\d+)\s+(\d+)\s+(\S+)\s+(\S+)\s*$")
 # Seconds an interrupted engine has to stop on SIGTERM (mpirun passes it to its ranks) before
 # whatever is left of it is killed.
 GRACE_S = 10.0
+
+PR_SET_PDEATHSIG = 1  # prctl(2): the signal a process gets when the thread that started it ends
+try:
+    _PRCTL = ctypes.CDLL(None, use_errno=True).prctl  # looked up here: after a fork only the call
+except (OSError, AttributeError):  # not Linux: the engines outlive a killed cfdemrun, as before
+    _PRCTL = None
+
+
+def die_with_parent(parent: int, sig: int = signal.SIGTERM) -> None:
+    """This process gets sig when its parent (PID parent) ends, however it ends, SIGKILL
+    included. Called in an engine's child between fork and exec (the setting survives exec), or
+    by a study's worker on itself. mpirun passes the SIGTERM on to its ranks; the solver and
+    LIGGGHTS stop on it. A parent already gone (between the fork and this call) ends this
+    process at once."""
+    if _PRCTL is None:
+        return
+    _PRCTL(PR_SET_PDEATHSIG, int(sig), 0, 0, 0)
+    if os.getppid() != parent:
+        os.kill(os.getpid(), sig)
+
 
 def engine_env() -> dict:
     """Environment for LIGGGHTS/OpenFOAM under OpenMPI, also as root (CI runs as root)."""
@@ -133,9 +156,10 @@ def run_engine(
     start = time.monotonic()
     room = disk.Watch(cwd)
     with open(log, "w") as out:
-        # the engine holds its run's claim too (cfdemrun.claim.held_fds)
-        proc = subprocess.Popen(argv, cwd=cwd, stdout=out, stderr=subprocess.STDOUT,
-                                env=engine_env(), start_new_session=True, pass_fds=claim.held_fds())
+        # the engine holds its run's claim too (cfdemrun.claim.held_fds), and ends with this process
+        proc = subprocess.Popen(argv, cwd=cwd, stdout=out, stderr=subprocess.STDOUT, env=engine_env(),
+                                start_new_session=True, pass_fds=claim.held_fds(),
+                                preexec_fn=functools.partial(die_with_parent, os.getpid()))
     bar = None
     reason = None
     try:

@@ -28,7 +28,7 @@ import pandas as pd
 import yaml
 
 from cfdemrun.claim import claim, refuse_if_held
-from cfdemrun.engines.process import PROGRESS_FILE, stop_on_sigterm
+from cfdemrun.engines.process import PROGRESS_FILE, die_with_parent, stop_on_sigterm
 from cfdemrun.errors import RunError, SceneError
 from cfdemrun.pipeline import FAMILIES, Family, family_of, headline, load_scene_file
 from cfdemrun.rundir import save_status
@@ -338,7 +338,9 @@ def run_points(points: list[Point], out: Path, nranks: int = 1, jobs: int | None
         states = {d: "pending" for d in todo}
         shown = StudyProgress(out, todo)
         try:
-            with claim(out), ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
+            # a worker gets SIGTERM when the sweep dies (SIGKILL included): its point stops as interrupted
+            with claim(out), ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn"),
+                                                 initializer=die_with_parent, initargs=(os.getpid(),)) as pool:
                 futures = {pool.submit(run_point, str(d), nranks): d for d in todo}
                 waiting = set(futures)
                 try:
