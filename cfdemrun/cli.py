@@ -14,7 +14,7 @@ import click
 
 from cfdemrun.engines.process import stop_on_sigterm
 from cfdemrun.engines.slurm import BatchOptions
-from cfdemrun.errors import RunError, SceneError, Terminated
+from cfdemrun.errors import EngineKilled, RunError, SceneError, Terminated, TimeLimit
 from cfdemrun.families.granular.scene import load_preset
 from cfdemrun.scenefile import apply_sets
 
@@ -145,11 +145,38 @@ def _plan_and_run(make_data, family_name: str, opts: RunOptions):
             click.echo(f"  log {log}; state: squeue -j {job}; after a cancel or a time-out, submit again "
                        "with --resume to continue")
             return None
-        return family.run(scene, out, np=opts.nranks, force=opts.force, resume=opts.resume)
+        return _run_here(family, scene, out, opts)
+    except EngineKilled as exc:
+        _fail(RunError(f"{exc}; what was written is kept in {out}: continue with --resume"))
     except (SceneError, RunError) as exc:
         _fail(exc)
     except KeyboardInterrupt as exc:
         _interrupted(exc, f"every engine stopped, what was written is kept in {out}; continue with --resume")
+
+
+def _run_here(family, scene, out: Path, opts: RunOptions):
+    """The run on this machine. Inside a Slurm job it is one segment, recorded in the run's
+    status.json; warned of its time limit, the job stops its engines and submits the next
+    segment, which goes on with --resume when this one ends (exit 0)."""
+    from cfdemrun.engines.slurm import this_job
+
+    job = this_job()
+    if job is None:
+        return family.run(scene, out, np=opts.nranks, force=opts.force, resume=opts.resume)
+    from cfdemrun.studies import batch
+
+    try:
+        result = family.run(scene, out, np=opts.nranks, force=opts.force, resume=opts.resume)
+    except TimeLimit:
+        n, following = batch.chain_at_time_limit(out.resolve(), job)
+        click.echo(f"Slurm job {job}: its time limit is near; every engine stopped, what was written is kept in "
+                   f"{out}; segment {n} ended, job {following} goes on with --resume when this one ends", err=True)
+        sys.exit(0)
+    except RunError:
+        batch.segment_ended(out.resolve(), job, "failed")
+        raise
+    batch.segment_ended(out.resolve(), job, "done")
+    return result
 
 
 def _print_plan(scene, plan, opts: RunOptions) -> None:

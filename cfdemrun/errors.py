@@ -18,6 +18,11 @@ class RunError(RuntimeError):
     exit_code = 3
 
 
+class EngineKilled(RunError):
+    """An engine ended by a signal from outside (kill, the kernel's out-of-memory killer) under a
+    live cfdemrun: the other engines are stopped, nothing written is lost, --resume goes on."""
+
+
 class Terminated(KeyboardInterrupt):
     """SIGTERM or SIGHUP (a kill, a batch system's time-out, a closed terminal): the run stops as
     Ctrl-C stops it (every engine stopped, status.json says interrupted, --resume continues), and
@@ -36,3 +41,11 @@ class Terminated(KeyboardInterrupt):
         import signal
 
         return signal.Signals(self.signum).name
+
+
+class TimeLimit(Terminated):
+    """Slurm's warning that the job's time limit is near (the job script asks for SIGUSR1 ahead
+    of it): the run stops as on SIGTERM, and its job is requeued to go on with --resume."""
+
+    def __init__(self, signum: int = 10):
+        super().__init__(signum)

@@ -31,8 +31,8 @@ from small_scenes import TINY, as_sets, engines_under, needs_liggghts, start_int
 TINY_SETS = [a for s in as_sets(TINY) for a in ("--set", s)]
 # The tiny collapse to T = 4: a release of ~6 s with a restart every T = 1, to stop in the middle
 LONGER = TINY_SETS + ["--set", "end_T=4"]
-def cli(out: Path, *args: str) -> list[str]:
-    return [sys.executable, "-m", "cfdemrun.cli", "collapse", "--out", str(out), "--np", "1", *args]
+def cli(out: Path, *args: str, np: int = 1) -> list[str]:
+    return [sys.executable, "-m", "cfdemrun.cli", "collapse", "--out", str(out), "--np", str(np), *args]
 
 
 def restart_written(out: Path) -> bool:
@@ -408,9 +408,34 @@ def test_the_engines_of_a_killed_run_end_within_10_s_and_resume_finishes_it(tmp_
     assert res.returncode == 0, res.stderr
     assert "taking over the claim of PID" in res.stderr
     assert list(out.glob("log.release.until_*")), "the release went on from its restart"
-    resumed, whole = summary(out), summary(alone_to_T4)
-    assert resumed["particles"] == whole["particles"]
-    assert resumed["final_runout"] == pytest.approx(whole["final_runout"], rel=0.02)
+    assert summary(out) == summary(alone_to_T4)  # a DEM restart is exact
+
+
+@needs_liggghts
+@pytest.mark.engine
+def test_a_rank_killed_under_a_live_run_is_one_line_naming_the_signal_and_resume_finishes_it(tmp_path, alone_to_T4):
+    """kill -9 of one LIGGGHTS rank (as the out-of-memory killer does): mpirun stops the other."""
+    out = tmp_path / "run"
+    args = cli(out, *LONGER, np=2)
+    proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        wait_until(lambda: restart_written(out) or proc.poll() is not None, 120, "the release's first restart")
+        ranks = [int(line.split(":")[0]) for line in engines_under(tmp_path)
+                 if "mpirun" not in line and "in.release" in line]
+        assert ranks and proc.poll() is None, "the run ended before a rank could be killed"
+        os.kill(ranks[0], signal.SIGKILL)
+        _, stderr = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 3, stderr
+    error = message_lines(stderr)[-1]
+    assert error.startswith("error: release (DEM): engine killed by SIGKILL (exit 137; ") and "dmesg" in error
+    assert f"log: {out / 'log.release'}" in error and error.endswith(f"kept in {out}: continue with --resume")
+    assert engines_under(tmp_path) == []
+    res = subprocess.run(args + ["--resume"], capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    assert list(out.glob("log.release.until_*")), "the release went on from its restart"
 
 
 @needs_liggghts

@@ -1,5 +1,6 @@
 """Sweeps and scenes on a real Slurm: a one-node cluster on this machine (scripts/local_slurm.sh,
 Debian's slurm-wlm and munge), started for this module and stopped after it."""
+import json
 import os
 import socket
 import subprocess
@@ -171,3 +172,42 @@ def test_a_submission_without_slurm_or_with_a_bad_time_is_refused_before_anythin
     no_slurm = invoke(*command, "--out", out, "--executor", "slurm")
     assert no_slurm.exit_code == 3 and "sbatch not found on PATH" in no_slurm.output, no_slurm.output
     assert not out.exists()
+
+
+@needs_liggghts
+@pytest.mark.engine
+def test_jobs_past_their_time_limit_go_on_in_segments_until_the_run_is_done(cluster, tmp_path):
+    """A scene job and a sweep's array task, each given one minute for a run of about two: warned
+    ahead of the limit, each stops and chains its next segment, which resumes from the restart."""
+    long_run = TINY | {"end_T": 60}  # ~1 s of DEM per unit of T on one core, a restart every unit
+    scene = tmp_path / "scene"
+    res = invoke("collapse", "--np", "1", "--out", scene, "--executor", "slurm", "--time", "1",
+                 *[a for s in as_sets(long_run) for a in ("--set", s)])
+    assert res.exit_code == 0, res.output
+    assert "#SBATCH --signal=B:USR1@15\n" in (scene / "slurm" / "job.sbatch").read_text()
+    path = tmp_path / "sweep.yaml"
+    path.write_text(yaml.safe_dump({"name": "t", "base": long_run, "grid": {"material.friction_wall": [0.4]}}))
+    sweep = tmp_path / "sweep"
+    res = invoke("sweep", path, "--out", sweep, "--submit", "--time", "1", "--np", "1")
+    assert res.exit_code == 0, res.output
+
+    def status(run: Path) -> dict:
+        return json.loads((run / "status.json").read_text()) if (run / "status.json").exists() else {}
+
+    point = next(d for d in sweep.iterdir() if (d / "params.yaml").exists()) / RUN
+    wait_until(lambda: all(status(r).get("state") in ("done", "failed") for r in (scene, point)), 600,
+               "both runs' end")
+    wait_until(lambda: jobs_idle(*[j["job"] for f in (scene / "slurm" / "slurm.json", sweep / "slurm.json")
+                                   for j in json.loads(f.read_text())["jobs"]]), 60, "the last segments' end")
+    for run in (scene, point):
+        s = status(run)
+        assert s["state"] == "done", s.get("error")
+        ended = [seg["ended"] for seg in s["slurm_segments"]]
+        assert len(ended) >= 2 and set(ended[:-1]) == {"time limit"} and ended[-1] == "done", ended
+        runout = pd.read_csv(run / "runout.csv")
+        assert runout["T"].is_monotonic_increasing and runout["T"].iloc[-1] == pytest.approx(60, abs=0.1)
+        assert json.loads((run / "summary.json").read_text())["particles"]["conserved"]
+    res = invoke("sweep", path, "--out", sweep, "--collect", "--np", "1")
+    assert res.exit_code == 0 and "1 done" in res.output, res.output
+    table = pd.read_csv(sweep / "summary.csv")
+    assert table["slurm_segments"].iloc[0] == len(status(point)["slurm_segments"])

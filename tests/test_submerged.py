@@ -117,7 +117,8 @@ def test_regime_numbers_and_fluid_outputs(runs):
 
 def test_a_killed_coupled_run_leaves_no_engine_and_resumes_from_its_last_restart(tmp_path, runs):
     """SIGKILL of cfdemrun's whole process group: the solver (in a session of its own) is told its
-    parent died and ends; --resume goes on from the newest restart to the uninterrupted result."""
+    parent died and ends; --resume goes on from the newest restart to the uninterrupted run's
+    result, to the bit (a restart holds the fluid force of the steps after it)."""
     import os
     import signal
     import subprocess
@@ -145,10 +146,8 @@ def test_a_killed_coupled_run_leaves_no_engine_and_resumes_from_its_last_restart
     assert abs(summary["fluid"]["water_volume"]["relative_change"]) < 1e-6
     assert list(out.glob("log.release.until_*")), "the release was resumed, not restarted"
     assert "# resumed from" in (out / "cfd" / "in.liggghts").read_text()
-    # runout continues where it stopped: one sample per output step, no gap
-    r = pd.read_csv(out / "runout.csv")
-    assert np.diff(r["T"]).max() < 0.2
-    assert summary["final_runout"] == pytest.approx(runs["serial"].summary["final_runout"], rel=0.02)
+    # runout continues where it stopped, as the whole run's did
+    pd.testing.assert_frame_equal(pd.read_csv(out / "runout.csv"), pd.read_csv(runs["serial"].path / "runout.csv"))
 
 
 def test_submerged_slide_with_k_epsilon_writes_its_end_off_the_write_interval(tmp_path):

@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import Callable
 
 from cfdemrun import claim, disk
-from cfdemrun.errors import RunError, Terminated
+from cfdemrun.errors import EngineKilled, RunError, Terminated, TimeLimit
 
 # The file a study's point reports its engines' progress to (set by the study's worker)
 PROGRESS_FILE = "CFDEMRUN_PROGRESS_FILE"
@@ -195,8 +195,26 @@ def run_engine(
     if reason:
         raise RunError(f"{label}: stopped, {reason}; log: {log}")
     if proc.returncode != 0:
-        raise RunError(f"{label}: engine failed (exit {proc.returncode}): {_first_error(log)}; log: {log}")
+        line = _first_error(log)
+        killer = _killed_by(proc.returncode, line)
+        if killer:
+            raise EngineKilled(f"{label}: engine killed by {killer} (exit {proc.returncode}; by another process, "
+                               f"or by the kernel for want of memory: dmesg says which): {line}; log: {log}")
+        raise RunError(f"{label}: engine failed (exit {proc.returncode}): {line}; log: {log}")
     return wall
+
+
+# Signals that end an engine from outside; a rank's own crash (SIGSEGV, SIGABRT) is a failure
+KILLERS = (signal.SIGKILL, signal.SIGTERM, signal.SIGINT, signal.SIGHUP)
+_RANK_SIGNAL = re.compile(r"exited on signal (\d+)")
+
+
+def _killed_by(returncode: int, line: str) -> str | None:
+    """The signal's name where one of KILLERS ended the engine (the process itself, or a rank as
+    mpirun reports it), else None."""
+    m = _RANK_SIGNAL.search(line)
+    signum = -returncode if returncode < 0 else int(m[1]) if m else None
+    return signal.Signals(signum).name if signum in KILLERS else None
 
 
 def _handle(line, watch, bar, first_step, on_line):
@@ -270,16 +288,18 @@ def _session(sid: int) -> list[int]:
 def stop_on_sigterm():
     """SIGTERM (kill, a batch system's time-out) and SIGHUP (a closed terminal) raise Terminated
     in the main thread, so that a run stops as on Ctrl-C: its engines stopped, its status
-    written, resumable. Outside the main thread (where Python cannot take signals) it does
+    written, resumable. Inside a Slurm job SIGUSR1, the job's warning before its time limit,
+    raises TimeLimit. Outside the main thread (where Python cannot take signals) it does
     nothing."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
 
     def terminate(signum, frame):
-        raise Terminated(signum)
+        raise TimeLimit(signum) if signum == signal.SIGUSR1 else Terminated(signum)
 
-    old = {sig: signal.signal(sig, terminate) for sig in (signal.SIGTERM, signal.SIGHUP)}
+    signals = [signal.SIGTERM, signal.SIGHUP] + ([signal.SIGUSR1] if os.environ.get("SLURM_JOB_ID") else [])
+    old = {sig: signal.signal(sig, terminate) for sig in signals}
     try:
         yield
     finally:

@@ -21,6 +21,12 @@ from cfdemrun.errors import RunError
 ACTIVE = {"PENDING", "RUNNING", "CONFIGURING", "COMPLETING", "REQUEUED", "RESIZING", "SUSPENDED", "STAGE_OUT"}
 
 TIME = re.compile(r"\d+(:\d{1,2}){0,2}|\d+-\d{1,2}(:\d{1,2}){0,2}")
+# The job's warning before its time limit (sbatch --signal=B:USR1@LEAD, to the batch shell, which
+# the job script replaces by cfdemrun): a quarter of the limit, 15 s to 5 min, 2 min where the
+# limit is the partition's. slurmctld looks every 30 s, so the warning comes up to 30 s (the man
+# page says 60) early; stopping takes the engines' grace (process.GRACE_S, 10 s) at most.
+WARNING = "USR1"
+WARNING_LEAD_S = (15, 300, 120)
 
 
 @dataclass(frozen=True)
@@ -39,6 +45,44 @@ class BatchOptions:
     def directives(self) -> list[str]:
         given = {"time": self.time, "partition": self.partition, "account": self.account}
         return [f"#SBATCH --{k}={shlex.quote(v)}" for k, v in given.items() if v]
+
+    def warning_lead_s(self) -> int:
+        low, high, unknown = WARNING_LEAD_S
+        return unknown if self.time is None else int(min(high, max(low, seconds(self.time) // 4)))
+
+
+def seconds(time_limit: str) -> int:
+    """A Slurm time (MM, MM:SS, HH:MM:SS, D-HH, D-HH:MM, D-HH:MM:SS) in seconds."""
+    days, _, rest = time_limit.rpartition("-")
+    parts = [int(p) for p in rest.split(":")]
+    if days:  # D-HH[:MM[:SS]]
+        h, m, s = (parts + [0, 0])[:3]
+    else:     # MM, MM:SS or HH:MM:SS
+        h, m, s = parts if len(parts) == 3 else [0, *(parts + [0])[:2]]
+    return ((int(days or 0) * 24 + h) * 60 + m) * 60 + s
+
+
+def this_job() -> str | None:
+    """The id of the job this process runs in (an array task's own id); None outside Slurm."""
+    return os.environ.get("SLURM_JOB_ID")
+
+
+def chain(job: str) -> str:
+    """Submit a copy of the running job's script (as Slurm holds it) that starts when this job
+    ends; an array task's copy runs that task alone. Returns the new job's id. (scontrol requeue
+    would keep the id, but holds a requeued job back for minutes.)"""
+    script = subprocess.run([_tool("scontrol"), "write", "batch_script", job, "-"], capture_output=True, text=True)
+    if script.returncode != 0:
+        raise RunError(f"scontrol write batch_script {job} exited {script.returncode}: {script.stderr.strip()[-300:]}")
+    cmd = [_tool("sbatch"), "--parsable", f"--dependency=afterany:{job}"]
+    if os.environ.get("SLURM_ARRAY_TASK_ID"):
+        cmd.append(f"--array={os.environ['SLURM_ARRAY_TASK_ID']}")
+    # the new job's environment is this one's, less what Slurm set for this job
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("SLURM_", "SBATCH_")) or k == "SLURM_CONF"}
+    done = subprocess.run(cmd, input=script.stdout, capture_output=True, text=True, env=env)
+    if done.returncode != 0:
+        raise RunError(f"{' '.join(cmd)} exited {done.returncode}: {(done.stderr or done.stdout).strip()[-300:]}")
+    return done.stdout.strip().split(";")[0]
 
 
 def cfdemrun_command() -> str:

@@ -1,6 +1,8 @@
 """Scenes and sweeps on a Slurm cluster: the same run directories as here, one job per scene and a
-job array per sweep, each job running this cfdemrun with --resume so that a cancelled or timed-out
-job continues from its last restart when it is submitted again.
+job array per sweep, each job running this cfdemrun with --resume so that a cancelled job
+continues from its last restart when it is submitted again. A job warned of its time limit stops
+its engines and submits its own next segment, which starts when it ends, as often as the run
+needs; each segment is recorded in the run's status.json (``slurm_segments``) and in slurm.json.
 
 Every submission is recorded in slurm.json (the scene's ``slurm/`` or the sweep's directory):
 its job id and, for an array, which point each task runs. The state of a point is what its run
@@ -9,6 +11,7 @@ directory says (done, or failed with the error), else what Slurm says of its lat
 from __future__ import annotations
 
 import json
+import os
 import shlex
 import time
 from pathlib import Path
@@ -18,11 +21,11 @@ import pandas as pd
 from cfdemrun.claim import claim, recorded, refuse_if_held
 from cfdemrun.engines import slurm
 from cfdemrun.engines.slurm import ACTIVE, BatchOptions
-from cfdemrun.errors import SceneError
+from cfdemrun.errors import RunError, SceneError
 from cfdemrun.pipeline import Family
-from cfdemrun.rundir import prepare_directory
+from cfdemrun.rundir import load_status, prepare_directory, save_status
 
-from .sweep import SUMMARY, Sweep, is_done, read_status, refuse_bad, resolve, summary_row, write_point
+from .sweep import RUN, SUMMARY, Sweep, is_done, read_status, refuse_bad, resolve, summary_row, write_point
 
 JOBS = "slurm.json"
 SCENE_JOB_DIR = "slurm"  # inside a scene's run directory: job script, scene file, job logs
@@ -47,6 +50,8 @@ def _header(name: str, nranks: int, log: str, batch: BatchOptions, array: int | 
         lines.append(f"#SBATCH --array=0-{array - 1}")
     lines += [f"#SBATCH --ntasks={nranks}", "#SBATCH --cpus-per-task=1", f"#SBATCH --output={log}",
               *batch.directives(),
+              # warned ahead of its time limit, the job stops and chains its next segment
+              f"#SBATCH --signal=B:{slurm.WARNING}@{batch.warning_lead_s()}",
               # cfdemrun starts 'mpirun -np N' itself, inside this allocation (OpenMPI takes its
               # slots from Slurm); an srun or mpirun around cfdemrun would start N copies of it.
               "set -euo pipefail"]
@@ -56,6 +61,53 @@ def _header(name: str, nranks: int, log: str, batch: BatchOptions, array: int | 
 def _refuse_bad(batch: BatchOptions) -> None:
     if batch.problems():
         raise SceneError(batch.problems())
+
+
+# ---- the segments of a job that outlives its time limit -------------------------------------
+def _progress(out: Path) -> list[str]:
+    """What a later segment resumes from: the restarts (granular scenes) and the written times of
+    the OpenFOAM cases (a dam break) in out."""
+    marks = sorted(p.name for p in (out / "restart").glob("*"))
+    for case in (out, out / "cfd"):
+        marks += sorted(f"{case.name}/{d.name}" for d in case.glob("[0-9]*") if d.is_dir() and d.name != "0")
+    return marks
+
+
+def segment_ended(out: Path, job: str, ended: str) -> list[dict]:
+    """Record the segment this job ran into out/status.json ('done', 'failed', 'time limit');
+    returns every segment so far."""
+    status = load_status(out)
+    segments = status.get("slurm_segments", []) + [
+        {"job": job, "restart_count": int(os.environ.get("SLURM_RESTART_COUNT") or 0), "ended": ended,
+         "ended_unix": time.time(), "progress": _progress(out)}]
+    if status:
+        save_status(out, status | {"slurm_segments": segments})
+    return segments
+
+
+def chain_at_time_limit(out: Path, job: str) -> tuple[int, str]:
+    """The job was warned of its time limit and its run stopped: record the segment and submit
+    the next one, to start when this job ends (a scene's waits holding out as a queued job; a
+    sweep's task is recorded as its point's latest). Returns the segments so far and the next
+    job. A segment that ended by its limit with nothing new to resume from, twice in a row, is a
+    time limit too short for the run to reach its next restart: RunError instead of a loop."""
+    segments = segment_ended(out, job, "time limit")
+    before = [[]] + [s["progress"] for s in segments]  # what each segment started from
+    idle = [s["ended"] == "time limit" and s["progress"] == start for s, start in zip(segments, before)]
+    if idle[-2:] == [True, True]:
+        raise RunError(f"Slurm job {job}: two segments in a row ended by the time limit before the run wrote "
+                       f"anything to resume from; what was written is kept in {out}: submit it again with a "
+                       "longer --time and --resume")
+    task = os.environ.get("SLURM_ARRAY_TASK_ID")
+    if task is None:
+        with claim(out) as held:
+            new = slurm.chain(job)
+            held.leave = slurm.queued_record(new)
+        _record(out / SCENE_JOB_DIR / JOBS, new, after=job)
+    else:  # out is SWEEP/POINT/run
+        new = slurm.chain(job)
+        _record(out.parent.parent / JOBS, new, tasks={out.parent.name: int(task)}, after=job)
+    return len(segments), new
 
 
 # ---- one scene ------------------------------------------------------------------------------
@@ -97,8 +149,9 @@ def _task_states(out: Path) -> tuple[dict[str, str], dict[str, str]]:
     """point key -> the Slurm task of the latest submission that ran it ('12_3'), and what Slurm
     says of those tasks."""
     tasks = {}
-    for sub in _jobs(out / JOBS):
+    for sub in _jobs(out / JOBS):  # a submission's tasks by order, a chained segment's by number
         tasks |= {key: f"{sub['job']}_{i}" for i, key in enumerate(sub.get("points", []))}
+        tasks |= {key: f"{sub['job']}_{i}" for key, i in sub.get("tasks", {}).items()}
     return tasks, slurm.job_states(sorted({t.split("_")[0] for t in tasks.values()}))
 
 
@@ -158,10 +211,18 @@ def collect_sweep(sweep: Sweep, out: Path, nranks: int) -> pd.DataFrame:
         status = dict(read_status(d))
         if not is_done(d):
             status |= _batch_state(out, status, tasks.get(p.key), states)
-        rows.append(summary_row(p, d, status))
+        segments = _load_segments(d / RUN)
+        rows.append(summary_row(p, d, status) | {"slurm_segments": len(segments)})
     table = pd.DataFrame(rows)
     table.to_csv(out / SUMMARY, index=False)
     return table
+
+
+def _load_segments(run_dir: Path) -> list[dict]:
+    try:
+        return load_status(run_dir).get("slurm_segments", [])
+    except (OSError, ValueError):
+        return []
 
 
 def _batch_state(out: Path, status: dict, task: str | None, states: dict[str, str]) -> dict:

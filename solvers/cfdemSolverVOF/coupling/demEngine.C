@@ -105,7 +105,7 @@ void demEngine::run(int nSteps)
     lammps_command(lmp_, &cmd[0]);
     setupDone_ = true;
     step_ += nSteps;
-    eventsRan_ = runEvents();
+    eventsRan_ = 0;
     refresh();
 }
 
@@ -125,6 +125,11 @@ int demEngine::runEvents()
         {
             setupDone_ = false;
         }
+    }
+    eventsRan_ = n;
+    if (n)
+    {
+        refresh();  // a restart's migration may have moved the atoms
     }
     return n;
 }

@@ -81,16 +81,18 @@ public:
     //  the DEM stops with the fluid at the same time)
     void readEvents(const std::string& file, long quantum);
 
-    //- Advance the DEM by nSteps steps, then run the events now due
+    //- Advance the DEM by nSteps steps (the events now due wait for
+    //  runEvents)
     void run(int nSteps);
 
     //- Run, in file order, the events with STEP <= step() not yet run;
-    //  returns how many ran
+    //  returns how many ran. The coupling runs them once the forces of the
+    //  next steps are set, so that a restart written by one holds them
     int runEvents();
 
     long step() const { return step_; }
 
-    //- How many events ran at the end of the last run()
+    //- How many events the last runEvents() ran (0 after a run())
     int eventsRan() const { return eventsRan_; }
 
     //- Value of a LIGGGHTS equal-style variable (collective)

@@ -218,6 +218,7 @@ void particleCloud::initialise()
     advanceParticles(0);
     buildVoidFraction(1);
     relaxationTime_ = tau;
+    dem_.runEvents();
     if (resumed)
     {
         eps_.primitiveFieldRef() = written;
@@ -273,6 +274,11 @@ void particleCloud::evolve
         }
         accumulateWork();
         computeForces(U, gradp, rho, mu, 1.0/k);
+        // The step's events after its forces: a restart written now holds
+        // the fluid force of the steps to come (fix couple/cfd/force keeps
+        // it in the restart), so that a run resumed from it is the same run
+        // (before, it went on one exchange with the last exchange's force)
+        dem_.runEvents();
     }
     if (!stopWhen_.empty() && dem_.eventsRan() && dem_.variable(stopWhen_) != 0)
     {
