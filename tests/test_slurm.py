@@ -90,7 +90,9 @@ def test_a_sweep_submitted_to_slurm_gives_the_local_executors_summary(cluster, t
     assert res.exit_code == 0, res.output
     local = pd.read_csv(tmp_path / "local" / "summary.csv")
     assert set(batch["state"]) == {"done"} and batch["wall_time_s"].gt(0).all()
-    pd.testing.assert_frame_equal(batch.drop(columns="wall_time_s"), local.drop(columns="wall_time_s"))
+    assert batch["slurm_segments"].eq(1).all()  # well within its time: one job each
+    pd.testing.assert_frame_equal(batch.drop(columns=["wall_time_s", "slurm_segments"]),
+                                  local.drop(columns="wall_time_s"))
     # submitted again: nothing left to do
     res = invoke("sweep", path, "--out", tmp_path / "slurm", "--submit")
     assert res.exit_code == 0 and "nothing to submit" in res.output, res.output
@@ -177,9 +179,10 @@ def test_a_submission_without_slurm_or_with_a_bad_time_is_refused_before_anythin
 @needs_liggghts
 @pytest.mark.engine
 def test_jobs_past_their_time_limit_go_on_in_segments_until_the_run_is_done(cluster, tmp_path):
-    """A scene job and a sweep's array task, each given one minute for a run of about two: warned
-    ahead of the limit, each stops and chains its next segment, which resumes from the restart."""
-    long_run = TINY | {"end_T": 60}  # ~1 s of DEM per unit of T on one core, a restart every unit
+    """A scene job and a sweep's array task, each given one minute for a run of about one: warned
+    ahead of the limit (15 to 45 s into it, slurmctld looks every 30 s), each stops and chains
+    its next segment, which resumes from the restart."""
+    long_run = TINY | {"end_T": 60}  # ~60 s of DEM on one core, a restart every unit of T
     scene = tmp_path / "scene"
     res = invoke("collapse", "--np", "1", "--out", scene, "--executor", "slurm", "--time", "1",
                  *[a for s in as_sets(long_run) for a in ("--set", s)])

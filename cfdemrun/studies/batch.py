@@ -73,25 +73,24 @@ def _progress(out: Path) -> list[str]:
     return marks
 
 
-def segment_ended(out: Path, job: str, ended: str) -> list[dict]:
-    """Record the segment this job ran into out/status.json ('done', 'failed', 'time limit');
-    returns every segment so far."""
+def segment_ended(out: Path, job: str, ended: str, wall_s: float) -> list[dict]:
+    """Record the segment this job ran into out/status.json ('done', 'failed', 'time limit'),
+    with its wall time; returns every segment so far."""
     status = load_status(out)
     segments = status.get("slurm_segments", []) + [
-        {"job": job, "restart_count": int(os.environ.get("SLURM_RESTART_COUNT") or 0), "ended": ended,
-         "ended_unix": time.time(), "progress": _progress(out)}]
+        {"job": job, "ended": ended, "wall_s": wall_s, "ended_unix": time.time(), "progress": _progress(out)}]
     if status:
         save_status(out, status | {"slurm_segments": segments})
     return segments
 
 
-def chain_at_time_limit(out: Path, job: str) -> tuple[int, str]:
+def chain_at_time_limit(out: Path, job: str, wall_s: float) -> tuple[int, str]:
     """The job was warned of its time limit and its run stopped: record the segment and submit
     the next one, to start when this job ends (a scene's waits holding out as a queued job; a
     sweep's task is recorded as its point's latest). Returns the segments so far and the next
     job. A segment that ended by its limit with nothing new to resume from, twice in a row, is a
     time limit too short for the run to reach its next restart: RunError instead of a loop."""
-    segments = segment_ended(out, job, "time limit")
+    segments = segment_ended(out, job, "time limit", wall_s)
     before = [[]] + [s["progress"] for s in segments]  # what each segment started from
     idle = [s["ended"] == "time limit" and s["progress"] == start for s, start in zip(segments, before)]
     if idle[-2:] == [True, True]:
