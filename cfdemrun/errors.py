@@ -45,7 +45,8 @@ class Terminated(KeyboardInterrupt):
 
 class TimeLimit(Terminated):
     """Slurm's warning that the job's time limit is near (the job script asks for SIGUSR1 ahead
-    of it): the run stops as on SIGTERM, and its job is requeued to go on with --resume."""
+    of it): the run stops as on SIGTERM, and its job chains the next segment, which goes on
+    with --resume (cfdemrun.studies.batch)."""
 
     def __init__(self, signum: int = 10):
         super().__init__(signum)
