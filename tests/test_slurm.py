@@ -179,10 +179,12 @@ def test_a_submission_without_slurm_or_with_a_bad_time_is_refused_before_anythin
 @needs_liggghts
 @pytest.mark.engine
 def test_jobs_past_their_time_limit_go_on_in_segments_until_the_run_is_done(cluster, tmp_path):
-    """A scene job and a sweep's array task, each given one minute for a run of about one: warned
+    """A scene job and a sweep's array task, each given one minute for a run of about two: warned
     ahead of the limit (15 to 45 s into it, slurmctld looks every 30 s), each stops and chains
     its next segment, which resumes from the restart."""
-    long_run = TINY | {"end_T": 60}  # ~60 s of DEM on one core, a restart every unit of T
+    # ~0.45 s of DEM a unit of T on an idle core (27 s to T = 60 finished in one segment, once):
+    # ~70 s, well past the latest warning; a restart every unit of T
+    long_run = TINY | {"end_T": 150}
     scene = tmp_path / "scene"
     res = invoke("collapse", "--np", "1", "--out", scene, "--executor", "slurm", "--time", "1",
                  *[a for s in as_sets(long_run) for a in ("--set", s)])
@@ -208,7 +210,7 @@ def test_jobs_past_their_time_limit_go_on_in_segments_until_the_run_is_done(clus
         ended = [seg["ended"] for seg in s["slurm_segments"]]
         assert len(ended) >= 2 and set(ended[:-1]) == {"time limit"} and ended[-1] == "done", ended
         runout = pd.read_csv(run / "runout.csv")
-        assert runout["T"].is_monotonic_increasing and runout["T"].iloc[-1] == pytest.approx(60, abs=0.1)
+        assert runout["T"].is_monotonic_increasing and runout["T"].iloc[-1] == pytest.approx(150, abs=0.1)
         assert json.loads((run / "summary.json").read_text())["particles"]["conserved"]
     res = invoke("sweep", path, "--out", sweep, "--collect", "--np", "1")
     assert res.exit_code == 0 and "1 done" in res.output, res.output
