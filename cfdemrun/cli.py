@@ -167,17 +167,18 @@ def _run_here(family, scene, out: Path, opts: RunOptions):
     from cfdemrun.studies import batch
 
     t0 = time.monotonic()
+    run_dir = out.resolve()
     try:
         result = family.run(scene, out, np=opts.nranks, force=opts.force, resume=opts.resume)
     except TimeLimit:
-        n, following = batch.chain_at_time_limit(out.resolve(), job, time.monotonic() - t0)
+        n, following = batch.chain_at_time_limit(run_dir, job, time.monotonic() - t0)
         click.echo(f"Slurm job {job}: its time limit is near; every engine stopped, what was written is kept in "
                    f"{out}; segment {n} ended, job {following} goes on with --resume when this one ends", err=True)
         sys.exit(0)
     except RunError:
-        batch.segment_ended(out.resolve(), job, "failed", time.monotonic() - t0)
+        batch.segment_ended(run_dir, job, "failed", time.monotonic() - t0)
         raise
-    batch.segment_ended(out.resolve(), job, "done", time.monotonic() - t0)
+    batch.segment_ended(run_dir, job, "done", time.monotonic() - t0)
     return result
 
 

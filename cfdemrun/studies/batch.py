@@ -25,7 +25,7 @@ from cfdemrun.errors import RunError, SceneError
 from cfdemrun.pipeline import Family
 from cfdemrun.rundir import load_status, prepare_directory, save_status
 
-from .sweep import RUN, SUMMARY, Sweep, is_done, read_status, refuse_bad, resolve, summary_row, write_point
+from .sweep import SUMMARY, Sweep, is_done, read_status, refuse_bad, resolve, summary_row, write_point
 
 JOBS = "slurm.json"
 SCENE_JOB_DIR = "slurm"  # inside a scene's run directory: job script, scene file, job logs
@@ -210,18 +210,11 @@ def collect_sweep(sweep: Sweep, out: Path, nranks: int) -> pd.DataFrame:
         status = dict(read_status(d))
         if not is_done(d):
             status |= _batch_state(out, status, tasks.get(p.key), states)
-        segments = _load_segments(d / RUN)
-        rows.append(summary_row(p, d, status) | {"slurm_segments": len(segments)})
+        # a batch point's status is its run's own (read_status), segments included
+        rows.append(summary_row(p, d, status) | {"slurm_segments": len(status.get("slurm_segments", []))})
     table = pd.DataFrame(rows)
     table.to_csv(out / SUMMARY, index=False)
     return table
-
-
-def _load_segments(run_dir: Path) -> list[dict]:
-    try:
-        return load_status(run_dir).get("slurm_segments", [])
-    except (OSError, ValueError):
-        return []
 
 
 def _batch_state(out: Path, status: dict, task: str | None, states: dict[str, str]) -> dict:
