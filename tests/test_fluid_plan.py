@@ -118,6 +118,30 @@ def test_bed_coupling_number_is_checked_with_the_filter_off_and_void_fraction_fl
                     "allowed (0, 0.36]")
 
 
+def test_a_viscous_liquid_is_refused_the_cfd_steps_whose_pore_pressure_diverged_and_warned_near_them():
+    from cfdemrun.families.granular.fluid_plan import AUTO_PORE_PRESSURE_COUPLING, pore_pressure_coupling_number
+
+    # a function of viscosity x CFD step alone (the filter's time goes as 1 / viscosity), not of the cell
+    water, viscous = submerged(), submerged("collapse", "fluid.water_viscosity=0.02")
+    assert pore_pressure_coupling_number(viscous, 5e-5) == pytest.approx(pore_pressure_coupling_number(water, 1e-3))
+    fine = submerged("collapse", "fluid.water_viscosity=0.02", "fluid.cell=0.00125")
+    assert pore_pressure_coupling_number(fine, 5e-5) == pytest.approx(pore_pressure_coupling_number(viscous, 5e-5))
+    # water: the preset's 4 exchanges per CFD step stay within 'auto's limit, with no warning
+    plan = make_plan(water, 2)
+    assert plan.fluid.exchanges_per_cfd_step == 4 and not any("pore pressure" in w for w in plan.warnings)
+    assert pore_pressure_coupling_number(water, plan.fluid.dt) < AUTO_PORE_PRESSURE_COUPLING
+    # 10 mPa s: 'auto' falls to one exchange per CFD step, still above its limit: a warning, not a refusal
+    plan = make_plan(submerged("collapse", "fluid.water_viscosity=0.01"), 2)
+    assert plan.fluid.exchanges_per_cfd_step == 1
+    assert any(w.startswith("fluid.coupling_interval: the pore pressure coupling number 0.14") for w in plan.warnings)
+    # 50 mPa s at the preset's exchange of 10 DEM steps (measured: 5e-5 s diverged, 2e-5 s ran)
+    (line,) = refused("fluid.water_viscosity=0.05")
+    assert line.startswith("fluid.coupling_interval: the pore pressure coupling number 2.12") and "<= 3 " in line
+    (line,) = refused("fluid.water_viscosity=0.01", "fluid.exchanges_per_cfd_step=4")
+    assert line.startswith("fluid.exchanges_per_cfd_step: the pore pressure coupling number 1.53") and "<= 1 " in line
+    make_plan(submerged("collapse", "fluid.water_viscosity=0.05", "fluid.coupling_interval=2"), 2)
+
+
 def test_auto_exchanges_per_cfd_step_follow_the_fluids_limits():
     from cfdemrun.families.granular.fluid_plan import AUTO_COURANT, AUTO_MAX_EXCHANGES
 

@@ -40,6 +40,18 @@ def coupled_stress_points() -> list[tuple[str, str, float, dict]]:
         pts.append(("void_fraction_min", f"void_fraction_min={f}", f, {"fluid.void_fraction_min": f}))
     for mu in (1e-4, 1e-2, 1e-1):
         pts.append(("water_viscosity [Pa s]", f"water_viscosity={mu:g}", mu, {"fluid.water_viscosity": mu}))
+    # the viscous regime: viscosity x CFD step (the value: their product, which sets the pore pressure
+    # coupling number at a given packing), dense as the base and loose (settled at the material's
+    # friction, ~0.56)
+    for mu in (1e-2, 2e-2, 5e-2):
+        for ci, k in ((10, 4), (10, 1), (5, 1), (2, 1)):
+            dt = ci * k * 1e-5
+            pts.append(("viscosity x CFD step [Pa s2]", f"water_viscosity={mu:g}, CFD step {dt:g} s", mu * dt,
+                        {"fluid.water_viscosity": mu, "fluid.coupling_interval": ci, "fluid.exchanges_per_cfd_step": k}))
+    for mu, ci in ((1e-2, 10), (2e-2, 5), (5e-2, 2)):
+        pts.append(("viscosity x CFD step, loose [Pa s2]", f"loose, water_viscosity={mu:g}, CFD step {ci * 1e-5:g} s",
+                    mu * ci * 1e-5, {"fluid.water_viscosity": mu, "fluid.coupling_interval": ci,
+                                     "fluid.exchanges_per_cfd_step": 1, "numerics.settle_friction": None}))
     for i, c in enumerate((5.0, 2.5, 1.25)):
         pts.append(("void fraction model", f"centre, cell {c:g} mm", i,
                     {"fluid.void_fraction_model": "centre", "fluid.cell": c * 1e-3}))

@@ -33,6 +33,8 @@ surfaceScalarField phi
         IOobject::READ_IF_PRESENT, IOobject::AUTO_WRITE),
     fvc::interpolate(voidfraction)*fvc::flux(U)
 );
+// Its old time kept: the face form's inertia is the face's own (pEqn.H)
+phi.oldTime();
 
 Info<< "Reading transportProperties\n" << endl;
 immiscibleIncompressibleTwoPhaseMixture mixture(U, phi);

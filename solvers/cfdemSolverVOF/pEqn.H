@@ -43,12 +43,40 @@
     surfaceScalarField phiHbyA("phiHbyA", epsf*fvc::flux(HbyA) + phig);
     if (faceDrag)
     {
-        // H over the face's own A on the inner faces; the patches keep
-        // HbyA's values, which carry the velocity boundary conditions
-        phiHbyA.primitiveFieldRef() =
-            epsf.primitiveField()*rAUf.primitiveField()
-           *(fvc::interpolate(H)().primitiveField() & mesh.Sf().primitiveField())
-          + phig.primitiveField();
+        // H over the face's own A, with the face's inertia from its own
+        // flux of the last step. H holds rhoEps^o U^o / dt at the cells, and
+        // U^o is reconstruct(phi^o) / eps: interpolated back to the faces it
+        // loses the part of the flux that carried each cell's d(eps)/dt, so
+        // every step the pressure had to set that flux going again from
+        // rest. That impulse, once per step, held a flowing bed back the
+        // harder the shorter the step (the small submerged collapse ran out
+        // 0.215 / 0.165 / 0.092 at T = 4 for CFD steps of 4e-4 / 1e-4 /
+        // 2e-5 s; with the flux's own inertia 0.269 / 0.271 / 0.283:
+        // docs/physics.md).
+        const surfaceScalarField faceFlux
+        (
+            epsf*rAUf
+           *(
+                (fvc::interpolate(H) & mesh.Sf())
+              + (
+                    fvc::interpolate(rhoEps.oldTime())*phi.oldTime()
+                   /fvc::interpolate(voidfraction.oldTime())
+                  - (fvc::interpolate(rhoEps.oldTime()*U.oldTime()) & mesh.Sf())
+                )/runTime.deltaT()
+            )
+          + phig
+        );
+        // On the inner faces and the processor faces between ranks; the
+        // other patches keep HbyA's values, which carry the velocity
+        // boundary conditions
+        phiHbyA.primitiveFieldRef() = faceFlux.primitiveField();
+        forAll(phiHbyA.boundaryField(), patchi)
+        {
+            if (phiHbyA.boundaryField()[patchi].coupled())
+            {
+                phiHbyA.boundaryFieldRef()[patchi] = faceFlux.boundaryField()[patchi];
+            }
+        }
     }
     gate.block(phiHbyA);
 

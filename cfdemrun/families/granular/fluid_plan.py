@@ -35,6 +35,22 @@ MAX_COUPLING_OVER_RELAXATION = 0.1
 # ran stable (coupling interval 40 and 80, cells of 1 and 1.25 mm, viscosity 0.01 Pa s, 8
 # exchanges per CFD step: numbers up to 0.06), the filter having removed that feedback.
 MAX_BED_COUPLING = 0.008
+# With the filter on, the grains still feel one CFD step late the pore pressure that their own
+# motion builds. The pore pressure coupling number P = 150 (1 - eps)^2 / eps^3 x mu / (rho_p d^2) x
+# dt x w: Ergun's drag rate of the packed bed per unit grain mass over one CFD step, times the share
+# w = 1 - exp(-dt / tau) of a step's change of eps that the filter passes on (tau goes as
+# 1 / viscosity, so P is a function of viscosity x CFD step at a given packing, and in a viscous
+# liquid the filter passes nearly all of it). Measured on the small submerged collapse packed to
+# 0.61, 1 rank, to T = 3 (docs/physics.md, the viscous regime): diverged at 0.73 (50 mPa s, 5e-5 s),
+# 1.5 (10 mPa s, 4e-4 s) and 3.9 (20 mPa s, 4e-4 s); ran at 0.50 (20 mPa s, 1e-4 s, its runout at
+# T = 3 2.5x the converged one), 0.30 and below, and on 1.25 mm cells as on 2.5 mm (10 mPa s,
+# 1e-4 and 1.5e-4 s: runout 0.057 / 0.060 against 0.057 / 0.065), so unlike the bed coupling number
+# without the filter it does not depend on the cell. Refused above MAX; 'auto' keeps it within AUTO,
+# and a plan above AUTO warns: the runout converges from above as the step shrinks; at 10 mPa s the
+# runout at T = 3 was 12 % above the finest step's at 0.15 and equal at 0.04; at 20 mPa s 33 % above
+# at 0.15, 12 % at 0.06 and equal at 0.025. The water presets' 4e-4 s is 0.025.
+MAX_PORE_PRESSURE_COUPLING = 0.5
+AUTO_PORE_PRESSURE_COUPLING = 0.03
 # The densest a bed of monodisperse spheres packs (random close packing): a void fraction
 # floor above 1 - this clips every cell of a settled bed.
 RANDOM_CLOSE_PACKING = 0.64
@@ -159,6 +175,13 @@ def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: f
                         f"CFD step of {dt:.3g} s exceeds {MAX_BED_COUPLING} with the void fraction filter off (the "
                         f"pore pressure feedback of the packed bed grows): {fewer(bed / MAX_BED_COUPLING)}, a larger "
                         "fluid.cell or fluid.void_fraction_relaxation_time unset")
+    pore = pore_pressure_coupling_number(scene, dt)
+    if relax > 0 and pore > MAX_PORE_PRESSURE_COUPLING:
+        problems.append(f"{step_key}: the pore pressure coupling number {pore:.3g} of a CFD step of {dt:.3g} s in a "
+                        f"liquid of {f.water_viscosity:.3g} Pa s exceeds {MAX_PORE_PRESSURE_COUPLING} (the pore "
+                        "pressure that the grains feel one step late grows; measured: diverged from 0.73 up): "
+                        f"{_within_pore_pressure_limit(scene, dt_dem, step_key, MAX_PORE_PRESSURE_COUPLING)} or a "
+                        "less viscous liquid")
     if relax > MAX_RELAXATION_OVER_T * t_unit:
         problems.append(f"fluid.void_fraction_relaxation_time: {relax:.3g} s exceeds {MAX_RELAXATION_OVER_T} x the "
                         f"time unit sqrt(h0 / g) = {t_unit:.3g} s: the fluid would see the grains too late "
@@ -349,7 +372,32 @@ def exchanges_per_cfd_step(scene: Scene, dt_dem: float) -> int:
               capillary_dt(scene) / exchange_dt]
     if void_fraction_relaxation_time(scene) == 0:  # the bed coupling limit holds without the filter
         limits.append(MAX_BED_COUPLING / bed_coupling_number(scene, exchange_dt))
-    return max(1, int(min(limits)))
+    k = max(1, int(min(limits)))
+    while k > 1 and pore_pressure_coupling_number(scene, k * exchange_dt) > AUTO_PORE_PRESSURE_COUPLING:
+        k -= 1
+    return k
+
+
+def pore_pressure_coupling_number(scene: Scene, dt: float) -> float:
+    """Ergun's drag rate of the packed bed per unit grain mass over a CFD step, times the share of the
+    step's change of eps that the void fraction filter passes on, 1 - exp(-dt / tau) (all of it with
+    the filter off): the bed coupling number with the grain size in place of the cell."""
+    tau = void_fraction_relaxation_time(scene)
+    passed = 1.0 - math.exp(-dt / tau) if tau > 0 else 1.0
+    return bed_coupling_number(scene, dt) * (scene.fluid.cell / scene.material.diameter) ** 2 * passed
+
+
+def _within_pore_pressure_limit(scene: Scene, dt_dem: float, step_key: str, limit: float) -> str:
+    """The largest setting of step_key whose CFD step keeps the pore pressure coupling number within limit."""
+    f = scene.fluid
+    if step_key == "fluid.exchanges_per_cfd_step":
+        unit, now = f.coupling_interval * dt_dem, exchanges_per_cfd_step(scene, dt_dem)
+    else:
+        unit, now = dt_dem, f.coupling_interval
+    n = now
+    while n > 1 and pore_pressure_coupling_number(scene, n * unit) > limit:
+        n -= 1
+    return f"{step_key} <= {n}"
 
 
 def bed_coupling_number(scene: Scene, dt: float) -> float:

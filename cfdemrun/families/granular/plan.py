@@ -14,7 +14,8 @@ from cfdemrun import machine, physics
 from cfdemrun.disk import OutputSize, human
 from cfdemrun.errors import SceneError
 
-from .fluid_plan import FluidPlan, exchanges_per_cfd_step, make_fluid_plan, runs_into_water
+from .fluid_plan import (AUTO_PORE_PRESSURE_COUPLING, FluidPlan, exchanges_per_cfd_step, make_fluid_plan,
+                         pore_pressure_coupling_number, runs_into_water)
 from .scene import Scene
 
 # Memory of one LIGGGHTS particle with its neighbour list and contact history, measured on
@@ -392,11 +393,13 @@ def make_plan(scene: Scene, nranks: int = 1, regrid: bool | None = None) -> Plan
 
     if scene.fluid and scene.height_scale > scene.fluid.water_depth and not runs_into_water(scene):
         warnings.append(f"fluid.water_depth: {scene.fluid.water_depth:.3g} m leaves the top of the mass dry")
-    if scene.fluid and scene.fluid.face_drag and not scene.gate.held:
-        # measured on the small submerged collapse: its runout at T = 8 went from 0.45 to 0.10 as the CFD step
-        # went from 8e-4 s to one DEM step, the cell form's stayed within 0.56-0.58 (docs/physics.md)
-        warnings.append("fluid.face_drag: the face form's runout in a flowing bed depends on the CFD step without "
-                        "converging as it shrinks (docs/physics.md, the CFD step in a flowing bed)")
+    if fluid and fluid.void_fraction_relaxation_time > 0:
+        pore = pore_pressure_coupling_number(scene, fluid.dt)
+        if pore > AUTO_PORE_PRESSURE_COUPLING:
+            warnings.append(f"fluid.coupling_interval: the pore pressure coupling number {pore:.2g} of the CFD step "
+                            f"exceeds {AUTO_PORE_PRESSURE_COUPLING}: the runout depends on the step (at 0.15 it was "
+                            "12 % above the converged one at 10 mPa s, 33 % at 20 mPa s; docs/physics.md, the viscous "
+                            "regime)")
 
     return Plan(
         engines=["dem", "cfd"] if fluid else ["dem"],

@@ -146,11 +146,11 @@ class Fluid(Strict):
         description="floor of the void fraction; below the densest packing a cell reaches (about 0.28 "
                     "at 2.5 mm): a floor that clips turns the grains' motion into spurious d(eps)/dt")
     drag: Literal["DiFelice", "SchillerNaumann", "Gidaspow"] = "DiFelice"
-    # Off by default, measured (docs/physics.md, the error budget): in a flowing dense bed the face form's
-    # runout falls without limit as the coupling tightens (the small collapse at T = 8: 0.45 at a CFD step
-    # of 8e-4 s, 0.37 at the presets' 4e-4, 0.10 with an exchange and a CFD step every DEM step), where
-    # the cell form's stays within 0.56-0.58 from 2e-5 to 8e-4 s. The face form is the consistent one in
-    # steady states (a packed bed 0.97 of Ergun, the cell form 0.82; no cell-to-cell drift).
+    # The face form is the consistent one in steady states (a packed bed 0.97 of Ergun, the cell form 0.82; no
+    # cell-to-cell drift), and since its faces keep their own flux's inertia (solver pEqn.H) it converges in
+    # the CFD step as the cell form does (the small collapse at T = 8: 0.535-0.552 from 2e-5 to 8e-4 s, the
+    # cell form's 0.562-0.578; docs/physics.md). The granular scenes keep the cell form until the error
+    # budgets and the headline runs are re-measured in the face form (issue: one consistent coupling).
     face_drag: bool = Field(
         False,
         description="the drag enters the pressure equation at the faces and the cell velocity is the flux's "
