@@ -1,5 +1,6 @@
 """A packed column under still water that is never released stays at rest (real coupled runs of
 the small column of cfdemrun.bench_static, T = 8): grains and pore water keep still, as dry."""
+import pandas as pd
 import pytest
 
 from cfdemrun.families.granular import stages as api
@@ -13,13 +14,18 @@ pytestmark = [needs_liggghts, pytest.mark.engine,
               pytest.mark.skipif(not solver_path().exists(), reason="cfdemSolverVOF not built (make setup)")]
 
 
-@pytest.mark.parametrize("label,sets,nranks", [
-    ("2.5 mm cells", [], 1),
-    ("5 mm cells", ["fluid.cell=0.005"], 1),
-    ("2 ranks", [], 2),
-    ("closed box, no gate", ["geometry.tank_length=0.03"], 1),
+# The last unit of T's largest excess pore pressure allowed [Pa]. On 2 ranks the column packs so
+# that the cell form's velocity carries a net flow through the closed bed (docs/physics.md, how
+# still the cell form holds a bed): its pore pressure grows to 4.5 Pa by T = 8, the Darcy pressure
+# of that flow (2.7e-4 m/s over the bed's height: mu u h0 / k ~ 7 Pa). The closed box is still
+# settling at T = 2 (8.4 Pa), hydrostatic to 0.003 Pa at T = 8.
+@pytest.mark.parametrize("label,sets,nranks,pore_pa", [
+    ("2.5 mm cells", [], 1, 0.1),
+    ("5 mm cells", ["fluid.cell=0.005"], 1, 0.1),
+    ("2 ranks", [], 2, 10.0),
+    ("closed box, no gate", ["geometry.tank_length=0.03"], 1, 0.1),
 ])
-def test_packed_bed_under_still_water_stays_at_rest(tmp_path, label, sets, nranks):
+def test_packed_bed_under_still_water_stays_at_rest(tmp_path, label, sets, nranks, pore_pa):
     result = api.run(static_bed_scene(*sets), tmp_path / "run", np=nranks, progress=False)
     motion = bed_motion(result.path)
     assert motion["T"].max() == pytest.approx(8, abs=0.01)
@@ -28,6 +34,10 @@ def test_packed_bed_under_still_water_stays_at_rest(tmp_path, label, sets, nrank
     assert worst["mean_speed_m_s"] <= MAX_MEAN_SPEED, (label, motion.to_string())
     assert worst["p99_speed_m_s"] <= MAX_P99_SPEED, (label, motion.to_string())
     assert worst["fluid_max_in_bed_m_s"] <= MAX_WATER_SPEED_IN_BED, (label, motion.to_string())
+    # and its pore water is hydrostatic: no excess pressure under or inside the column
+    pore = pd.read_csv(result.path / "pore_pressure.csv")
+    last = pore[pore["T"] >= 7].drop(columns=["t", "T"])
+    assert len(last.columns) == 4 and last.abs().to_numpy().max() < pore_pa, (label, last.abs().max())
     assert result.summary["particles"]["conserved"]
     assert abs(result.summary["fluid"]["water_volume"]["relative_change"]) < 1e-9
     # held behind its gate the column keeps its shape

@@ -115,6 +115,30 @@ def test_regime_numbers_and_fluid_outputs(runs):
     assert json.loads((out / "plan.json").read_text())["fluid"]["gate"] is not None
 
 
+def test_pore_pressure_under_and_inside_the_column_is_written_with_its_extremes(runs):
+    for key in ("serial", "parallel"):
+        res = runs[key]
+        table = pd.read_csv(res.path / "pore_pressure.csv")
+        names = ["floor_0.25l0", "floor_0.5l0", "floor_0.75l0", "inside_0.5l0_0.5h0"]
+        assert list(table.columns) == ["t", "T", *names], key
+        summary = res.summary["pore_pressure"]
+        scale = summary["buoyant_weight_Pa"]  # (2500 - 1000) x 9.81 x 0.015 m
+        assert scale == pytest.approx(220.7, rel=1e-3)
+        # sampled every 0.01 T (at most every CFD step) to the end of the run
+        assert table["T"].iloc[-1] == pytest.approx(res.summary["end_T"], abs=0.02)
+        assert len(table) > 0.8 * res.summary["end_T"] / 0.0103
+        # the water starts at rest: hydrostatic within a few Pa at the first step, as the gate starts to rise
+        assert table[names].iloc[0].abs().max() < 0.05 * scale, (key, table.iloc[0])
+        for name in names:
+            probe = summary["probes"][name]
+            assert probe["extreme_sign"] == ("positive" if probe["extreme_Pa"] > 0 else "negative")
+            assert probe["min_Pa"] <= probe["mean_Pa"] <= probe["max_Pa"]
+            assert abs(probe["extreme_Pa"]) == max(abs(probe["min_Pa"]), abs(probe["max_Pa"]))
+            assert 0 <= probe["extreme_T"] <= res.summary["end_T"] + 0.02
+            # the pore pressure of a collapsing column stays a fraction of its buoyant weight
+            assert abs(probe["mean_Pa"]) < 0.1 * scale and abs(probe["extreme_Pa"]) < scale, (key, name, probe)
+
+
 def test_a_killed_coupled_run_leaves_no_engine_and_resumes_from_its_last_restart(tmp_path, runs):
     """SIGKILL of cfdemrun's whole process group: the solver (in a session of its own) is told its
     parent died and ends; --resume goes on from the newest restart to the uninterrupted run's

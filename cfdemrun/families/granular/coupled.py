@@ -62,6 +62,7 @@ def context(scene: Scene, plan: Plan) -> dict:
         "water_x": list(f.water_x),
         "gauge_points": [pt for gauge in f.gauges for pt in gauge["points"]],
         "gauge_every_steps": f.gauge_every_steps,
+        "pore_probe_points": [probe["point"] for probe in f.pore_probes],
         "end_time": f.end_time,
         "dt_cfd": f.dt,
         "write_interval": f.write_interval,

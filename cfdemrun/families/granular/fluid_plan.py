@@ -110,6 +110,7 @@ class FluidPlan:
     water_x: tuple[float, float] = (0.0, 0.0)
     gauges: list[dict] = field(default_factory=list)
     gauge_every_steps: int = 1
+    pore_probes: list[dict] = field(default_factory=list)
 
 
 def _whole_cells(length: float, cell: float) -> int | None:
@@ -234,6 +235,7 @@ def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: f
         water_x=water_x,
         gauges=[gauge_column(scene, x, nz) for x in f.gauges_x],
         gauge_every_steps=max(1, int(round(f.gauge_every_T * t_unit / dt))),
+        pore_probes=pore_pressure_probes(scene),
     )
 
 
@@ -286,6 +288,25 @@ def _gauge_problems(scene: Scene, span: tuple[float, float]) -> list[str]:
         elif float(floor_height(scene, np.array([x]))[0]) >= f.water_depth:
             problems.append(f"fluid.gauges_x: a gauge at x = {x:.4g} m stands on the incline above the still water")
     return problems
+
+
+def pore_pressure_probes(scene: Scene) -> list[dict]:
+    """Where a submerged collapse's pore pressure is probed: the cell centres on the floor under the
+    column at a quarter, half and three quarters of its length, and at the middle of the column. A
+    slide's floor is the staircase of the incline, a column that runs into water stands dry: none."""
+    g, cell = scene.geometry, scene.fluid.cell
+    if g.kind != "collapse" or runs_into_water(scene):
+        return []
+
+    def centre(length: float) -> float:
+        return (math.floor(length / cell + 1e-9) + 0.5) * cell
+
+    y = 0.5 * g.width
+    probes = [{"name": f"floor_{q:g}l0", "point": (centre(q * g.column_length), y, 0.5 * cell)}
+              for q in (0.25, 0.5, 0.75)]
+    probes.append({"name": "inside_0.5l0_0.5h0", "point": (centre(0.5 * g.column_length), y,
+                                                           centre(0.5 * g.column_height))})
+    return probes
 
 
 def gauge_column(scene: Scene, x: float, nz: int) -> dict:

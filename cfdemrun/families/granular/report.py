@@ -23,6 +23,7 @@ from .fluid_report import report_fluid
 from .plan import Plan
 from .scene import Scene
 from .shape import floor_height
+from .pore_pressure import pore_pressure_plot, pore_pressure_summary, pore_pressure_table
 from .waves import wave_summary, waves_plot
 
 STATIC_SPEED_FRACTION = 0.01  # of sqrt(g h0): slower cells count as static (non-yielded)
@@ -170,6 +171,13 @@ def report(scene: Scene, plan: Plan, out: Path, status: dict):
             waves_plot(out / "waves.png", tables["waves"], w, t_unit,
                        f"{scene.name}: h0 = {1e3 * w['water_depth_m']:.3g} mm, Fr_f = {w['froude_front']:.2f}, "
                        f"A/h0 = {w['A_over_h0']:.2f} (piston bore {w['A_over_h0_piston_bore']:.2f})")
+    if scene.fluid and plan.fluid.pore_probes:
+        tables["pore_pressure"] = pore_pressure_table(scene, plan, out)
+        tables["pore_pressure"].to_csv(out / "pore_pressure.csv", index=False)
+        summary["pore_pressure"] = pore_pressure_summary(scene, plan, tables["pore_pressure"])
+        if scene.outputs.plots:
+            pore_pressure_plot(out / "pore_pressure.png", tables["pore_pressure"], summary["pore_pressure"],
+                               f"{scene.name}: excess pore pressure, packed {summary['initial_packing_fraction']:.3f}")
     return Result(out, summary, tables)
 
 

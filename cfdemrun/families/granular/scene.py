@@ -124,7 +124,7 @@ class Fluid(Strict):
     gauges_x: list[float] = Field(
         default_factory=list, description="x of the water-level gauges [m]: waves.csv, the leading wave at each "
                                           "(amplitude, arrival, length) and the grains' front Froude number")
-    gauge_every_T: float = Field(0.01, gt=0, le=1, description="sampling of the gauges [T] (at least every CFD step)")
+    gauge_every_T: float = Field(0.01, gt=0, le=1, description="sampling of the wave gauges and the pore pressure probes [T] (at least every CFD step)")
     tank_height: float = Field(0.1, gt=0, description="height of the CFD box, open to the atmosphere on top [m]")
     water_density: float = Field(1000.0, gt=0, description="[kg/m3]")
     water_viscosity: float = Field(1e-3, gt=0, description="dynamic viscosity [Pa s]")
