@@ -196,7 +196,7 @@ def test_cfd_cells_follow_the_dem_slabs_so_each_rank_couples_its_own_grains():
 
 
 def test_submerged_presets_use_the_cell_form_and_name_it():
-    # the cell form: converged in the CFD step in a flowing bed, where the face form is not (docs/physics.md)
+    # the cell form until the budgets are re-run in the face form, which now converges too (docs/physics.md)
     for kind in ("collapse", "slide"):
         plan = make_plan(submerged(kind), 2)
         assert plan.fluid.models["drag_form"] == "cell"
