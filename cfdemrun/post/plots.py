@@ -114,6 +114,20 @@ def fluid_velocity_plot(path: Path, grid: pd.DataFrame, cell: float, grains: pd.
     _finish_xz(fig, ax, sc, "|u| water [m/s]", title, path)
 
 
+def finish_time_series(fig, ax, path: Path, ylabel: str, title: str, xlabel: str = r"$T = t / \sqrt{H_0 / g}$",
+                       legend_loc: str = "best") -> None:
+    """Curves against T about a zero line: labels, grid, legend, title, save and close."""
+    ax.axhline(0, color="k", lw=0.6)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc=legend_loc)
+    ax.set_title(title, fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
 def runout_compare_plot(path: Path, curves: list[tuple[str, pd.DataFrame]], ylabel: str) -> None:
     """Runout against T of several runs on the same axes (dry vs submerged, frictions...)."""
     fig, ax = plt.subplots(figsize=(6, 4))

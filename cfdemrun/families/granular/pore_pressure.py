@@ -68,19 +68,11 @@ def pore_pressure_summary(scene: Scene, plan: Plan, table: pd.DataFrame) -> dict
 
 
 def pore_pressure_plot(path: Path, table: pd.DataFrame, summary: dict, title: str) -> None:
-    from cfdemrun.post.plots import plt
+    from cfdemrun.post.plots import finish_time_series, plt
 
     fig, ax = plt.subplots(figsize=(6.5, 3.8))
     scale = summary["buoyant_weight_Pa"]
     for name, probe in summary["probes"].items():
         ax.plot(table["T"], table[name] / scale, lw=1.1,
                 label=f"{name} (x = {1e3 * probe['x_m']:.3g} mm, z = {1e3 * probe['z_m']:.3g} mm)")
-    ax.axhline(0, color="k", lw=0.6)
-    ax.set_xlabel(r"$T = t / \sqrt{H_0 / g}$")
-    ax.set_ylabel(r"excess pore pressure / $(\rho_p - \rho_w) g H_0$")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, loc="best")
-    ax.set_title(title, fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    finish_time_series(fig, ax, path, r"excess pore pressure / $(\rho_p - \rho_w) g H_0$", title)

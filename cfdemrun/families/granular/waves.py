@@ -135,7 +135,7 @@ def _speed(gauges: list[dict], key: str) -> float:
 
 
 def waves_plot(path: Path, levels: pd.DataFrame, summary: dict, t_unit: float, title: str) -> None:
-    from cfdemrun.post.plots import plt
+    from cfdemrun.post.plots import finish_time_series, plt
 
     h0 = summary["water_depth_m"]
     fig, ax = plt.subplots(figsize=(6.5, 3.8))
@@ -145,12 +145,5 @@ def waves_plot(path: Path, levels: pd.DataFrame, summary: dict, t_unit: float, t
         if "crest_s" in gauge:
             ax.plot(gauge["crest_s"] / t_unit, gauge["A_over_h0"], "v",
                     color=line.get_color(), ms=6)
-    ax.axhline(0, color="k", lw=0.6)
-    ax.set_xlabel(r"$T = t / \sqrt{H_0 / g}$ (column height)")
-    ax.set_ylabel(r"$\eta / h_0$ (water level above still water)")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, loc="upper right")
-    ax.set_title(title, fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
+    finish_time_series(fig, ax, path, r"$\eta / h_0$ (water level above still water)", title,
+                       xlabel=r"$T = t / \sqrt{H_0 / g}$ (column height)", legend_loc="upper right")
