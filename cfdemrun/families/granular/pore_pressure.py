@@ -47,8 +47,7 @@ def pore_pressure_summary(scene: Scene, plan: Plan, table: pd.DataFrame) -> dict
     scale they compare with is the column's buoyant weight per area."""
     f, m = scene.fluid, scene.material
     scale = (m.density - f.water_density) * G * scene.geometry.column_height
-    per_T = len(table) / max(float(table["T"].iloc[-1] - table["T"].iloc[0]), 1e-12)
-    window = max(1, int(round(SMOOTHING_T * per_T)))
+    window = _window(table)
     probes = {}
     for probe in plan.fluid.pore_probes:
         values = table[probe["name"]].rolling(window, center=True, min_periods=1).mean().to_numpy()
@@ -67,12 +66,21 @@ def pore_pressure_summary(scene: Scene, plan: Plan, table: pd.DataFrame) -> dict
             "smoothing_T": SMOOTHING_T, "probes": probes}
 
 
+def _window(table: pd.DataFrame) -> int:
+    """SMOOTHING_T in samples."""
+    per_T = len(table) / max(float(table["T"].iloc[-1] - table["T"].iloc[0]), 1e-12)
+    return max(1, int(round(SMOOTHING_T * per_T)))
+
+
 def pore_pressure_plot(path: Path, table: pd.DataFrame, summary: dict, title: str) -> None:
     from cfdemrun.post.plots import finish_time_series, plt
 
     fig, ax = plt.subplots(figsize=(6.5, 3.8))
     scale = summary["buoyant_weight_Pa"]
+    window = _window(table)
     for name, probe in summary["probes"].items():
-        ax.plot(table["T"], table[name] / scale, lw=1.1,
-                label=f"{name} (x = {1e3 * probe['x_m']:.3g} mm, z = {1e3 * probe['z_m']:.3g} mm)")
+        raw, = ax.plot(table["T"], table[name] / scale, lw=0.5, alpha=0.3)
+        ax.plot(table["T"], table[name].rolling(window, center=True, min_periods=1).mean() / scale, lw=1.4,
+                color=raw.get_color(), label=f"{name} (x = {1e3 * probe['x_m']:.3g} mm, z = {1e3 * probe['z_m']:.3g} mm)")
+    title += f"; thick: running mean over {SMOOTHING_T:g} T"
     finish_time_series(fig, ax, path, r"excess pore pressure / $(\rho_p - \rho_w) g H_0$", title)
