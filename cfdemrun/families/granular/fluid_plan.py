@@ -393,10 +393,7 @@ def exchanges_per_cfd_step(scene: Scene, dt_dem: float) -> int:
               capillary_dt(scene) / exchange_dt]
     if void_fraction_relaxation_time(scene) == 0:  # the bed coupling limit holds without the filter
         limits.append(MAX_BED_COUPLING / bed_coupling_number(scene, exchange_dt))
-    k = max(1, int(min(limits)))
-    while k > 1 and pore_pressure_coupling_number(scene, k * exchange_dt) > AUTO_PORE_PRESSURE_COUPLING:
-        k -= 1
-    return k
+    return _largest_within(scene, exchange_dt, max(1, int(min(limits))), AUTO_PORE_PRESSURE_COUPLING)
 
 
 def pore_pressure_coupling_number(scene: Scene, dt: float) -> float:
@@ -415,10 +412,15 @@ def _within_pore_pressure_limit(scene: Scene, dt_dem: float, step_key: str, limi
         unit, now = f.coupling_interval * dt_dem, exchanges_per_cfd_step(scene, dt_dem)
     else:
         unit, now = dt_dem, f.coupling_interval
-    n = now
+    return f"{step_key} <= {_largest_within(scene, unit, now, limit)}"
+
+
+def _largest_within(scene: Scene, unit: float, n: int, limit: float) -> int:
+    """The largest whole number of units, from n down to 1, whose CFD step keeps the pore pressure
+    coupling number within limit (1 if none does)."""
     while n > 1 and pore_pressure_coupling_number(scene, n * unit) > limit:
         n -= 1
-    return f"{step_key} <= {n}"
+    return n
 
 
 def bed_coupling_number(scene: Scene, dt: float) -> float:

@@ -50,7 +50,7 @@ def pore_pressure_summary(scene: Scene, plan: Plan, table: pd.DataFrame) -> dict
     window = _window(table)
     probes = {}
     for probe in plan.fluid.pore_probes:
-        values = table[probe["name"]].rolling(window, center=True, min_periods=1).mean().to_numpy()
+        values = _running_mean(table, probe["name"], window).to_numpy()
         hi, lo = int(np.argmax(values)), int(np.argmin(values))
         k = hi if abs(values[hi]) >= abs(values[lo]) else lo
         probes[probe["name"]] = {
@@ -72,6 +72,10 @@ def _window(table: pd.DataFrame) -> int:
     return max(1, int(round(SMOOTHING_T * per_T)))
 
 
+def _running_mean(table: pd.DataFrame, name: str, window: int) -> pd.Series:
+    return table[name].rolling(window, center=True, min_periods=1).mean()
+
+
 def pore_pressure_plot(path: Path, table: pd.DataFrame, summary: dict, title: str) -> None:
     from cfdemrun.post.plots import finish_time_series, plt
 
@@ -80,7 +84,7 @@ def pore_pressure_plot(path: Path, table: pd.DataFrame, summary: dict, title: st
     window = _window(table)
     for name, probe in summary["probes"].items():
         raw, = ax.plot(table["T"], table[name] / scale, lw=0.5, alpha=0.3)
-        ax.plot(table["T"], table[name].rolling(window, center=True, min_periods=1).mean() / scale, lw=1.4,
+        ax.plot(table["T"], _running_mean(table, name, window) / scale, lw=1.4,
                 color=raw.get_color(), label=f"{name} (x = {1e3 * probe['x_m']:.3g} mm, z = {1e3 * probe['z_m']:.3g} mm)")
     title += f"; thick: running mean over {SMOOTHING_T:g} T"
     finish_time_series(fig, ax, path, r"excess pore pressure / $(\rho_p - \rho_w) g H_0$", title)
