@@ -29,8 +29,11 @@ from cfdemrun.scenefile import apply_sets
 from small_scenes import TINY, as_sets, engines_under, needs_liggghts, start_interruptible, wait_until
 
 TINY_SETS = [a for s in as_sets(TINY) for a in ("--set", s)]
-# The tiny collapse to T = 4: a release of ~6 s with a restart every T = 1, to stop in the middle
-LONGER = TINY_SETS + ["--set", "end_T=4"]
+# The tiny collapse to T = 16, a restart every T = 1, to stop in the middle: on idle cores its release
+# takes 0.38 s per T, and LIGGGHTS, sent SIGTERM, runs on for 2.0 s to its next output step. A killed
+# run to T = 4 once finished its whole release in that time (CI, stop 46), so the 15 T left after the
+# first restart (5.7 s) keep the stop inside the release with a margin of almost 3.
+LONGER = TINY_SETS + ["--set", "end_T=16"]
 def cli(out: Path, *args: str, np: int = 1) -> list[str]:
     return [sys.executable, "-m", "cfdemrun.cli", "collapse", "--out", str(out), "--np", str(np), *args]
 
@@ -373,6 +376,7 @@ def test_a_signal_stops_every_engine_and_resume_finishes_the_run(tmp_path, sig, 
     status = json.loads((out / "status.json").read_text())
     assert status["state"] == "interrupted" and status["signal"] == signal.Signals(sig).name
     assert claims.holder(out) is None and claims.recorded(out) == {}  # released, nothing to take over
+    assert not list(out.glob("restart_forced_*")), "LIGGGHTS's own restart on the signal was left"
 
     res = subprocess.run(cli(out, *LONGER, "--resume"), capture_output=True, text=True, timeout=300)
     assert res.returncode == 0, res.stderr
@@ -382,9 +386,9 @@ def test_a_signal_stops_every_engine_and_resume_finishes_the_run(tmp_path, sig, 
 
 
 @pytest.fixture(scope="module")
-def alone_to_T4(tmp_path_factory):
-    """The tiny collapse to T = 4 run uninterrupted: what a killed and resumed one must give."""
-    out = tmp_path_factory.mktemp("alone_to_T4") / "run"
+def alone_to_T16(tmp_path_factory):
+    """The tiny collapse to T = 16 run uninterrupted: what a killed and resumed one must give."""
+    out = tmp_path_factory.mktemp("alone_to_T16") / "run"
     subprocess.run(cli(out, *LONGER), capture_output=True, text=True, timeout=300, check=True)
     return out
 
@@ -392,7 +396,7 @@ def alone_to_T4(tmp_path_factory):
 @needs_liggghts
 @pytest.mark.engine
 @pytest.mark.parametrize("whom", ["cfdemrun alone", "its process group"])
-def test_the_engines_of_a_killed_run_end_within_10_s_and_resume_finishes_it(tmp_path, alone_to_T4, whom):
+def test_the_engines_of_a_killed_run_end_within_10_s_and_resume_finishes_it(tmp_path, alone_to_T16, whom):
     out = tmp_path / "run"
     proc = start_interruptible(cli(out, *LONGER))  # a session of its own: its group is its PID
     try:
@@ -408,12 +412,13 @@ def test_the_engines_of_a_killed_run_end_within_10_s_and_resume_finishes_it(tmp_
     assert res.returncode == 0, res.stderr
     assert "taking over the claim of PID" in res.stderr
     assert list(out.glob("log.release.until_*")), "the release went on from its restart"
-    assert summary(out) == summary(alone_to_T4)  # a DEM restart is exact
+    assert not list(out.glob("restart_forced_*")), "the orphaned LIGGGHTS's own restart was left"
+    assert summary(out) == summary(alone_to_T16)  # a DEM restart is exact
 
 
 @needs_liggghts
 @pytest.mark.engine
-def test_a_rank_killed_under_a_live_run_is_one_line_naming_the_signal_and_resume_finishes_it(tmp_path, alone_to_T4):
+def test_a_rank_killed_under_a_live_run_is_one_line_naming_the_signal_and_resume_finishes_it(tmp_path, alone_to_T16):
     """kill -9 of one LIGGGHTS rank (as the out-of-memory killer does): mpirun stops the other."""
     out = tmp_path / "run"
     args = cli(out, *LONGER, np=2)

@@ -66,12 +66,16 @@ def _run(scene: Scene, plan: Plan, out: Path, force: bool, resume: bool, progres
     status = claim_directory(scene, out, force, resume)
     (out / "plan.json").write_text(json.dumps(plan.to_dict(), indent=2))
     status.setdefault("wall_time_s", {})
-    if "cfd" in plan.engines:
-        _settle(scene, plan, out, status, progress)
-        _run_coupled(scene, plan, out, status, progress)
-    elif "dem" in plan.engines:
-        _settle(scene, plan, out, status, progress)
-        _run_dem(scene, plan, out, status, progress)
+    _drop_forced_restarts(out)  # an earlier part's, killed with no cfdemrun left to drop them
+    try:
+        if "cfd" in plan.engines:
+            _settle(scene, plan, out, status, progress)
+            _run_coupled(scene, plan, out, status, progress)
+        elif "dem" in plan.engines:
+            _settle(scene, plan, out, status, progress)
+            _run_dem(scene, plan, out, status, progress)
+    finally:
+        _drop_forced_restarts(out)
     t_post = time.monotonic()
     result = report(scene, plan, out, status)
     status["wall_time_s"]["post"] = time.monotonic() - t_post
@@ -80,6 +84,15 @@ def _run(scene: Scene, plan: Plan, out: Path, force: bool, resume: bool, progres
     result.summary["timings_s"] = status["wall_time_s"]
     (out / "summary.json").write_text(json.dumps(result.summary, indent=2))
     return result
+
+
+def _drop_forced_restarts(out: Path) -> None:
+    """LIGGGHTS answers its first SIGINT/SIGTERM by writing a restart of its own at its next
+    output step (restart_forced_liggghts_<step>.data, as large as the grains' state) and ending
+    there, 2.0 s later on the tiny collapse. A resume goes on from the release restarts its log
+    reports complete, never from these, so they are nobody's output."""
+    for forced in out.glob("restart_forced_liggghts_*.data"):
+        forced.unlink(missing_ok=True)
 
 
 def _max_kinetic_energy(scene: Scene, plan: Plan) -> float:
