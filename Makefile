@@ -42,10 +42,11 @@ demo: setup
 
 # The import layers (pyproject.toml [tool.importlinter]) first: an upward import fails the suite.
 # The Slurm tests start their own one-node cluster from Debian's slurm-wlm (installed here).
+# The 25 slowest tests are listed at the end: the suite must keep within 25 minutes on 2 cores.
 test: setup
 	@bash scripts/local_slurm.sh install
 	@$(VENV)/bin/lint-imports
-	@$(VENV)/bin/python -m pytest -q -ra
+	@$(VENV)/bin/python -m pytest -q -ra --durations=25
 
 bench: setup
 	@$(VENV)/bin/cfdemrun bench collapse

@@ -14,6 +14,8 @@ pytestmark = [needs_liggghts, pytest.mark.engine,
               pytest.mark.skipif(not solver_path().exists(), reason="cfdemSolverVOF not built (make setup)")]
 
 
+# The presets' mesh, serial and on 2 ranks; the 5 mm cells and the closed box are `validate --full`'s
+# (case static_bed), to keep the suite within its time.
 # The last unit of T's largest excess pore pressure allowed [Pa]. On 2 ranks the column packs so
 # that the cell form's velocity carries a net flow through the closed bed (docs/physics.md, how
 # still the cell form holds a bed): its pore pressure grows to 4.5 Pa by T = 8, the Darcy pressure
@@ -21,9 +23,7 @@ pytestmark = [needs_liggghts, pytest.mark.engine,
 # settling at T = 2 (8.4 Pa), hydrostatic to 0.003 Pa at T = 8.
 @pytest.mark.parametrize("label,sets,nranks,pore_pa", [
     ("2.5 mm cells", [], 1, 0.1),
-    ("5 mm cells", ["fluid.cell=0.005"], 1, 0.1),
     ("2 ranks", [], 2, 10.0),
-    ("closed box, no gate", ["geometry.tank_length=0.03"], 1, 0.1),
 ])
 def test_packed_bed_under_still_water_stays_at_rest(tmp_path, label, sets, nranks, pore_pa):
     result = api.run(static_bed_scene(*sets), tmp_path / "run", np=nranks, progress=False)

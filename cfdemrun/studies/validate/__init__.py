@@ -29,6 +29,7 @@ from .fluidisation import ergun, fluidisation, wen_yu_umf
 from .hindered_settling import hindered_settling
 from .impulse_wave import impulse_wave
 from .report import _write_reports
+from .static_bed import static_bed
 from .still_water import still_water
 from .submerged_collapse import submerged_collapse
 from .submerged_conservation import submerged_conservation
@@ -58,6 +59,8 @@ REGISTRY = [
          "runout against the published law and the dry one, time of rest", submerged_collapse, quick=False),
     Case("submerged_slide", "submerged slide (cfdemSolverVOF) and the same slide dry, until at rest: runout "
          "against the dry one, time of rest, regime", submerged_slide, quick=False),
+    Case("static_bed", "a packed column held under still water (cfdemSolverVOF) on 5 mm cells and filling a closed "
+         "box: grains and water at rest, hydrostatic pore pressure, both kept", static_bed, quick=False),
     Case("submerged_conservation", "submerged collapse (cfdemSolverVOF): grains and water volume kept, its regime "
          "numbers",
          submerged_conservation),
