@@ -32,6 +32,8 @@ GRANULAR = [
     ("collapse --set numerics.rayleigh_fraction=5", "numerics.rayleigh_fraction"),
     ("collapse --set numerics.settle_time=-1", "numerics.settle_time"),
     ("collapse --set numerics.seed=0", "numerics.seed"),
+    ("collapse --set numerics.packing=0.55", "numerics.packing: 0.55 is beyond what settling reaches"),
+    ("collapse --set numerics.packing=0.6 --set numerics.settle_friction=0.1", "numerics.packing"),
     ("collapse --set end_T=-1", "end_T"),
     ("collapse --set end_T=banana", "end_T"),
     ("collapse --set end_T=4 --set outputs.profiles_T=[0,100]", "outputs.profiles_T"),

@@ -76,7 +76,7 @@ def render_settle(scene: Scene, plan: Plan, case: Path) -> Path:
         "trim_height": plan.trim_height,
         "restart_out": "restart/settle.restart",
     }
-    mu = scene.numerics.settle_friction
+    mu = plan.settle_friction
     ctx["release_friction_matrix"] = ctx["friction_matrix"] if mu is not None else ""
     if mu is not None:
         ctx["friction_matrix"] = _matrix(mu, mu, mu)

@@ -16,6 +16,8 @@ from cfdemrun.errors import SceneError
 
 from .fluid_plan import (AUTO_PORE_PRESSURE_COUPLING, FluidPlan, exchanges_per_cfd_step, make_fluid_plan,
                          pore_pressure_coupling_number, runs_into_water)
+from .packing import preparation, settle_friction
+from .packing import problems as packing_problems
 from .scene import Scene
 
 # Memory of one LIGGGHTS particle with its neighbour list and contact history, measured on
@@ -92,6 +94,8 @@ class Plan:
     fluid: FluidPlan | None = None
     warnings: list[str] = field(default_factory=list)
     regrid: bool = False  # a dry release re-chooses its processor grid at every restart (stages.py)
+    settle_friction: float | None = None  # every contact's while the mass settles (None: the material's)
+    preparation: str = ""  # how the mass is packed, in words (packing.py)
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -176,6 +180,7 @@ class Plan:
                      ("models", ", ".join(f"{k.replace('_', ' ')} {v}" for k, v in f.models.items()
                                           if not isinstance(v, bool))),
                      ("averaging", _averaging(f.averaging, f.models["void_fraction"]))]
+        rows.append(("packing", self.preparation))
         rows.append(("memory", f"~{self.memory_mb:.0f} MB for the particles"))
         wall = self.estimated_wall_s()
         rows.append(("wall time", ("at most " if self.rest.get("stop") else "")
@@ -436,6 +441,8 @@ def make_plan(scene: Scene, nranks: int = 1, regrid: bool | None = None) -> Plan
         fluid=fluid,
         warnings=warnings,
         regrid=fluid is None and nranks > 1 and (nranks >= REGRID_MIN_RANKS if regrid is None else regrid),
+        settle_friction=settle_friction(scene),
+        preparation=preparation(scene),
     )
 
 
@@ -504,7 +511,7 @@ def check_scene(scene: Scene, nranks: int) -> None:
     """Cross-field checks that pydantic's per-field ranges cannot express."""
     m, g, num = scene.material, scene.geometry, scene.numerics
     d = m.diameter
-    problems = []
+    problems = packing_problems(scene)
     if nranks < 1 or nranks > 1024:
         problems.append(f"np: {nranks} must lie in [1, 1024]")
     t_r = physics.rayleigh_time(d, m.density, m.youngs_modulus, m.poisson_ratio)

@@ -20,6 +20,7 @@ from cfdemrun.rundir import Result
 
 from .fluid_case import CFD_DIR
 from .fluid_report import report_fluid
+from .packing import interior_fraction
 from .plan import Plan
 from .scene import Scene
 from .shape import floor_height
@@ -117,6 +118,9 @@ def report(scene: Scene, plan: Plan, out: Path, status: dict):
         "width_m": g.width,
         "particles": {"initial": n0, "final": n_end, "conserved": n0 == n_end},
         "initial_packing_fraction": n0 * physics.sphere_volume(d) / (area0 * g.width),
+        "packing": {"requested": scene.numerics.packing,
+                    "interior": interior_fraction(scene, first["x"], first["y"], first["z"], plan.trim_height + d / 2),
+                    "preparation": plan.preparation},
         "initial_height_m": float(np.nanmax(top0)),
         "h0_m": h0,
         "aspect_ratio": h0 / l0,

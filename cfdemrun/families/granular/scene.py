@@ -78,6 +78,11 @@ class Numerics(Strict):
     fill_excess: float = Field(1.12, ge=1.0, le=2.0, description="particles inserted / particles kept after trimming the top")
     expected_packing: float = Field(0.6, gt=0.3, lt=0.74, description="settled solid fraction used to size the insertion")
     settle_time: float = Field(0.2, gt=0, description="settling stage duration [s]")
+    packing: float | None = Field(
+        None, gt=0.3, lt=0.74,
+        description="solid fraction the mass is to settle to, in its interior (2 d inside its walls, floor and "
+        "top); reached by the sliding friction while settling that packing.CALIBRATION gives (0.570-0.652 with "
+        "the presets' beads); None: as settle_friction leaves it")
     settle_friction: float | None = Field(
         None, ge=0, le=1.0,
         description="sliding friction of every contact while the column settles (None: the material's); "
