@@ -247,7 +247,8 @@ def _command() -> str:
     """The command line as typed: 'cfdemrun collapse --out runs/x' (also under python -m)."""
     argv = sys.argv or [""]
     first = Path(argv[0])
-    if first.name == "cfdemrun" or (first.parent.name == "cfdemrun" and first.name in ("cli.py", "__main__.py")):
+    if first.name == "cfdemrun" or (first.name == "__main__.py" and "cfdemrun" in (first.parent.name,
+                                                                                  first.parent.parent.name)):
         argv = ["cfdemrun", *argv[1:]]
     return " ".join(shlex.quote(a) for a in argv)
 

@@ -1,0 +1,4 @@
+"""python -m cfdemrun.cli: the command line."""
+from cfdemrun.cli import main
+
+main()

@@ -1,0 +1,163 @@
+"""The scene commands: collapse, slide, dambreak, settle, suspension, and run (a scene file of any family)."""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import click
+
+from cfdemrun.errors import SceneError
+from cfdemrun.scenefile import apply_sets
+
+from .common import RunOptions, _fail, _plan_and_run, _preset, _refuse_if_held, common_options, main
+
+
+submerged_option = click.option(
+    "--submerged", is_flag=True,
+    help="under water with air above: coupled CFD-DEM with cfdemSolverVOF (thesis 4.4.2 / 4.4.3)")
+
+
+into_water_option = click.option(
+    "--into-water", is_flag=True,
+    help="dry grains running into water ahead of them (air above): coupled CFD-DEM, the impulse wave at gauges")
+
+
+def _wet_preset(kind: str, submerged: bool, into_water: bool) -> dict:
+    if submerged and into_water:
+        _fail(SceneError(["--submerged, --into-water: choose one (under water, or running into it)"]))
+    return _preset(f"{kind}_submerged" if submerged else f"{kind}_into_water" if into_water else kind)
+
+
+def _execute(data: dict, opts: RunOptions):
+    result = _plan_and_run(lambda: apply_sets(data, list(opts.sets)), "granular", opts)
+    if result is None:
+        return
+    s = result.summary
+    click.echo(f"results: {result.path}")
+    click.echo("  summary.json, runout.csv/.png, profiles.csv/.png, velocity_T*.png, forces_T*.png, vtk/")
+    click.echo(f"  final runout {s['final_runout']:.3f}, final height / h0 {s['final_height_ratio']:.3f}, "
+               f"{s['particles']['final']} particles, wall time {sum(s['timings_s'].values()):.0f} s")
+    rest = s["rest"]
+    if rest["at_rest"]:
+        click.echo(f"  at rest from T = {rest['time_of_rest_T']:.1f}"
+                   + (f" (stopped at T = {rest['detected_T']:.1f})" if rest["stopped_at_rest"] else ""))
+    else:
+        click.echo(f"  not at rest at T = {s['end_T']:.1f}" + (" (the cap rest.max_T)" if rest["cap_reached"] else ""))
+    if "fluid" in s:
+        click.echo("  fluid: water_surface.csv/surfaces.png, fluid_velocity.csv/fluid_velocity_T*.png, cfd/ "
+                   f"(OpenFOAM case); water volume change {s['fluid']['water_volume'].get('relative_change', 0):.1e}, "
+                   f"St {s['regime']['St']:.2f}, r {s['regime']['r']:.2f} ({s['regime']['regime']})")
+    if "waves" in s:
+        w = s["waves"]
+        click.echo(f"  waves: waves.csv/waves.png; front Froude number Fr_f {w['froude_front']:.2f}, leading wave "
+                   f"A/h0 {w['A_over_h0']:.2f} at x = {w['headline_gauge_x_m'] or math.nan:.3g} m ({w['wave_kind']}; the piston's "
+                   f"bore {w['A_over_h0_piston_bore']:.2f}), arrival speed {w['arrival_speed_m_s']:.3g} m/s")
+
+
+@main.command()
+@submerged_option
+@into_water_option
+@common_options
+def collapse(submerged, into_water, opts):
+    """Granular column collapse: dry (thesis 2.4.1, DEM only), --submerged (4.4.2, CFD-DEM) or --into-water
+    (a dry column collapsing into a water layer: the impulse wave)."""
+    _execute(_wet_preset("collapse", submerged, into_water), opts)
+
+
+@main.command()
+@submerged_option
+@into_water_option
+@common_options
+def slide(submerged, into_water, opts):
+    """Granular slide down a 45 degree incline: dry (2.4.2, DEM only), --submerged (4.4.3, CFD-DEM) or
+    --into-water (Pilvar et al.'s transitional slide: the still-water line below the mass)."""
+    _execute(_wet_preset("slide", submerged, into_water), opts)
+
+
+@main.command("run")
+@click.argument("scene_file", type=click.Path(dir_okay=False, path_type=Path))
+@common_options
+def run_file(scene_file, opts):
+    """Run a scene of any family from a YAML file: a full scene, or 'preset: NAME' plus overrides
+    (presets: collapse, collapse_submerged, collapse_into_water, slide, slide_submerged,
+    slide_into_water, dambreak, settle, suspension);
+    'family: granular | dambreak | bead' where a full scene needs it."""
+    try:
+        if not opts.dry_run:
+            _refuse_if_held(opts.out)
+        from cfdemrun.pipeline import headline, load_scene_file
+
+        family, data = load_scene_file(scene_file)
+    except SceneError as exc:
+        _fail(exc)
+    if family.name == "granular":
+        _execute(data, opts)
+        return
+    result = _plan_and_run(lambda: apply_sets(data, list(opts.sets)), family.name, opts)
+    if result is None:
+        return
+    click.echo(f"results: {result.path}")
+    click.echo("  " + ", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}"
+                                for k, v in headline(family, result.summary).items() if v is not None))
+
+
+@main.command()
+@click.option("--cell", type=float, default=None, help="uniform cell size [m] (default 0.01; mesh study 0.015/0.01/0.005)")
+@click.option("--2d/--3d", "two_d", default=None, help="one cell thick (default) or the 0.15 m wide tank")
+@common_options
+def dambreak(cell, two_d, opts):
+    """Dam break of Lobovsky et al. 2014 (SCENES.md scene 3): interFoam VOF only, no DEM."""
+    def make_data():
+        data = apply_sets({}, list(opts.sets))
+        if cell is not None:
+            data.setdefault("mesh", {})["cell"] = cell
+        if two_d is not None:
+            data.setdefault("tank", {})["dims"] = "2d" if two_d else "3d"
+        return data
+
+    result = _plan_and_run(make_data, "dambreak", opts)
+    if result is None:
+        return
+    s, s1 = result.summary, result.summary["pressure"]["S1"]
+    click.echo(f"results: {result.path}")
+    click.echo("  summary.json, pressure/water_levels/front/profiles/volume .csv and .png")
+    click.echo(f"  sensor 1 peak p/(rho g H) {s1['peak_pstar']:.2f} at T = {s1['peak_T']:.2f}"
+               + (f" (Lobovsky band {s1['band_2.5_97.5'][0]:.2f}-{s1['band_2.5_97.5'][1]:.2f})"
+                  if "band_2.5_97.5" in s1 else ""))
+    click.echo(f"  water volume error {s['volume']['max_rel_error']:.1e}, {s['cells']} cells, "
+               f"wall time {s['wall_time_s']:.0f} s")
+
+
+def _run_bead(name: str, opts: RunOptions):
+    return _plan_and_run(lambda: apply_sets({"name": name}, list(opts.sets)), "bead", opts)
+
+
+@main.command()
+@common_options
+def settle(opts):
+    """One glass bead falling from air into water (thesis 4.4.1): coupled cfdemSolverVOF, against
+    the single-sphere equation of motion."""
+    result = _run_bead("settle", opts)
+    if result is None:
+        return
+    s = result.summary
+    click.echo(f"results: {result.path}")
+    click.echo("  summary.json, trajectory.csv, trajectory.png, postProcessing/timing.dat")
+    click.echo(f"  terminal velocity {s['terminal_velocity_measured_m_s'] * 1e3:.2f} mm/s, "
+               f"{s['drag_law']} analytic {s['terminal_velocity_analytic_m_s'] * 1e3:.2f} mm/s "
+               f"({s['terminal_velocity_rel_error']:+.1%})")
+
+
+@main.command()
+@common_options
+def suspension(opts):
+    """Beads settling from a suspension to a bed in a closed water column: particle count, water
+    volume and the water at rest above the bed."""
+    result = _run_bead("suspension", opts)
+    if result is None:
+        return
+    s = result.summary
+    click.echo(f"results: {result.path}")
+    click.echo(f"  {s['particles_last']} of {s['particles_requested']} particles, water volume change "
+               f"{s['water_volume_rel_change']:.1e}, water above the bed at {s['fluid_max_U_above_bed_over_v_t']:.1%} "
+               "of the terminal velocity")
