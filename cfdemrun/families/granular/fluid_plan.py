@@ -423,11 +423,16 @@ def _largest_within(scene: Scene, unit: float, n: int, limit: float) -> int:
     return n
 
 
+def bed_packing(scene: Scene) -> float:
+    """The settled bed's solid fraction: the packing asked for, else the one the insertion is sized for."""
+    return scene.numerics.packing or scene.numerics.expected_packing
+
+
 def bed_coupling_number(scene: Scene, dt: float) -> float:
     """Ergun's viscous term for a bed at the scene's packing (pressure gradient per superficial
     velocity), 150 mu (1 - eps)^2 / (eps^3 d^2), times dt / rho_p and (d / cell)^2: the grain
     size cancels."""
-    eps = 1.0 - scene.numerics.expected_packing
+    eps = 1.0 - bed_packing(scene)
     f = scene.fluid
     return 150 * (1 - eps) ** 2 / eps**3 * f.water_viscosity / scene.material.density * dt / f.cell**2
 
@@ -438,7 +443,7 @@ def void_fraction_relaxation_time(scene: Scene) -> float:
     f = scene.fluid
     if f.void_fraction_relaxation_time is not None:
         return f.void_fraction_relaxation_time
-    porosity = 1.0 - scene.numerics.expected_packing
+    porosity = 1.0 - bed_packing(scene)
     return RELAXATION_PER_PORE_TIME * physics.pore_water_relaxation_time(
         scene.material.diameter, porosity, f.water_density, f.water_viscosity)
 
