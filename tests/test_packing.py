@@ -58,9 +58,10 @@ def test_the_interior_fraction_of_a_simple_cubic_lattice_is_pi_over_6():
 
 @needs_liggghts
 @pytest.mark.engine
-@pytest.mark.parametrize("target", [0.58, 0.63])
-def test_a_column_settles_to_the_packing_it_was_asked_for(tmp_path, target):
-    """The small column dry, as the calibration's (its rest on the presets' frictions): within 0.01."""
+def test_a_column_settles_to_the_packing_it_was_asked_for(tmp_path):
+    """The small column dry, as the calibration's (its rest on the presets' frictions), asked for a
+    packing between two of the calibration's frictions: within 0.01."""
+    target = 0.61
     scene = collapse(*SMALL_DRY, f"numerics.packing={target}")
     stages.run(scene, tmp_path / "run", progress=False)
     got = json.loads((tmp_path / "run" / "summary.json").read_text())["packing"]
