@@ -119,11 +119,15 @@ def test_bed_coupling_number_is_checked_with_the_filter_off_and_void_fraction_fl
 
 
 def test_a_viscous_liquid_is_refused_the_cfd_steps_whose_pore_pressure_diverged_and_warned_near_them():
-    from cfdemrun.families.granular.fluid_plan import AUTO_PORE_PRESSURE_COUPLING, pore_pressure_coupling_number
+    from cfdemrun.families.granular.fluid_plan import (AUTO_PORE_PRESSURE_COUPLING, CONTACT_TIMES_PER_FILTER,
+                                                       contact_time, pore_pressure_coupling_number,
+                                                       void_fraction_relaxation_time)
 
-    # a function of viscosity x CFD step alone (the filter's time goes as 1 / viscosity), not of the cell
     water, viscous = submerged(), submerged("collapse", "fluid.water_viscosity=0.02")
-    assert pore_pressure_coupling_number(viscous, 5e-5) == pytest.approx(pore_pressure_coupling_number(water, 1e-3))
+    # the filter: two pore water times in water, ten contact times in a viscous liquid
+    assert void_fraction_relaxation_time(water) > CONTACT_TIMES_PER_FILTER * contact_time(water)
+    assert void_fraction_relaxation_time(viscous) == pytest.approx(CONTACT_TIMES_PER_FILTER * contact_time(viscous))
+    # not a function of the cell
     fine = submerged("collapse", "fluid.water_viscosity=0.02", "fluid.cell=0.00125")
     assert pore_pressure_coupling_number(fine, 5e-5) == pytest.approx(pore_pressure_coupling_number(viscous, 5e-5))
     # water: the preset's 4 exchanges per CFD step stay within 'auto's limit, with no warning
@@ -133,13 +137,18 @@ def test_a_viscous_liquid_is_refused_the_cfd_steps_whose_pore_pressure_diverged_
     # 10 mPa s: 'auto' falls to one exchange per CFD step, still above its limit: a warning, not a refusal
     plan = make_plan(submerged("collapse", "fluid.water_viscosity=0.01"), 2)
     assert plan.fluid.exchanges_per_cfd_step == 1
-    assert any(w.startswith("fluid.coupling_interval: the pore pressure coupling number 0.14") for w in plan.warnings)
-    # 50 mPa s at the preset's exchange of 10 DEM steps (measured: 5e-5 s diverged, 2e-5 s ran)
-    (line,) = refused("fluid.water_viscosity=0.05")
-    assert line.startswith("fluid.coupling_interval: the pore pressure coupling number 2.12") and "<= 3 " in line
+    assert any(w.startswith("fluid.coupling_interval: the pore pressure coupling number 0.05") for w in plan.warnings)
+    # ... and its rest check stops a creeping column: the plan says so, unless the end is a time
+    assert any(w.startswith("end_T: 'auto' in the viscous regime (St 0.54)") for w in plan.warnings)
+    assert not any(w.startswith("end_T") for w in make_plan(submerged("collapse", "fluid.water_viscosity=0.01",
+                                                                       "end_T=20"), 2).warnings)
+    assert not any(w.startswith("end_T") for w in make_plan(water, 2).warnings)
+    # 50 mPa s at the preset's exchange of 10 DEM steps runs (P 0.22 on the small column), two exchanges not
+    assert "0.25" in make_plan(submerged("collapse", "fluid.water_viscosity=0.05"), 2).warnings[-1]
+    (line,) = refused("fluid.water_viscosity=0.05", "fluid.exchanges_per_cfd_step=2")
+    assert line.startswith("fluid.exchanges_per_cfd_step: the pore pressure coupling number 0.946") and "<= 1 " in line
     (line,) = refused("fluid.water_viscosity=0.01", "fluid.exchanges_per_cfd_step=4")
-    assert line.startswith("fluid.exchanges_per_cfd_step: the pore pressure coupling number 1.53") and "<= 1 " in line
-    make_plan(submerged("collapse", "fluid.water_viscosity=0.05", "fluid.coupling_interval=2"), 2)
+    assert line.startswith("fluid.exchanges_per_cfd_step: the pore pressure coupling number 0.689") and "<= 3 " in line
 
 
 def test_auto_exchanges_per_cfd_step_follow_the_fluids_limits():

@@ -59,6 +59,16 @@ RANDOM_CLOSE_PACKING = 0.64
 # 0.6 and 1.9 of them (1 and 3 ms; mean grain speed 8e-6 m/s, as dry) and moved at 4e-4 m/s
 # without (solvers/cfdemSolverVOF/README.md).
 RELAXATION_PER_PORE_TIME = 2.0
+# ... and at least this many contact times. In a liquid 10-50 times as viscous as water the pore
+# water relaxes faster than the grains' soft contacts last (at 20 mPa s two pore times are 0.19 ms,
+# a contact 0.12 ms), and the contacts' own motion reached the pore pressure: at 20 mPa s the floor
+# under the small column read +-1000 to +-2800 Pa of noise, 5-13 times its buoyant weight, and the
+# loose column ran 16 % further at T = 8. Measured there (packed 0.58, CFD step 2e-5 s, 1 rank;
+# docs/physics.md, the viscous regime): runout at T = 8 0.107 / 0.106 / 0.104 with 5 / 10 / 20
+# contact times (the noise +-150 / +-50 / +-20 Pa), 0.123 with the 1.6 of two pore times. The
+# physical pore pressure changes as water drains through the column, ~0.3 s there. In water the
+# pore times are the longer (3.2 ms against 1.0 ms for the presets' beads): nothing changes.
+CONTACT_TIMES_PER_FILTER = 10
 # ... and no longer than this fraction of the time unit sqrt(h0 / g), or the fluid sees the grains
 # late: 0.16 T moved the small collapse's runout by 2 %.
 MAX_RELAXATION_OVER_T = 0.2
@@ -100,6 +110,7 @@ class FluidPlan:
     capillary_dt: float
     relaxation_time: float
     void_fraction_relaxation_time: float
+    filter_text: str  # the filter's time and what set it, in words
     averaging: dict
     grid: tuple[int, int, int]
     gate: dict | None
@@ -223,6 +234,7 @@ def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: f
         capillary_dt=capillary,
         relaxation_time=tau,
         void_fraction_relaxation_time=relax,
+        filter_text=_filter_text(scene, relax),
         averaging=averaging,
         grid=cfd_grid(nranks, nx, nz),
         gate=gate,
@@ -438,14 +450,36 @@ def bed_coupling_number(scene: Scene, dt: float) -> float:
 
 
 def void_fraction_relaxation_time(scene: Scene) -> float:
-    """The scene's filter time constant [s], or RELAXATION_PER_PORE_TIME pore water relaxation times
-    of the bed at the scene's packing."""
+    """The scene's filter time constant [s], or the longer of RELAXATION_PER_PORE_TIME pore water
+    relaxation times of the bed at the scene's packing and CONTACT_TIMES_PER_FILTER contact times."""
     f = scene.fluid
     if f.void_fraction_relaxation_time is not None:
         return f.void_fraction_relaxation_time
-    porosity = 1.0 - bed_packing(scene)
-    return RELAXATION_PER_PORE_TIME * physics.pore_water_relaxation_time(
-        scene.material.diameter, porosity, f.water_density, f.water_viscosity)
+    return max(RELAXATION_PER_PORE_TIME * pore_water_time(scene), CONTACT_TIMES_PER_FILTER * contact_time(scene))
+
+
+def _filter_text(scene: Scene, relax: float) -> str:
+    if relax == 0:
+        return "off (fluid.void_fraction_relaxation_time = 0)"
+    if scene.fluid.void_fraction_relaxation_time is not None:
+        return f"{1e3 * relax:.3g} ms (fluid.void_fraction_relaxation_time)"
+    pore, contact = RELAXATION_PER_PORE_TIME * pore_water_time(scene), CONTACT_TIMES_PER_FILTER * contact_time(scene)
+    return (f"{1e3 * relax:.3g} ms, the longer of {RELAXATION_PER_PORE_TIME:g} pore water relaxation times "
+            f"({1e3 * pore:.3g} ms) and {CONTACT_TIMES_PER_FILTER} contact times ({1e3 * contact:.3g} ms)")
+
+
+def pore_water_time(scene: Scene) -> float:
+    """The pore water's relaxation time in the bed at the scene's packing [s]."""
+    f = scene.fluid
+    return physics.pore_water_relaxation_time(scene.material.diameter, 1.0 - bed_packing(scene), f.water_density,
+                                              f.water_viscosity)
+
+
+def contact_time(scene: Scene) -> float:
+    """Hertz's contact time of two grains meeting at the speed of a fall through the mass's height [s]."""
+    m = scene.material
+    return physics.hertz_contact_time(m.diameter, m.density, m.youngs_modulus, m.poisson_ratio,
+                                      math.sqrt(2 * physics.G * scene.height_scale))
 
 
 def cfd_grid(nranks: int, nx: int, nz: int) -> tuple[int, int, int]:

@@ -179,7 +179,8 @@ class Plan:
                                   f"{f.coupling_interval} DEM steps"),
                      ("models", ", ".join(f"{k.replace('_', ' ')} {v}" for k, v in f.models.items()
                                           if not isinstance(v, bool))),
-                     ("averaging", _averaging(f.averaging, f.models["void_fraction"]))]
+                     ("averaging", _averaging(f.averaging, f.models["void_fraction"])),
+                     ("void fraction filter", f.filter_text)]
         rows.append(("packing", self.preparation))
         rows.append(("memory", f"~{self.memory_mb:.0f} MB for the particles"))
         wall = self.estimated_wall_s()
@@ -398,6 +399,13 @@ def make_plan(scene: Scene, nranks: int = 1, regrid: bool | None = None) -> Plan
 
     if scene.fluid and scene.height_scale > scene.fluid.water_depth and not runs_into_water(scene):
         warnings.append(f"fluid.water_depth: {scene.fluid.water_depth:.3g} m leaves the top of the mass dry")
+    if fluid and fluid.regime["regime"] == "viscous" and scene.stops_at_rest:
+        r = scene.rest
+        warnings.append(f"end_T: 'auto' in the viscous regime (St {fluid.regime['St']:.2g}) stops where the front moves "
+                        f"less than {r.front_diameters_per_T:g} d per T and the grains' rms speed stays below "
+                        f"{r.speed_fraction:g} sqrt(g h0): a dense column that creeps slower was stopped so (the small "
+                        "collapse at 20 mPa s, 'at rest' at T = 3.1 moving 0.4 d per T; docs/physics.md, the viscous "
+                        "regime); set end_T")
     if fluid and fluid.void_fraction_relaxation_time > 0:
         pore = pore_pressure_coupling_number(scene, fluid.dt)
         if pore > AUTO_PORE_PRESSURE_COUPLING:

@@ -170,8 +170,9 @@ class Fluid(Strict):
     void_fraction_relaxation_time: float | None = Field(
         None, ge=0, le=1,
         description="time constant of the filter through which the fluid sees the grains' void fraction [s]; "
-                    "None: twice the pore water's relaxation time rho k / (mu eps) of the packed bed "
-                    "(Carman-Kozeny), 0: off (a packed bed under still water then jitters at mm/s)")
+                    "None: the longer of twice the pore water's relaxation time rho k / (mu eps) of the packed "
+                    "bed (Carman-Kozeny) and 10 contact times (fluid_plan), 0: off (a packed bed under still water "
+                    "then jitters at mm/s)")
     gate_in_fluid: bool = Field(True, description="the gate is an impermeable plate lifted through the fluid too "
                                                   "(false: the thesis's set-up, gate in the DEM only)")
     turbulence: Literal["laminar", "kEpsilon"] = "laminar"
