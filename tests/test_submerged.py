@@ -139,6 +139,25 @@ def test_pore_pressure_under_and_inside_the_column_is_written_with_its_extremes(
             assert abs(probe["mean_Pa"]) < 0.1 * scale and abs(probe["extreme_Pa"]) < scale, (key, name, probe)
 
 
+def test_a_dense_column_in_a_viscous_liquid_feels_a_negative_pore_pressure_not_noise(tmp_path):
+    """20 mPa s (the viscous regime, St 0.27), packed dense, a CFD step of 5e-5 s, to T = 1: the floor
+    under the column reads the negative excess pore pressure of a dense column that dilates as it
+    starts (Rondon et al. 2011), and its scatter stays a fraction of the buoyant weight. With the
+    void fraction filter at two pore water times (0.16 ms, one contact's length) the same probes
+    scattered by 900-2800 Pa (docs/physics.md, the viscous regime)."""
+    scene = submerged("end_T=1", "numerics.settle_friction=null", "numerics.packing=0.63",
+                      "fluid.water_viscosity=0.02", "fluid.coupling_interval=5", "outputs.profiles_T=[0]",
+                      "outputs.velocity_T=[]", "outputs.forces_T=[]", "outputs.vtk=false", "outputs.plots=false")
+    res = api.run(scene, tmp_path / "run", np=1, progress=False)
+    table = pd.read_csv(res.path / "pore_pressure.csv")
+    floor = table[[c for c in table.columns if c.startswith("floor")]]
+    scale = res.summary["pore_pressure"]["buoyant_weight_Pa"]
+    # measured: means -33 to -58 Pa, scatter 60-73 Pa; with the filter of two pore times (0.12 ms here)
+    # means -390 to -480 Pa, scatter 1600-2700 Pa
+    assert floor.std().max() < 0.5 * scale, floor.describe()
+    assert floor.mean().mean() < -0.05 * scale, floor.describe()
+
+
 def test_a_killed_coupled_run_leaves_no_engine_and_resumes_from_its_last_restart(tmp_path, runs):
     """SIGKILL of cfdemrun's whole process group: the solver (in a session of its own) is told its
     parent died and ends; --resume goes on from the newest restart to the uninterrupted run's
