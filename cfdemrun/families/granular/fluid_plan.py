@@ -60,8 +60,8 @@ RANDOM_CLOSE_PACKING = 0.64
 # without (solvers/cfdemSolverVOF/README.md).
 RELAXATION_PER_PORE_TIME = 2.0
 # ... and at least this many contact times. In a liquid 10-50 times as viscous as water the pore
-# water relaxes faster than the grains' soft contacts last (at 20 mPa s two pore times are 0.19 ms,
-# a contact 0.12 ms), and the contacts' own motion reached the pore pressure: at 20 mPa s the floor
+# water relaxes faster than the grains' soft contacts last (at 20 mPa s two pore times are 0.16-0.19
+# ms, a contact 0.10-0.12 ms), and the contacts' own motion reached the pore pressure: at 20 mPa s the floor
 # under the small column read +-1000 to +-2800 Pa of noise, 5-13 times its buoyant weight, and the
 # loose column ran 16 % further at T = 8. Measured there (packed 0.58, CFD step 2e-5 s, 1 rank;
 # docs/physics.md, the viscous regime): runout at T = 8 0.107 / 0.106 / 0.104 with 5 / 10 / 20
@@ -455,7 +455,12 @@ def void_fraction_relaxation_time(scene: Scene) -> float:
     f = scene.fluid
     if f.void_fraction_relaxation_time is not None:
         return f.void_fraction_relaxation_time
-    return max(RELAXATION_PER_PORE_TIME * pore_water_time(scene), CONTACT_TIMES_PER_FILTER * contact_time(scene))
+    return max(_default_filter_times(scene))
+
+
+def _default_filter_times(scene: Scene) -> tuple[float, float]:
+    """The filter times the two rules give [s]: of the pore water, of the contacts."""
+    return RELAXATION_PER_PORE_TIME * pore_water_time(scene), CONTACT_TIMES_PER_FILTER * contact_time(scene)
 
 
 def _filter_text(scene: Scene, relax: float) -> str:
@@ -463,7 +468,7 @@ def _filter_text(scene: Scene, relax: float) -> str:
         return "off (fluid.void_fraction_relaxation_time = 0)"
     if scene.fluid.void_fraction_relaxation_time is not None:
         return f"{1e3 * relax:.3g} ms (fluid.void_fraction_relaxation_time)"
-    pore, contact = RELAXATION_PER_PORE_TIME * pore_water_time(scene), CONTACT_TIMES_PER_FILTER * contact_time(scene)
+    pore, contact = _default_filter_times(scene)
     return (f"{1e3 * relax:.3g} ms, the longer of {RELAXATION_PER_PORE_TIME:g} pore water relaxation times "
             f"({1e3 * pore:.3g} ms) and {CONTACT_TIMES_PER_FILTER} contact times ({1e3 * contact:.3g} ms)")
 

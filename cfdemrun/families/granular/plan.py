@@ -14,8 +14,8 @@ from cfdemrun import machine, physics
 from cfdemrun.disk import OutputSize, human
 from cfdemrun.errors import SceneError
 
-from .fluid_plan import (AUTO_PORE_PRESSURE_COUPLING, FluidPlan, exchanges_per_cfd_step, make_fluid_plan,
-                         pore_pressure_coupling_number, runs_into_water)
+from .fluid_plan import (AUTO_PORE_PRESSURE_COUPLING, FluidPlan, contact_time, exchanges_per_cfd_step,
+                         make_fluid_plan, pore_pressure_coupling_number, runs_into_water)
 from .packing import preparation, settle_friction
 from .packing import problems as packing_problems
 from .scene import Scene
@@ -351,7 +351,7 @@ def make_plan(scene: Scene, nranks: int = 1, regrid: bool | None = None) -> Plan
     dt = num.timestep if num.timestep is not None else num.rayleigh_fraction * t_r
     t_unit = physics.time_unit(scene.height_scale)
     v_impact = math.sqrt(2 * physics.G * scene.height_scale)
-    t_c = physics.hertz_contact_time(d, m.density, m.youngs_modulus, m.poisson_ratio, v_impact)
+    t_c = contact_time(scene)
     overlap = physics.hertz_impact_overlap(d, m.density, m.youngs_modulus, m.poisson_ratio, v_impact)
 
     kept, inserted, fill_top = insertion(scene)
