@@ -12,11 +12,12 @@ from cfdemrun.families.granular import stages as granular
 from cfdemrun.families.granular.bed import bed_motion
 from cfdemrun.studies.bench_static import (FROM_T, MAX_MEAN_SPEED, MAX_P99_SPEED, MAX_WATER_SPEED_IN_BED,
                                            static_bed_scene, worst_from)
+from cfdemrun.studies.bench_static import VARIANTS as BENCH_VARIANTS
 
 from .checks import Check
 
-# name: the settings of bench_static's variant of the same name
-VARIANTS = {"5 mm cells": ["fluid.cell=0.005"], "closed box, no gate": ["geometry.tank_length=0.03"]}
+# label: the settings of bench_static's variants
+VARIANTS = {"5 mm cells": BENCH_VARIANTS["wet_5mm"][0], "closed box, no gate": BENCH_VARIANTS["wet_closed_box"][0]}
 # The last unit of T's largest excess pore pressure [Pa] of a bed at rest: hydrostatic to 0.003 Pa
 # at T = 8 serially (tests/test_static_bed.py)
 MAX_PORE_PRESSURE = 0.1
