@@ -21,6 +21,7 @@ Description
 #include "particleCloud.H"
 #include "phaseTimer.H"
 #include "fluidGate.H"
+#include "seenVelocity.H"
 
 int main(int argc, char *argv[])
 {

@@ -118,8 +118,8 @@ setRefCell(p, p_rgh, pimple.dict(), pRefCell, pRefValue);
 // How the drag enters the face flux and the cell velocity: see pEqn.H. Each
 // case says which (no default: the two give different pressure drops)
 const bool faceDrag(pimple.dict().get<bool>("faceDrag"));
-// The fluid velocity the particles' drag sees with faceDrag (pEqn.H), here
-// from the flux and the void fraction as read. A resumed run hands the
+// The fluid velocity the particles' drag sees with faceDrag (seenVelocity.H),
+// here from the flux and the void fraction as read. A resumed run hands the
 // particles at its first coupling the velocity the uninterrupted run had
 // handed them: U there would be another force, and a face-form run resumed
 // from a restart left the uninterrupted one's path (the suite's kill test)
@@ -131,7 +131,7 @@ volVectorField Useen
 );
 if (faceDrag)
 {
-    Useen = fvc::reconstruct(fvc::interpolate(voidfraction)*phi)/sqr(voidfraction);
+    Useen = seenVelocity(fvc::interpolate(voidfraction), phi, voidfraction);
 }
 Info<< "Drag in the pressure equation: "
     << (faceDrag ? "at the faces, U from the flux" : "in the cells' 1/A") << nl << endl;

@@ -106,11 +106,9 @@
             if (faceDrag)
             {
                 // The cell velocity the flux carries; and the one the
-                // particles see: the faces' eps_f phi shared out so that
-                // sum Ksl Useen V is the faces' drag on the fluid (the two
-                // are the same where eps is uniform)
+                // particles see (seenVelocity.H)
                 U = fvc::reconstruct(phi)/voidfraction;
-                Useen = fvc::reconstruct(epsf*phi)/sqr(voidfraction);
+                Useen = seenVelocity(epsf, phi, voidfraction);
             }
             else
             {
