@@ -84,9 +84,9 @@ def test_a_rigid_block_enters_the_water_with_its_own_speed_thickness_and_mass():
     d, speed, dt = 0.001, 1.5, 0.002
     times = np.arange(6) * dt
     dumps = [_block_on_incline(speed * t) for t in times]
-    fronts = [f["x"].max() + d / 2 for f in dumps]
+    fronts = np.array([f["x"].max() + d / 2 for f in dumps])
     x_water = 0.5 * (fronts[2] + fronts[3])  # reached in the fourth dump
-    state = slide_at_impact(times, dumps, d, 2500.0, 45.0, 0.2, 0.2, x_water)
+    state = slide_at_impact(times, fronts, dumps.__getitem__, d, 2500.0, 45.0, 0.2, 0.2, x_water)
     assert state["t_s"] == pytest.approx(times[3])
     assert state["velocity_m_s"] == pytest.approx(speed, rel=1e-9)
     assert state["velocity_x_m_s"] == pytest.approx(speed * math.cos(math.radians(45)), rel=1e-9)
@@ -104,5 +104,7 @@ def test_no_impact_is_said_so_when_the_front_never_reaches_the_water():
     from cfdemrun.families.granular.impact import slide_at_impact
 
     times = np.arange(3) * 0.01
-    state = slide_at_impact(times, [_block_on_incline(0.0)] * 3, 0.001, 2500.0, 45.0, 0.2, 0.2, x_water=0.19)
+    block = _block_on_incline(0.0)
+    state = slide_at_impact(times, np.full(3, block["x"].max() + 0.0005), lambda i: block, 0.001, 2500.0, 45.0,
+                            0.2, 0.2, x_water=0.19)
     assert state["impact"] is None and "never reached" in state["why"]

@@ -14,7 +14,7 @@ import numpy as np
 import pandas as pd
 
 from cfdemrun.io import foam as foamio
-from cfdemrun.io.dumps import frames, read_frame
+from cfdemrun.io.dumps import frame_step, frames, read_frame
 from cfdemrun.physics import G
 from cfdemrun.post import reference
 from cfdemrun.post.impulse import slide_impulse_wave
@@ -127,17 +127,22 @@ def wave_summary(scene: Scene, plan: Plan, out: Path, runout: pd.DataFrame) -> t
         "A_over_h0_piston_bore": reference.piston_bore_amplitude(fr) if math.isfinite(fr) else math.nan,
     }
     if g.kind == "slide":
-        summary["impulse_product"] = impulse_product(scene, plan, out, x_entry, gauges)
+        summary["impulse_product"] = impulse_product(scene, plan, out, runout, x_entry, gauges)
     return summary, levels
 
 
-def impulse_product(scene: Scene, plan: Plan, out: Path, x_entry: float, gauges: list[dict]) -> dict:
+def impulse_product(scene: Scene, plan: Plan, out: Path, runout: pd.DataFrame, x_entry: float,
+                    gauges: list[dict]) -> dict:
     """The slide's state at impact (impact.py), the impulse product laws on it (post/impulse.py) and
-    the largest leading crest the gauges saw beside the law's a_M; the laws' x is from the impact."""
+    the largest leading crest the gauges saw beside the law's a_M; the laws' x is from the impact.
+    The front is the runout table's, read from the same front dumps."""
     g, m, h0 = scene.geometry, scene.material, scene.fluid.water_depth
-    dumps = [read_frame(p) for p in frames(out / "front")]
-    state = slide_at_impact(np.array([step * plan.timestep for step, _ in dumps]), [fr for _, fr in dumps],
-                            m.diameter, m.density, g.slope_angle_deg, scene.slide_top, g.slope_toe, x_entry)
+    paths = frames(out / "front")
+    front_at = dict(zip(np.round(runout["t"].to_numpy() / plan.timestep).astype(int), runout["front_x"]))
+    steps = [frame_step(p) for p in paths]
+    state = slide_at_impact(np.array(steps) * plan.timestep, np.array([front_at[s] for s in steps]),
+                            lambda i: read_frame(paths[i])[1], m.diameter, m.density, g.slope_angle_deg,
+                            scene.slide_top, g.slope_toe, x_entry)
     if not state["impact"]:
         return state
     law = slide_impulse_wave(state["velocity_m_s"], state["thickness_m"], state["mass_kg"], g.width,
