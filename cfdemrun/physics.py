@@ -62,6 +62,14 @@ def pore_water_relaxation_time(d: float, porosity: float, rho_f: float, mu_f: fl
     return rho_f * carman_kozeny_permeability(d, porosity) / (mu_f * porosity)
 
 
+def ergun_drag_rate(d: float, porosity: float, rho_p: float, mu_f: float) -> float:
+    """150 (1 - eps)^2 / eps^3 x mu / (rho_p d^2) [1/s]: Ergun's viscous resistance of a packed bed
+    (its pressure gradient per superficial velocity) over the grains' density times d^2. Times a
+    CFD step it is the pore pressure coupling number of docs/physics.md: how far a pore pressure
+    the grains build and feel one step later moves them within that step."""
+    return 150.0 * (1.0 - porosity) ** 2 / porosity**3 * mu_f / (rho_p * d**2)
+
+
 def regime_numbers(d: float, rho_p: float, rho_f: float, mu_f: float, sin_theta: float = 1.0) -> dict:
     """Courrech du Pont et al. (2003) Stokes number St, density ratio r and Re = St / r."""
     st = math.sqrt(rho_p * (rho_p - rho_f) * G * sin_theta * d**3) / (18.0 * math.sqrt(2.0) * mu_f)

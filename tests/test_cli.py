@@ -181,6 +181,12 @@ def test_bead_case_refuses_bad_values_before_launch_and_keeps_the_old_run(tmp_pa
     assert (out / "system" / "controlDict").read_text() == "a finished bead run"
 
 
+@pytest.mark.parametrize("sets, form", [([], "face"), (["face_drag=false"], "cell")])
+def test_a_bead_scenes_plan_names_its_drag_form(sets, form):
+    res = invoke("settle", "--dry-run", *[a for s in sets for a in ("--set", s)])
+    assert res.exit_code == 0 and f"drag form {form}" in res.output, res.output
+
+
 def test_doctor_names_the_dem_engine_in_use_and_why():
     from cfdemrun.engines import liggghts
 

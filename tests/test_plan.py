@@ -86,14 +86,18 @@ def test_settle_friction_applies_to_the_settling_stage_only(tmp_path):
     assert "coefficientFriction peratomtypepair 3 0.4 0.4 0.6" in release
 
 
-@pytest.mark.parametrize("model", ["cdt", "epsd2"])
-def test_the_plan_names_the_rolling_resistance_model_the_engine_is_given(tmp_path, model):
+@pytest.mark.parametrize("model, named", [("cdt", "cdt 0.45"), ("epsd", "epsd 0.45, damping 0.3"),
+                                           ("epsd2", "epsd2 0.45")])
+def test_the_plan_names_the_rolling_resistance_model_the_engine_is_given(tmp_path, model, named):
     from cfdemrun.families.granular import case as render
 
     scene = collapse(f"material.rolling_model={model}")
     plan = make_plan(scene, 1)
-    assert dict(plan.rows())["contact"].endswith(f"rolling resistance {model} 0.45")
+    assert dict(plan.rows())["contact"].endswith(f"rolling resistance {named}")
     for stage in (render.render_settle(scene, plan, tmp_path), render.render_release(scene, plan, tmp_path)):
-        assert f"pair_style      gran model hertz tangential history rolling_friction {model}\n" in stage.read_text()
+        text = stage.read_text()
+        assert f"pair_style      gran model hertz tangential history rolling_friction {model}\n" in text
+        # only the spring-dashpot model has (and LIGGGHTS then requires) the dashpot's coefficient
+        assert ("coefficientRollingViscousDamping peratomtypepair 3 0.3 " in text) == (model == "epsd")
     off = make_plan(collapse("material.rolling_friction=0"), 1)
     assert dict(off.rows())["contact"].endswith("rolling resistance none")

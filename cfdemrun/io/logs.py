@@ -1,5 +1,6 @@
 """What the engines' logs and timing files say: log parts set aside by resumed runs, the rest
-check, restarts reported complete, the solver's phase timings, peak memory and water volume."""
+check, restarts reported complete, the solver's phase timings, peak memory, water volume and the
+DEM's thermo lines."""
 from __future__ import annotations
 
 import math
@@ -77,3 +78,12 @@ def water_volumes(logs: list[Path]) -> list[float]:
     solve - over its logs in order (a resumed run's parts first)."""
     return [float(m.group(1)) for log in logs
             for line in log.read_text(errors="replace").splitlines() if (m := _WATER_VOLUME.match(line))]
+
+
+_THERMO_ROW = re.compile(r"^\s*(\d+)\s+(\d+)\s+([-+0-9.eE]+)\s+([-+0-9.eE]+)\s*$", re.M)
+
+
+def thermo_rows(log: Path) -> list[tuple[int, int, float]]:
+    """(step, atoms, kinetic energy [J]) of every thermo line of a LIGGGHTS log whose thermo_style
+    is `step atoms ke cpu` (case_templates/liggghts/common.j2), in the order written."""
+    return [(int(m[1]), int(m[2]), float(m[3])) for m in _THERMO_ROW.finditer(log.read_text(errors="replace"))]

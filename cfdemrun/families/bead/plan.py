@@ -124,5 +124,6 @@ def make_plan(scene: BeadScene, nranks: int = 1) -> BeadPlan:
         end_time=scene.end_time,
         write_interval=scene.write_interval,
         models={"void_fraction": scene.void_fraction_model, "drag": scene.drag_model,
+                "drag_form": "face" if scene.face_drag else "cell",
                 "coupling": "two-way" if scene.two_way else "one-way"},
     )

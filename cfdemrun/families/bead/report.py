@@ -109,9 +109,11 @@ def _fluidise(scene: FluidisedBedScene, out: Path) -> dict:
         # pressure drop short of the weight): a still bed, the Darcy network's
         written = [w for w in fields if second_half(w, start, slack=1e-9)]
         mean_dp = float(np.mean(dp[half]))
+        low, high = _layer_flux(scene, fields[max(written)], u) if written else (None, None)
         rows.append({"u_m_s": u, "dp_Pa": mean_dp, "dp_std_Pa": float(np.std(dp[half])),
                      "darcy_dp_Pa": _darcy_dp(scene, fields[max(written)], u)
                      if written and mean_dp < PACKED * weight else None,
+                     "layer_flux_min": low, "layer_flux_max": high,
                      "fluid_force_Pa": float(np.mean(lift[on])),
                      "bed_height_m": top, "bed_void_fraction": 1 - n * v_p / (area * top)})
         start += scene.step_time
@@ -127,6 +129,20 @@ def _fluidise(scene: FluidisedBedScene, out: Path) -> dict:
         "bed_buoyant_weight_Pa": weight, "dp_settled_Pa": float(np.mean(dp[rest])) if rest.any() else None,
         "steps": rows,
     }
+
+
+def _layer_flux(scene: FluidisedBedScene, written: Path, u: float) -> tuple[float, float]:
+    """The least and the largest over the column's cell layers of the layer mean of eps U_z, over u,
+    in the field written at that time. Through a still bed every layer carries the inflow, so both
+    are 1 unless the cells' velocity holds a cell-to-cell mode the faces' flux does not (the cell
+    form's 0.63-1.44 in the clear water under a packed bed, docs/physics.md); in a moving bed the
+    grains' own displacement flux is in it too."""
+    nx, ny, nz = scene.cells
+    n = nx * ny * nz
+    eps = read_internal_scalar(written / "voidfraction", n) if field_file(written / "voidfraction").exists() \
+        else np.ones(n)
+    flux = (eps * read_internal_vector(written / "U", n)[:, 2]).reshape(nz, ny * nx).mean(axis=1) / u
+    return float(flux.min()), float(flux.max())
 
 
 def _darcy_dp(scene: FluidisedBedScene, written: Path, u: float) -> float:

@@ -12,9 +12,19 @@ from typing import ClassVar, Literal
 
 from pydantic import Field, ValidationError, model_validator
 
+from cfdemrun import physics
 from cfdemrun.errors import SceneError
 from cfdemrun.scenefile import Strict, deep_merge, format_validation_error
 
+# A bed settled from a suspension of these beads: the 22 d fluidised column's interior packed at
+# eps 0.44 (docs/physics.md, the face form's packed bed)
+BED_PACKING = 0.56
+# The pore pressure a settled bed's grains build, felt one CFD step later, diverges above this
+# coupling number (physics.ergun_drag_rate x the CFD step). The granular scenes' measured limit
+# (fluid_plan.MAX_PORE_PRESSURE_COUPLING: ran at 0.50, diverged from 0.73); here the tall fluidised
+# bed with Gidaspow drag at 1e-4 s (0.55 at BED_PACKING) diverged 1.39 s into its settling, a
+# bed-wide oscillation of 2.5 ms that grew 1.4 times a period once the bed had consolidated
+MAX_PORE_PRESSURE_COUPLING = 0.5
 # Cells a bead case may have (a bound, not a measurement: OpenFOAM takes of the order of 1 kB a
 # cell, so this is a few GB)
 MAX_CELLS = 2_000_000
@@ -142,7 +152,8 @@ class SuspensionScene(BeadScene):
     n_particles: int = Field(200, ge=1, le=100_000)
     fill_z: tuple[float, float] = Field((1.2e-3, 2.2e-3), description="the suspension layer at t = 0 [m]")
     dt_dem: float = Field(5e-6, gt=0, le=1e-3)
-    coupling_interval: int = Field(20, ge=1, le=10_000)   # 20 x 5e-6 s = 1e-4 s = one CFD step
+    # 10 x 5e-6 s = 5e-5 s = one CFD step: the settled bed's pore pressure coupling number 0.28
+    coupling_interval: int = Field(10, ge=1, le=10_000)
     end_time: float = Field(0.3, gt=0, le=100.0)
     write_interval: float = Field(0.05, gt=0, le=100.0)
     smoothing_radius: float = Field(0.75e-3, gt=0, le=0.1)  # 3 cells
@@ -161,6 +172,13 @@ class SuspensionScene(BeadScene):
         if self.closed and not self.water_depth < self.box[2] - self.cell:
             problems.append(f"water_depth: leave an air layer of at least one cell under the lid "
                             f"(water_depth < {self.box[2] - self.cell:g} m)")
+        rate = physics.ergun_drag_rate(self.diameter, 1 - BED_PACKING, self.density, self.water.mu)
+        if rate * self.dt_cfd > MAX_PORE_PRESSURE_COUPLING:
+            fits = int(MAX_PORE_PRESSURE_COUPLING / (rate * self.dt_cfd / self.coupling_interval))
+            problems.append(f"coupling_interval: a CFD step of {self.dt_cfd:.3g} s gives the settled bed (packed "
+                            f"{BED_PACKING}) a pore pressure coupling number of {rate * self.dt_cfd:.2f}, above "
+                            f"{MAX_PORE_PRESSURE_COUPLING} where its pore pressure diverges; coupling_interval <= "
+                            f"{max(fits, 1)} fits")
         return problems
 
     closed: ClassVar[bool] = True  # a closed column (no inflow): the water needs air above it
@@ -172,29 +190,33 @@ class FluidisedBedScene(SuspensionScene):
     the column is full of water and open at the top."""
 
     name: Literal["fluidise"] = "fluidise"
-    # 22 diameters wide, nearer the unbounded bed Ergun describes. Packed-bed pressure drop / Ergun
-    # (Gidaspow drag, 0.4 mm/s, the drag at the faces): 0.96 in a 3 mm column (15 d), 0.97 in this one.
-    box: tuple[float, float, float] = (4.5e-3, 4.5e-3, 6e-3)
-    water_depth: float = Field(6e-3, gt=0, le=1.0, description="the whole column: no air")
-    n_particles: int = Field(2700, ge=1, le=100_000)
-    fill_z: tuple[float, float] = Field((1.25e-3, 3.25e-3), description="the suspension the bed settles from [m]")
+    # A bed many cells high on cells of several diameters. With the drag at the faces a fluidised bed
+    # on cells of 1.25 d opened channels a cell wide (0.95 of its weight at 5 mm/s, grains at up to
+    # 39 mm/s); on cells of 3.75 d a bed of five diameters was under two cells high and its kernel
+    # spread it over the grid. This one, 26 d high and 22 d wide, is seven cells of 3.75 d high
+    # (docs/physics.md, "The fluidised bed held longer").
+    box: tuple[float, float, float] = (4.5e-3, 4.5e-3, 15e-3)
+    cell: float = Field(0.75e-3, gt=0, le=0.1, description="uniform CFD cell [m]")
+    water_depth: float = Field(15e-3, gt=0, le=1.0, description="the whole column: no air")
+    n_particles: int = Field(13500, ge=1, le=100_000)
+    fill_z: tuple[float, float] = Field((1.25e-3, 12e-3), description="the suspension the bed settles from [m]")
     # The beads rest on a grid that lets the water through, high enough that neither the beads nor
     # their drag (spread over smoothing_radius) reach the lower pressure probe.
     grid_z: float = Field(1e-3, ge=0, le=1.0, description="height of the grid the bed rests on [m]")
-    # The pore water carries part of a fresh bed's weight until it has drained: with Gidaspow drag
-    # the pressure drop at rest was still 35 % of the weight after 0.25 s, 1 % after 0.4 s
-    settle_time: float = Field(0.4, gt=0, le=10.0, description="the beads settle with the water at rest [s]")
-    velocities: tuple[float, ...] = Field((2e-4, 4e-4, 6e-4, 5e-3, 7e-3), min_length=1, max_length=20,
+    # The pore water carries part of a fresh bed's weight until it has drained: this bed's suspension
+    # reached the bed by about 1 s and its mean height stopped falling by 1.15 s (Gidaspow drag);
+    # at 1 s the water still carried 31 % of its weight
+    settle_time: float = Field(1.5, gt=0, le=10.0, description="the beads settle with the water at rest [s]")
+    # two packed steps (u_mf about 0.77 mm/s), two fluidised
+    velocities: tuple[float, ...] = Field((2e-4, 4e-4, 3e-3, 5e-3), min_length=1, max_length=20,
                                           description="superficial inflow velocities, each held for step_time [m/s]")
-    step_time: float = Field(0.08, gt=0, le=10.0)
-    probe_z: tuple[float, float] = Field((0.125e-3, 4.625e-3), description="p_rgh probes below and above the bed [m]")
-    end_time: float = Field(0.8, gt=0, le=100.0)
-    # The bed is only ~5 diameters high: a kernel wider than a diameter or two spreads its solid into
-    # the empty grid region and the clear water, the bottom layer sees too loose a bed, gets too little
-    # drag and stays on the grid. Fluidised pressure drop / buoyant weight at 5 mm/s (Di Felice):
-    # 0.939, 0.960, 0.986, 1.009 for radii 0.75, 0.5, 0.4, 0.3 mm. 0.3 mm: 1.2 cells, the least the
-    # kernel may be (cell and diameter).
-    smoothing_radius: float = Field(0.3e-3, gt=0, le=0.1)
+    # a fluidised step's pressure drop overshoots the weight by 2 % in its first 0.05 s and is
+    # steady after 0.1 s; each step is read over its second half
+    step_time: float = Field(0.15, gt=0, le=10.0)
+    probe_z: tuple[float, float] = Field((0.125e-3, 14e-3), description="p_rgh probes below and above the bed [m]")
+    end_time: float = Field(2.1, gt=0, le=100.0)
+    # the least the kernel may be: the cell (and over the diameter)
+    smoothing_radius: float = Field(0.76e-3, gt=0, le=0.1)
 
     closed: ClassVar[bool] = False
 

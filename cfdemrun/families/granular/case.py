@@ -48,6 +48,7 @@ def common_context(scene: Scene, plan: Plan) -> dict:
         "restitution_matrix": _matrix(m.restitution, m.restitution, m.restitution),
         "friction_matrix": _matrix(m.friction_particle, m.friction_wall, m.friction_gate),
         "rolling_friction": m.rolling_friction,
+        "rolling_damping": m.rolling_damping if m.rolling_model == "epsd" and m.rolling_friction > 0 else None,
         "contact_model": "model hertz tangential history"
                          + (f" rolling_friction {m.rolling_model}" if m.rolling_friction > 0 else ""),
         "dt": plan.timestep,

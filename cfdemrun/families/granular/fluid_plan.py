@@ -414,7 +414,9 @@ def pore_pressure_coupling_number(scene: Scene, dt: float) -> float:
     the filter off): the bed coupling number with the grain size in place of the cell."""
     tau = void_fraction_relaxation_time(scene)
     passed = 1.0 - math.exp(-dt / tau) if tau > 0 else 1.0
-    return bed_coupling_number(scene, dt) * (scene.fluid.cell / scene.material.diameter) ** 2 * passed
+    m = scene.material
+    return physics.ergun_drag_rate(m.diameter, 1.0 - bed_packing(scene), m.density, scene.fluid.water_viscosity) \
+        * dt * passed
 
 
 def _within_pore_pressure_limit(scene: Scene, dt_dem: float, step_key: str, limit: float) -> str:

@@ -418,7 +418,9 @@ def make_plan(scene: Scene, nranks: int = 1, regrid: bool | None = None) -> Plan
     return Plan(
         engines=["dem", "cfd"] if fluid else ["dem"],
         models={"contact": "hertz, tangential history (Coulomb limit)",
-                "rolling_resistance": (f"{m.rolling_model} {m.rolling_friction:g}" if m.rolling_friction > 0 else "none"),
+                "rolling_resistance": (f"{m.rolling_model} {m.rolling_friction:g}"
+                                       + (f", damping {m.rolling_damping:g}" if m.rolling_model == "epsd" else "")
+                                       if m.rolling_friction > 0 else "none"),
                 "gravity": True,
                 "fluid": fluid.models if fluid else None},
         np=nranks,

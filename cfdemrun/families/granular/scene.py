@@ -39,10 +39,14 @@ class Material(Strict):
                     "0 switches the rolling resistance off",
     )
     # cdt: a torque of fixed size against the relative rotation, whose direction flips step to step near
-    # rest; epsd2: an elastic-plastic spring (Iwashita & Oda; Ai et al. 2011 recommend this type), its
-    # stiffness from the tangential one, limited by the same coefficient (issue: the DEM converged in its step)
-    rolling_model: Literal["cdt", "epsd2"] = Field(
-        "cdt", description="rolling resistance model (LIGGGHTS rolling_friction cdt or epsd2)")
+    # rest; epsd: an elastic-plastic spring and dashpot (Ai et al. 2011 recommend this type), the spring
+    # limited by the same coefficient; epsd2: Iwashita & Oda's spring, its stiffness from the tangential
+    # one, with no dashpot: a small column held 1 s behind its gate still crept at 2-3e-4 m/s in it,
+    # against 1e-5 in cdt (validate --full, heap_at_rest)
+    rolling_model: Literal["cdt", "epsd", "epsd2"] = Field(
+        "cdt", description="rolling resistance model (LIGGGHTS rolling_friction cdt, epsd or epsd2)")
+    rolling_damping: float = Field(
+        0.3, ge=0, le=1, description="epsd only: the rolling dashpot's damping, a ratio to its critical value")
 
 
 class Geometry(Strict):

@@ -26,6 +26,7 @@ from .dem_contact import dem_contact
 from .dry_collapse import dry_collapse
 from .dry_slide import dry_slide
 from .fluidisation import ergun, fluidisation, wen_yu_umf
+from .heap_at_rest import heap_at_rest
 from .hindered_settling import hindered_settling
 from .impulse_wave import impulse_wave
 from .report import _write_reports
@@ -46,6 +47,8 @@ REGISTRY = [
          "against the published laws", dry_collapse),
     Case("dry_slide", "dry slide (LIGGGHTS) until at rest: runout curve and its regimes against the thesis",
          dry_slide, quick=False),
+    Case("heap_at_rest", "a settled column held 1 s behind its gate (LIGGGHTS), in each rolling resistance model: "
+         "the grains at rest and not creeping", heap_at_rest, quick=False),
     Case("hindered_settling", "hindered settling (cfdemSolverVOF): a suspension's speed at several solid fractions "
          "against the force model and Richardson-Zaki", hindered_settling),
     Case("fluidisation", "fluidisation (cfdemSolverVOF): pressure drop through a bed against Ergun and its weight, "

@@ -28,6 +28,13 @@ MOMENTUM_BAND = 0.05
 # face form; 1.012-1.026 before its faces kept their own flux's inertia, which also put the bed at
 # 0.97-0.98 of Ergun at its mean void fraction instead of 0.95 (docs/physics.md)
 NETWORK_BAND = 0.02
+# Issue 38's bands: a packed bed with Gidaspow at 0.97-1.03 of Ergun (Ergun at the bed's mean void
+# fraction: the 22 d column's looser ring along the walls gave 0.97), a fluidised bed's pressure
+# drop within 2 % of its weight, and no cell-to-cell mode in a still bed: every cell layer's mean
+# eps U_z within 5 % of the inflow, in the bed and in the clear water under and over it
+PACKED_BAND = 0.03
+FLUIDISED_BAND = 0.02
+LAYER_BAND = 0.05
 
 
 def ergun(u: float, eps: float, height: float, d: float, fluid) -> float:
@@ -43,11 +50,11 @@ def wen_yu_umf(d: float, rho_p: float, fluid) -> float:
 
 
 def fluidisation(out: Path, quick: bool) -> list[Check]:
-    """A bed of 2,700 beads of 0.2 mm (1.05 mm high in a 4.5 x 4.5 mm column, on a grid), water pushed
-    up through it in steps, once per drag law: the pressure drop across the bed against Ergun while
-    it stays packed and against its buoyant weight once fluidised, and the minimum fluidisation
-    velocity (where the packed bed's pressure drop, fitted through zero, reaches the weight) against
-    Ergun and Wen-Yu."""
+    """A bed of 13,500 beads of 0.2 mm (5.2 mm high in a 4.5 x 4.5 mm column, on a grid, cells of
+    0.75 mm), water pushed up through it in steps, once per drag law: the pressure drop across the
+    bed against Ergun while it stays packed and against its buoyant weight once fluidised, the
+    packed bed's flux layer by layer, and the minimum fluidisation velocity (where the packed bed's
+    pressure drop, fitted through zero, reaches the weight) against Ergun and Wen-Yu."""
     checks, runs = [], {}
     for law in FLUIDISATION_LAWS:
         scene = FluidisedBedScene(drag_model=law)
@@ -77,9 +84,15 @@ def _fluidisation_checks(scene: FluidisedBedScene, s: dict, law: str) -> tuple[l
     for r in steps.itertuples():
         if r.u_m_s <= 0.7 * u_mf:
             checks.append(Check("fluidisation", f"packed-bed pressure drop at u = {r.u_m_s * 1e3:g} mm/s ({law})",
-                                r.dp_Pa, r.ergun_Pa, 0.9 * r.ergun_Pa, 1.1 * r.ergun_Pa, "Pa",
+                                r.dp_Pa, r.ergun_Pa, (1 - PACKED_BAND) * r.ergun_Pa, (1 + PACKED_BAND) * r.ergun_Pa,
+                                "Pa",
                                 f"Ergun 1952 at the bed's eps = {r.bed_void_fraction:.3f}, height "
                                 f"{r.bed_height_m * 1e3:.2f} mm", figure, known_failure=known))
+            for side, value in (("least", r.layer_flux_min), ("largest", r.layer_flux_max)):
+                checks.append(Check("fluidisation", f"packed bed: the {side} layer mean of eps U_z / inflow at "
+                                    f"u = {r.u_m_s * 1e3:g} mm/s ({law})", value, 1.0, 1 - LAYER_BAND,
+                                    1 + LAYER_BAND, "-", "a still bed: every cell layer carries the inflow (the "
+                                    "cell form's velocity held a cell-to-cell mode, 0.63-1.44)", figure))
             if law == "Gidaspow" and not math.isnan(r.darcy_dp_Pa):
                 checks.append(Check("fluidisation", f"packed-bed pressure drop / its own void fraction field's "
                                     f"Darcy flow at u = {r.u_m_s * 1e3:g} mm/s ({law})", r.dp_Pa / r.darcy_dp_Pa,
@@ -88,7 +101,8 @@ def _fluidisation_checks(scene: FluidisedBedScene, s: dict, law: str) -> tuple[l
                                     "averaged, solved as a network (families/bead/darcy.py)", figure))
         elif r.u_m_s >= 1.5 * u_mf:
             checks.append(Check("fluidisation", f"fluidised-bed pressure drop at u = {r.u_m_s * 1e3:g} mm/s ({law})",
-                                r.dp_Pa, weight, 0.95 * weight, 1.05 * weight, "Pa",
+                                r.dp_Pa, weight, (1 - FLUIDISED_BAND) * weight, (1 + FLUIDISED_BAND) * weight,
+                                "Pa",
                                 f"the bed's buoyant weight per area, {s['particles_first']} beads", figure))
         checks.append(Check("fluidisation", f"fluid force on the beads / pressure drop at u = {r.u_m_s * 1e3:g} mm/s "
                             f"({law})", r.fluid_force_Pa / r.dp_Pa, 1.0, 1 - MOMENTUM_BAND, 1 + MOMENTUM_BAND, "-",
@@ -111,7 +125,8 @@ def _fluidisation_plot(path: Path, runs: dict[str, pd.DataFrame], checks: list[C
         ax.axvline(steps.attrs["u_mf"] * 1e3, color=f"C{k}", lw=0.8,
                    label=f"u_mf measured, {law}: {steps.attrs['u_mf'] * 1e3:.2f} mm/s")
     ax.plot(ref["u_m_s"] * 1e3, ref["ergun_Pa"], "s--", mfc="none", color="k", label="Ergun at the bed's void fraction")
-    ax.axhspan(0.95 * a["weight"], 1.05 * a["weight"], color="C1", alpha=0.2, label="buoyant weight of the bed +/- 5 %")
+    ax.axhspan((1 - FLUIDISED_BAND) * a["weight"], (1 + FLUIDISED_BAND) * a["weight"], color="C1", alpha=0.2,
+               label=f"buoyant weight of the bed +/- {FLUIDISED_BAND:.0%}")
     ax.axvline(a["u_ergun"] * 1e3, color="k", lw=0.8, ls=":", label=f"u_mf Ergun {a['u_ergun'] * 1e3:.2f} mm/s")
     ax.axvline(a["u_wy"] * 1e3, color="C2", lw=0.8, ls=":", label=f"u_mf Wen-Yu {a['u_wy'] * 1e3:.2f} mm/s")
     ax.set_ylim(0, 2 * a["weight"])
