@@ -89,6 +89,8 @@ BEAD = [
     ("suspension --set fill_z=[0.002,0.001]", "fill_z"),
     ("suspension --set water_depth=0.0039", "water_depth"),
     ("suspension --set n_outer=0", "n_outer"),
+    # a settled bed's pore pressure felt a 1e-4 s CFD step late: the tall fluidised bed diverged
+    ("suspension --set coupling_interval=20", "coupling_interval"),
 ]
 COMMAND_LINE = [
     ("collapse --set material.diameter", "--set"),
