@@ -49,5 +49,6 @@ def slide_at_impact(times: np.ndarray, fronts: np.ndarray, frame: Callable[[int]
     bins = np.floor(along / (BIN_DIAMETERS * diameter)).astype(int)
     thickness = max((top[bins == b].max() for b in np.unique(bins)), default=0.0)
     return {"impact": True, "t_s": float(times[i]), "front_x_m": float(fronts[i]),
-            "velocity_m_s": float(math.hypot(vx, vz)), "velocity_x_m_s": float(vx), "velocity_z_m_s": float(vz), "thickness_m": float(thickness),
+            "velocity_m_s": float(math.hypot(vx, vz)), "velocity_x_m_s": float(vx), "velocity_z_m_s": float(vz),
+            "thickness_m": float(thickness),
             "mass_kg": float(len(frame_i["id"]) * density * sphere_volume(diameter)), "angle_deg": slope_deg}
