@@ -33,6 +33,13 @@ NETWORK_BAND = 0.02
 # drop within 2 % of its weight, and no cell-to-cell mode in a still bed: every cell layer's mean
 # eps U_z within 5 % of the inflow, in the bed and in the clear water under and over it
 PACKED_BAND = 0.03
+# On cells of 3.75 d the kernel smears the packed bed's ends over a cell each (the layer on the grid
+# at eps 0.63, the top one at 0.45-0.48 against 0.43 in its core) and Ergun at the bed's mean void
+# fraction overstates its resistance: the solver's drop is 0.989 of the Darcy flow through its own
+# field, and that field with each layer made uniform gives 0.91 of Ergun at the mean (Dec 22). The
+# face form's cells of 1.25 d resolve the ends (0.95 of Ergun) but open channels once fluidised
+COARSE_ENDS = ("on cells of 3.75 d the kernel smears the bed's two ends over a cell each: 0.886 of Ergun at "
+               "the mean void fraction, 0.989 of its own field's Darcy flow (Dec 22)")
 FLUIDISED_BAND = 0.02
 LAYER_BAND = 0.05
 
@@ -79,6 +86,7 @@ def _fluidisation_checks(scene: FluidisedBedScene, s: dict, law: str) -> tuple[l
     steps["ergun_Pa"] = [ergun(r.u_m_s, r.bed_void_fraction, r.bed_height_m, d, water) for r in steps.itertuples()]
     steps.attrs.update(weight=weight, u_mf=u_mf, u_ergun=u_ergun, u_wy=u_wy)
     known = DENSE_DRAG if law == "DiFelice" else ""
+    known_packed = DENSE_DRAG if law == "DiFelice" else COARSE_ENDS
     figure = "fluidisation.png"
     checks = []
     for r in steps.itertuples():
@@ -87,7 +95,7 @@ def _fluidisation_checks(scene: FluidisedBedScene, s: dict, law: str) -> tuple[l
                                 r.dp_Pa, r.ergun_Pa, (1 - PACKED_BAND) * r.ergun_Pa, (1 + PACKED_BAND) * r.ergun_Pa,
                                 "Pa",
                                 f"Ergun 1952 at the bed's eps = {r.bed_void_fraction:.3f}, height "
-                                f"{r.bed_height_m * 1e3:.2f} mm", figure, known_failure=known))
+                                f"{r.bed_height_m * 1e3:.2f} mm", figure, known_failure=known_packed))
             for side, value in (("least", r.layer_flux_min), ("largest", r.layer_flux_max)):
                 checks.append(Check("fluidisation", f"packed bed: the {side} layer mean of eps U_z / inflow at "
                                     f"u = {r.u_m_s * 1e3:g} mm/s ({law})", value, 1.0, 1 - LAYER_BAND,
@@ -134,6 +142,6 @@ def _fluidisation_plot(path: Path, runs: dict[str, pd.DataFrame], checks: list[C
     ax.set_ylabel("pressure drop across the bed [Pa]")
     ax.legend(fontsize=6)
     passed, known = sum(c.passed for c in checks), sum(bool(c.known_failure) and not c.passed for c in checks)
-    ax.set_title(f"fluidisation: {passed} of {len(checks)} checks PASS; {known} known failures (Di Felice in a "
-                 f"packed bed)", fontsize=9)
+    ax.set_title(f"fluidisation: {passed} of {len(checks)} checks PASS; {known} known failures (the packed bed "
+                 f"against Ergun)", fontsize=9)
     _save(plt, fig, path)
