@@ -109,10 +109,11 @@ def _fluidise(scene: FluidisedBedScene, out: Path) -> dict:
         # pressure drop short of the weight): a still bed, the Darcy network's
         written = [w for w in fields if second_half(w, start, slack=1e-9)]
         mean_dp = float(np.mean(dp[half]))
-        low, high = _layer_flux(scene, fields[max(written)], u) if written else (None, None)
+        last = fields[max(written)] if written else None
+        eps = read_internal_scalar(last / "voidfraction", math.prod(scene.cells)) if last else None
+        low, high = _layer_flux(scene, last, eps, u) if last else (None, None)
         rows.append({"u_m_s": u, "dp_Pa": mean_dp, "dp_std_Pa": float(np.std(dp[half])),
-                     "darcy_dp_Pa": _darcy_dp(scene, fields[max(written)], u)
-                     if written and mean_dp < PACKED * weight else None,
+                     "darcy_dp_Pa": _darcy_dp(scene, eps, u) if last and mean_dp < PACKED * weight else None,
                      "layer_flux_min": low, "layer_flux_max": high,
                      "fluid_force_Pa": float(np.mean(lift[on])),
                      "bed_height_m": top, "bed_void_fraction": 1 - n * v_p / (area * top)})
@@ -131,27 +132,24 @@ def _fluidise(scene: FluidisedBedScene, out: Path) -> dict:
     }
 
 
-def _layer_flux(scene: FluidisedBedScene, written: Path, u: float) -> tuple[float, float]:
+def _layer_flux(scene: FluidisedBedScene, written: Path, eps: np.ndarray, u: float) -> tuple[float, float]:
     """The least and the largest over the column's cell layers of the layer mean of eps U_z, over u,
-    in the field written at that time. Through a still bed every layer carries the inflow, so both
+    in the fields written at that time (eps: its void fraction, one value a cell). Through a still bed every layer carries the inflow, so both
     are 1 unless the cells' velocity holds a cell-to-cell mode the faces' flux does not (the cell
     form's 0.63-1.44 in the clear water under a packed bed, docs/physics.md); in a moving bed the
     grains' own displacement flux is in it too."""
     nx, ny, nz = scene.cells
-    n = nx * ny * nz
-    eps = read_internal_scalar(written / "voidfraction", n) if field_file(written / "voidfraction").exists() \
-        else np.ones(n)
-    flux = (eps * read_internal_vector(written / "U", n)[:, 2]).reshape(nz, ny * nx).mean(axis=1) / u
+    flux = (eps * read_internal_vector(written / "U", eps.size)[:, 2]).reshape(nz, ny * nx).mean(axis=1) / u
     return float(flux.min()), float(flux.max())
 
 
-def _darcy_dp(scene: FluidisedBedScene, written: Path, u: float) -> float:
-    """The pressure drop between the probes of the steady Darcy flow at u through the void fraction
-    field written at that time, the beads held still (darcy.py): a packed bed's, cell for cell."""
+def _darcy_dp(scene: FluidisedBedScene, eps: np.ndarray, u: float) -> float:
+    """The pressure drop between the probes of the steady Darcy flow at u through a void fraction
+    field as written (one value a cell), the beads held still (darcy.py): a packed bed's, cell for cell."""
     nx, ny, nz = scene.cells
-    eps = read_internal_scalar(written / "voidfraction", nx * ny * nz).reshape(nz, ny, nx)
     below, above = (tuple(int(c / scene.cell) for c in reversed(point)) for point in scene.probe_points())
-    return darcy.pressure_drop(eps, scene.cell, u, scene.diameter, scene.water.mu, scene.water.rho, below, above)
+    return darcy.pressure_drop(eps.reshape(nz, ny, nx), scene.cell, u, scene.diameter, scene.water.mu,
+                               scene.water.rho, below, above)
 
 
 def read_trajectory(case_dir: Path) -> np.ndarray:
