@@ -49,6 +49,17 @@ def test_thermo_tail_reads_only_new_complete_lines(tmp_path):
     tail.close()
 
 
+def test_the_run_hook_sees_a_line_written_in_two_parts_whole(tmp_path):
+    # the engine's write of one line can be read half done: handed on as two lines, the restart
+    # of step 2268 was pruned as an older one's on reading "... step 22"
+    script = ("import sys, time\nsys.stdout.write('cfdemrun: restart written at step 22'); sys.stdout.flush()\n"
+              "time.sleep(0.6)\nprint('68')\nsys.stdout.write('last, unended')\n")
+    seen = []
+    run_engine([sys.executable, "-c", script], tmp_path, tmp_path / "log.z", "test", 1, show_progress=False,
+               on_line=lambda line: seen.append(line.rstrip("\n")))
+    assert seen == ["cfdemrun: restart written at step 2268", "last, unended"]
+
+
 def test_dem_rate_sums_every_loop_of_a_log(tmp_path):
     from cfdemrun.studies.bench.dem import loop_rate
 

@@ -165,24 +165,29 @@ def run_engine(
     try:
         bar = Progress(label, total_steps, show_progress, seconds_per_step)
         with open(log, errors="replace") as f:  # MPI aborts can leave stray bytes
+            # readline returns the part of a line written so far: it waits in `partial` for
+            # its end. Handed on as it came, "restart written at step 22|68" had the restart
+            # of step 2268 pruned as an older one's and the run fail (the suite, Dec 24)
+            partial = ""
             while True:
-                line = f.readline()
-                if not line:
-                    if proc.poll() is not None:
-                        rest = f.read()
-                        for extra in rest.splitlines():
-                            reason = reason or _handle(extra, watch, bar, first_step, on_line)
-                        break
-                    reason = room.check()
+                piece = f.readline()
+                if piece.endswith("\n"):
+                    line, partial = partial + piece, ""
+                    reason = room.check() or _handle(line, watch, bar, first_step, on_line)
                     if reason:
                         _kill(proc)
                         break
-                    time.sleep(0.2)
                     continue
-                reason = room.check() or _handle(line, watch, bar, first_step, on_line)
+                partial += piece
+                if proc.poll() is not None:
+                    for extra in (partial + f.read()).splitlines():
+                        reason = reason or _handle(extra, watch, bar, first_step, on_line)
+                    break
+                reason = room.check()
                 if reason:
                     _kill(proc)
                     break
+                time.sleep(0.2)
     except BaseException:
         # Ctrl-C, SIGTERM (Terminated), or an error of our own (a full disk under the progress
         # file): no engine outlives its run
