@@ -35,7 +35,7 @@ if (pimple.momentumPredictor())
     (
         UEqn
      ==
-        voidfraction*fvc::reconstruct
+        voidfraction*reconstruct
         (
             gate.blocked
             (

@@ -71,6 +71,10 @@ int main(int argc, char *argv[])
             cloud.evolve(faceDrag ? Useen : U, p, rho, mixture.mu()());
         }
 
+        timer.start(phaseTimer::P);
+        #include "faceInertia.H"
+        timer.stop();
+
         while (pimple.loop())
         {
             timer.start(phaseTimer::ALPHA);
@@ -86,6 +90,7 @@ int main(int argc, char *argv[])
             timer.stop();
 
             timer.start(phaseTimer::P);
+            #include "pCoeffs.H"
             while (pimple.correct())
             {
                 #include "pEqn.H"

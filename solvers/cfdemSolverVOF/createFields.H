@@ -118,6 +118,9 @@ setRefCell(p, p_rgh, pimple.dict(), pRefCell, pRefValue);
 // How the drag enters the face flux and the cell velocity: see pEqn.H. Each
 // case says which (no default: the two give different pressure drops)
 const bool faceDrag(pimple.dict().get<bool>("faceDrag"));
+// A cell's vector from its faces' fluxes, the mesh's part built once
+// (faceReconstruct.H)
+const faceReconstruct reconstruct(mesh);
 // The fluid velocity the particles' drag sees with faceDrag (seenVelocity.H),
 // here from the flux and the void fraction as read. A resumed run hands the
 // particles at its first coupling the velocity the uninterrupted run had
@@ -131,7 +134,7 @@ volVectorField Useen
 );
 if (faceDrag)
 {
-    Useen = seenVelocity(fvc::interpolate(voidfraction), phi, voidfraction);
+    Useen = seenVelocity(reconstruct, fvc::interpolate(voidfraction), phi, voidfraction);
 }
 Info<< "Drag in the pressure equation: "
     << (faceDrag ? "at the faces, U from the flux" : "in the cells' 1/A") << nl << endl;

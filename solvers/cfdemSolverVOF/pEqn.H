@@ -1,44 +1,9 @@
 // Pressure with particles (thesis Eq. 4-14): div(phi) + d(eps)/dt = 0 for
 // the superficial flux phi = eps_f U_f . Sf, so the Laplacian coefficient
-// is eps_f^2 / A.
+// is eps_f^2 / A (pCoeffs.H). One corrector.
 {
-    const volScalarField rAU("rAU", 1.0/UEqn.A());
-    const surfaceScalarField epsf("epsf", fvc::interpolate(voidfraction));
-    // The face's 1/A. With faceDrag the drag enters it at the face, as the
-    // resistance to the superficial flux Ksl/eps^2 interpolated: each cell's
-    // drag split between its faces, so that the bed's pressure drop is the
-    // sum of its cells' (Darcy's law in series). The particles then see the
-    // velocity whose drag sums to what the faces take from the fluid (Useen,
-    // below). The cell form (1/A interpolated with Ksl inside) lets the cell
-    // velocity drift from the face flux wherever Ksl jumps from cell to cell:
-    // by up to 40 % in a packed bed, whose pressure drop then came out 0.82
-    // of Ergun's with Ergun's own drag law, and a bead settled 1.8 % too fast.
-    const surfaceScalarField rAUf
-    (
-        "rAUf",
-        faceDrag
-      ? 1.0
-       /(
-            fvc::interpolate(UEqn.A() - Ksl)
-          + sqr(epsf)*fvc::interpolate(Ksl/sqr(voidfraction))
-        )
-      : fvc::interpolate(rAU)
-    );
-    const surfaceScalarField DpFree("DpFree", sqr(epsf)*rAUf);
-
-    // Zero on the gate's faces: no flux through the plate. DpFree, never
-    // zero, is the one to divide by.
-    surfaceScalarField Dp("Dp", DpFree);
-    gate.block(Dp);
-
     const volVectorField H(UEqn.H());
     volVectorField HbyA(constrainHbyA(rAU*H, U, p_rgh));
-
-    const surfaceScalarField phig
-    (
-        (gate.surfaceTensionForce() - ghf*fvc::snGrad(rho))
-       *Dp*mesh.magSf()
-    );
 
     surfaceScalarField phiHbyA("phiHbyA", epsf*fvc::flux(HbyA) + phig);
     if (faceDrag)
@@ -58,11 +23,7 @@
             epsf*rAUf
            *(
                 (fvc::interpolate(H) & mesh.Sf())
-              + (
-                    fvc::interpolate(rhoEps.oldTime())*phi.oldTime()
-                   /fvc::interpolate(voidfraction.oldTime())
-                  - (fvc::interpolate(rhoEps.oldTime()*U.oldTime()) & mesh.Sf())
-                )/runTime.deltaT()
+              + faceInertia()
             )
           + phig
         );
@@ -107,14 +68,14 @@
             {
                 // The cell velocity the flux carries; and the one the
                 // particles see (seenVelocity.H)
-                U = fvc::reconstruct(phi)/voidfraction;
-                Useen = seenVelocity(epsf, phi, voidfraction);
+                U = reconstruct(phi)/voidfraction;
+                Useen = seenVelocity(reconstruct, epsf, phi, voidfraction);
             }
             else
             {
                 U = HbyA
                   + rAU*voidfraction
-                   *fvc::reconstruct((phig - p_rghEqn.flux())/DpFree);
+                   *reconstruct((phig - p_rghEqn.flux())/DpFree);
             }
             U.correctBoundaryConditions();
         }

@@ -7,16 +7,17 @@
 #ifndef seenVelocity_H
 #define seenVelocity_H
 
-#include "fvc.H"
+#include "faceReconstruct.H"
 
 inline Foam::tmp<Foam::volVectorField> seenVelocity
 (
+    const faceReconstruct& reconstruct,
     const Foam::surfaceScalarField& epsf,
     const Foam::surfaceScalarField& phi,
     const Foam::volScalarField& voidfraction
 )
 {
-    return Foam::fvc::reconstruct(epsf*phi)/Foam::sqr(voidfraction);
+    return reconstruct(epsf*phi)/Foam::sqr(voidfraction);
 }
 
 #endif
