@@ -98,6 +98,15 @@ def test_refuses_cfd_step_and_coupling_time_that_are_not_whole_multiples(tmp_pat
     assert "must be whole multiples of one another; their ratio is 1.5" in log
 
 
+def test_refuses_to_leave_out_the_phase_solve_where_there_is_air(tmp_path):
+    # freeSurface no keeps alpha1 at 1 and skips its transport: only for a column full of water
+    case = render(SettleScene(end_time=0.001), tmp_path)
+    solution = case / "system" / "fvSolution"
+    solution.write_text(re.sub(r"freeSurface\s+yes;", "freeSurface no;", solution.read_text()))
+    log = _solver_failure(case)
+    assert "freeSurface no (fvSolution, PIMPLE) needs water everywhere" in log and "from 0 to 1" in log
+
+
 def test_several_exchanges_per_cfd_step_keep_the_terminal_velocity(tmp_path, serial):
     # the same CFD step of 1e-4 s holding two exchanges of 5 DEM steps: the fluid's drag is their
     # mean, so the bead must settle as with one exchange of 10 steps

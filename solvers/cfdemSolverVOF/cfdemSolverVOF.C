@@ -78,10 +78,19 @@ int main(int argc, char *argv[])
         while (pimple.loop())
         {
             timer.start(phaseTimer::ALPHA);
-            #include "alphaEqn.H"
-            mixture.correct();
-            gate.correctInterface();
-            rho == alpha1*rho1 + alpha2*rho2;
+            if (freeSurface)
+            {
+                #include "alphaEqn.H"
+                mixture.correct();
+                gate.correctInterface();
+                rho == alpha1*rho1 + alpha2*rho2;
+            }
+            else
+            {
+                // all water: alpha1 = 1, rho = rho1 (createFields.H)
+                rhoPhi = phi*rho1;
+                #include "waterVolume.H"
+            }
             rhoEps == rho*voidfraction;
             timer.stop();
 

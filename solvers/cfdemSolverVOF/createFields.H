@@ -118,6 +118,28 @@ setRefCell(p, p_rgh, pimple.dict(), pRefCell, pRefValue);
 // How the drag enters the face flux and the cell velocity: see pEqn.H. Each
 // case says which (no default: the two give different pressure drops)
 const bool faceDrag(pimple.dict().get<bool>("faceDrag"));
+// A column full of water (the fluidised bed) has no interface to move: with
+// freeSurface no, alpha1 stays 1 and the phase solve is left out. It is a
+// tenth of a bead run, and in a full column only drifted alpha1 from 1 by
+// 1e-4. Each case says which; a case that is not all water is refused
+const bool freeSurface(pimple.dict().get<bool>("freeSurface"));
+if (!freeSurface)
+{
+    scalar lo = gMin(alpha1.primitiveField());
+    scalar hi = gMax(alpha1.primitiveField());
+    forAll(alpha1.boundaryField(), patchi)
+    {
+        lo = min(lo, gMin(alpha1.boundaryField()[patchi]));
+        hi = max(hi, gMax(alpha1.boundaryField()[patchi]));
+    }
+    if (lo < 1 - SMALL || hi > 1 + SMALL)
+    {
+        FatalErrorInFunction
+            << "freeSurface no (fvSolution, PIMPLE) needs water everywhere,"
+            << " alpha1 = 1 in the cells and on the patches; here it ranges"
+            << " from " << lo << " to " << hi << exit(FatalError);
+    }
+}
 // A cell's vector from its faces' fluxes, the mesh's part built once
 // (faceReconstruct.H)
 const faceReconstruct reconstruct(mesh);

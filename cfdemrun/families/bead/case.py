@@ -43,6 +43,8 @@ def context(scene: BeadScene, plan: BeadPlan) -> dict:
         "smoothing_radius": scene.smoothing_radius,
         "drag_model": scene.drag_model,
         "face_drag": scene.face_drag,
+        # a column full of water (the fluidised bed) has no interface: the solver leaves out the phase solve
+        "free_surface": scene.water_depth < scene.box[2],
         "void_fraction_min": scene.void_fraction_min,
         "two_way": scene.two_way,
         "skin": scene.diameter,
