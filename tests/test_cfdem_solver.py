@@ -70,10 +70,16 @@ def test_two_ranks_agree_with_serial(serial, parallel):
 
 def test_timing_breakdown_covers_every_phase(serial):
     t = serial["timing"]
-    phases = ["DEM", "locate", "voidFraction", "forces", "exchange", "alpha", "U", "p"]
+    phases = ["DEM", "locate", "voidFraction", "forces", "exchange", "alpha", "U", "p", "wait"]
     assert all(f"{p}_s" in t for p in phases)
     assert sum(t[f"{p}_pct"] for p in phases) == pytest.approx(100, abs=0.5)
     assert t["total_s"] > 0
+
+
+def test_each_phase_is_timed_on_every_rank(parallel):
+    # the most and the mean over the ranks: apart, the master's shares would hide the others' work
+    t = parallel["timing_over_ranks"]
+    assert t["ranks"] == 2 and t["DEM"]["most_s"] >= t["DEM"]["mean_s"] > 0 and t["wait"]["most_s"] == 0
 
 
 def test_every_rank_reports_its_peak_memory(serial, parallel):

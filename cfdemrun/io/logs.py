@@ -48,6 +48,22 @@ def peak_memory(solver_log: Path) -> dict:
     return {"rss_max_MB": float(m[1]) if m else math.nan, "rss_mean_MB": float(m[2]) if m else math.nan}
 
 
+_OVER_RANKS = re.compile(r"^Timing over the ranks: (.*) \(s, most/mean over (\d+) rank\(s\)", re.M)
+
+
+def rank_timing(solver_log: Path) -> dict:
+    """Each solver phase's seconds, most and mean over the ranks, from the solver log's last lines
+    ({} if absent): {"ranks": n, "DEM": {"most_s": .., "mean_s": ..}, ...}. Their agreement says
+    whether the phase shares of timing.dat (the master rank's) are the ranks' own work."""
+    m = _OVER_RANKS.search(solver_log.read_text(errors="replace")) if solver_log.exists() else None
+    if not m:
+        return {}
+    words = m[1].split()
+    phases = {name: dict(zip(("most_s", "mean_s"), map(float, pair.split("/"))))
+              for name, pair in zip(words[::2], words[1::2])}
+    return {"ranks": int(m[2])} | phases
+
+
 def read_timing(case_dir: Path) -> dict:
     """Last line of postProcessing/timing.dat: seconds and share per solver phase."""
     path = case_dir / "postProcessing" / "timing.dat"

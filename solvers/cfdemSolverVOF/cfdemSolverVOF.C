@@ -41,7 +41,13 @@ int main(int argc, char *argv[])
 
     turbulence->validate();
 
-    phaseTimer timer(runTime.globalPath());
+    // phaseTimerBarriers (controlDict, a diagnostic): a barrier before each
+    // phase, so that on several ranks the waits are a phase of their own
+    phaseTimer timer
+    (
+        runTime.globalPath(),
+        runTime.controlDict().getOrDefault<bool>("phaseTimerBarriers", false)
+    );
     particleCloud cloud(mesh, voidfraction, Ksl, KslUs, timer);
     cloud.checkTimeStep();
     cloud.initialise();
@@ -142,6 +148,7 @@ int main(int argc, char *argv[])
     cloud.finish();
     timer.write(runTime.value());
     Info<< "Timing: " << timer.summary().c_str() << nl
+        << "Timing over the ranks: " << timer.overRanks().c_str() << nl
         << "Memory: " << phaseTimer::peakMemory().c_str() << nl
         << "End\n" << endl;
 

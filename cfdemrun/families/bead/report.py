@@ -11,7 +11,7 @@ import numpy as np
 from cfdemrun.errors import RunError
 from cfdemrun.io.dumps import read_print_file
 from cfdemrun.io.foam import field_file, read_internal_scalar, read_internal_vector, read_probes, time_dirs
-from cfdemrun.io.logs import peak_memory, read_timing, water_volumes
+from cfdemrun.io.logs import peak_memory, rank_timing, read_timing, water_volumes
 from cfdemrun.physics import G, sphere_volume
 
 from . import analytic, darcy
@@ -33,6 +33,7 @@ def report(scene: BeadScene, plan: BeadPlan, out: Path) -> dict:
     else:
         summary |= _settle(scene, plan, out) if isinstance(scene, SettleScene) else _suspension(scene, out)
     summary["timing"] = read_timing(out)
+    summary["timing_over_ranks"] = rank_timing(out / SOLVER_LOG)
     summary["memory"] = peak_memory(out / SOLVER_LOG)
     return summary
 

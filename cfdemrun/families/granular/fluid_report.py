@@ -12,7 +12,7 @@ import pandas as pd
 
 from cfdemrun.engines.openfoam import cell_centres
 from cfdemrun.io.foam import field_file, read_internal_scalar, read_internal_vector
-from cfdemrun.io.logs import read_timing
+from cfdemrun.io.logs import rank_timing, read_timing
 from cfdemrun.post import plots
 
 from .fluid_case import CFD_DIR, clipped_steps, water_volumes, written_times
@@ -110,6 +110,7 @@ def report_fluid(scene, plan, out: Path, summary: dict, profiles: pd.DataFrame) 
         "void_fraction_floor_clipped_steps": clipped_steps(out),
         "max_fluid_speed_m_s": {f"T{T:g}": float(g["speed"].max()) for T, g in velocity.groupby("T")},
         "solver_timing": timing,
+        "solver_timing_over_ranks": rank_timing(out / "log.release"),
     }
     if scene.outputs.plots:
         xs = np.linspace(0, scene.geometry.tank_length, 200)

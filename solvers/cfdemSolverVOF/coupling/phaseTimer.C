@@ -1,5 +1,6 @@
 #include "phaseTimer.H"
 #include "Pstream.H"
+#include <mpi.h>
 #include "OSspecific.H"
 
 #include <sstream>
@@ -11,12 +12,14 @@ namespace Foam
 {
 
 static const char* phaseNames[] =
-    {"DEM", "locate", "voidFraction", "forces", "exchange", "alpha", "U", "p"};
+    {"DEM", "locate", "voidFraction", "forces", "exchange", "alpha", "U", "p",
+     "wait"};
 
 
-phaseTimer::phaseTimer(const fileName& caseDir)
+phaseTimer::phaseTimer(const fileName& caseDir, const bool barriers)
 :
-    running_(N)
+    running_(N),
+    barriers_(barriers && Pstream::parRun())
 {
     for (double& s : seconds_)
     {
@@ -43,6 +46,15 @@ phaseTimer::phaseTimer(const fileName& caseDir)
 
 void phaseTimer::start(phase p)
 {
+    if (barriers_)
+    {
+        const auto arrived = std::chrono::steady_clock::now();
+        MPI_Barrier(MPI_COMM_WORLD);
+        seconds_[WAIT] += std::chrono::duration<double>
+        (
+            std::chrono::steady_clock::now() - arrived
+        ).count();
+    }
     running_ = p;
     started_ = std::chrono::steady_clock::now();
 }
@@ -101,6 +113,25 @@ string phaseTimer::summary() const
            << "% ";
     }
     os << "(of " << total << " s)";
+    return os.str();
+}
+
+
+string phaseTimer::overRanks() const
+{
+    std::ostringstream os;
+    os << std::fixed << std::setprecision(2);
+    for (int i = 0; i < N; ++i)
+    {
+        scalar most = seconds_[i];
+        scalar sum = seconds_[i];
+        reduce(most, maxOp<scalar>());
+        reduce(sum, sumOp<scalar>());
+        os << phaseNames[i] << ' ' << most << '/' << sum/Pstream::nProcs()
+           << (i + 1 < N ? " " : "");
+    }
+    os << " (s, most/mean over " << Pstream::nProcs() << " rank(s)"
+       << (barriers_ ? ", a barrier before each phase)" : ")");
     return os.str();
 }
 

@@ -21,18 +21,22 @@ class phaseTimer
 {
 public:
 
-    enum phase { DEM, LOCATE, VOIDFRACTION, FORCES, EXCHANGE, ALPHA, U, P, N };
+    //- WAIT: time in the barrier before each phase (only with barriers)
+    enum phase { DEM, LOCATE, VOIDFRACTION, FORCES, EXCHANGE, ALPHA, U, P, WAIT, N };
 
 private:
 
     double seconds_[N];
     std::chrono::steady_clock::time_point started_;
     phase running_;
+    // A barrier before each phase: a rank's wait for the others is then its
+    // own phase, and each phase's time is that rank's work in it
+    const bool barriers_;
     autoPtr<OFstream> file_;
 
 public:
 
-    explicit phaseTimer(const fileName& caseDir);
+    phaseTimer(const fileName& caseDir, bool barriers);
 
     void start(phase p);
     void stop();
@@ -42,6 +46,9 @@ public:
 
     //- Shares in percent, one line, for the log
     string summary() const;
+    //- Each phase's seconds, most and mean over the ranks, one line for the
+    //  log (collective)
+    string overRanks() const;
 
     //- Peak resident memory of the ranks so far, max and mean, one line
     //  for the log (collective)
