@@ -26,6 +26,18 @@ def collapse_run(tmp_path_factory):
     return api.run(scene, tmp_path_factory.mktemp("collapse") / "run", np=2, progress=False)
 
 
+def test_a_reported_restart_drops_only_the_older_ones(tmp_path):
+    # the log is read behind the engine: when the line of step 1134's restart is read, step
+    # 2268's may be written already, and must stay
+    (tmp_path / "restart").mkdir()
+    for name in ("settle", "release_1134", "release_2268"):
+        (tmp_path / "restart" / f"{name}.restart").write_text("x")
+    api.drop_older_restarts(tmp_path, 1134)
+    assert sorted(p.stem for p in (tmp_path / "restart").iterdir()) == ["release_1134", "release_2268", "settle"]
+    api.drop_older_restarts(tmp_path, 2268)
+    assert sorted(p.stem for p in (tmp_path / "restart").iterdir()) == ["release_2268", "settle"]
+
+
 def test_particle_count_conserved(collapse_run):
     p = collapse_run.summary["particles"]
     assert p["conserved"] and p["initial"] > 1000

@@ -50,8 +50,8 @@ def test_thermo_tail_reads_only_new_complete_lines(tmp_path):
 
 
 def test_the_run_hook_sees_a_line_written_in_two_parts_whole(tmp_path):
-    # the engine's write of one line can be read half done: handed on as two lines, the restart
-    # of step 2268 was pruned as an older one's on reading "... step 22"
+    # the engine's write of one line can be read half done: handed on as two lines, the hook would
+    # read "... step 22" for step 2268
     script = ("import sys, time\nsys.stdout.write('cfdemrun: restart written at step 22'); sys.stdout.flush()\n"
               "time.sleep(0.6)\nprint('68')\nsys.stdout.write('last, unended')\n")
     seen = []

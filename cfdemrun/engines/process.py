@@ -166,8 +166,8 @@ def run_engine(
         bar = Progress(label, total_steps, show_progress, seconds_per_step)
         with open(log, errors="replace") as f:  # MPI aborts can leave stray bytes
             # readline returns the part of a line written so far: it waits in `partial` for
-            # its end. Handed on as it came, "restart written at step 22|68" had the restart
-            # of step 2268 pruned as an older one's and the run fail (the suite, Dec 24)
+            # its end, so that a hook never sees half a line ("... restart written at step
+            # 22" of step 2268, a thermo line cut inside its kinetic energy)
             partial = ""
             while True:
                 piece = f.readline()

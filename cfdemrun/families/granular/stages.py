@@ -163,13 +163,9 @@ def _run_dem(scene: Scene, plan: Plan, out: Path, status: dict, progress: bool) 
     grid = tuple(map(int, segments[-1]["grid"].split("x"))) if segments else tuple(release.grid)
 
     def prune(line: str) -> None:
-        """Keep only the newest complete release restart (all of them while the disk is nearly
-        full: the newest may have been cut short, and the run is about to be stopped)."""
         m = re.search(r"cfdemrun: restart written at step (\d+)", line)
         if m and not disk.short_of_reserve(out):
-            for old in (out / "restart").glob("release_*.restart"):
-                if old.name != f"release_{m.group(1)}.restart":
-                    old.unlink()
+            drop_older_restarts(out, int(m.group(1)))
 
     while True:
         until = next(step for step in ends if step > done_step)
@@ -199,6 +195,18 @@ def _run_dem(scene: Scene, plan: Plan, out: Path, status: dict, progress: bool) 
         if done_step < until:
             raise RunError(f"release: LIGGGHTS ended before {'the end time' if last is None else f'step {until}'}; "
                            f"log: {log}")
+
+
+def drop_older_restarts(out: Path, step: int) -> None:
+    """Delete the release restarts older than step's, which LIGGGHTS reported complete. Only the
+    older ones: the log is read behind the engine, and a fast release had written its next
+    restart by the time the line of the last was read; keeping only the reported one deleted
+    both (the suite's stress test, Dec 24). Not while the disk is nearly full (the caller): the
+    newest may have been cut short, and the run is about to be stopped."""
+    for old in (out / "restart").glob("release_*.restart"):
+        written = old.name[len("release_"):-len(".restart")]
+        if written.isdigit() and int(written) < step:
+            old.unlink()
 
 
 def _stopped_at_rest(plan: Plan, log: Path) -> bool:
