@@ -39,12 +39,22 @@ def rest_state(log: Path, step: int) -> dict | None:
     return checks[max(done)] if done else None
 
 
+def _solver_log_end(solver_log: Path, size: int = 16384) -> str:
+    """The last size bytes of a solver log ('' if absent): its closing lines (timing, memory),
+    without reading a release's log of many megabytes whole for each of them."""
+    if not solver_log.exists():
+        return ""
+    with open(solver_log, "rb") as f:
+        f.seek(max(0, solver_log.stat().st_size - size))
+        return f.read().decode(errors="replace")
+
+
 _MEMORY = re.compile(r"^Memory: peak resident memory per rank ([0-9.]+) MB max, ([0-9.]+) MB mean", re.M)
 
 
 def peak_memory(solver_log: Path) -> dict:
     """The ranks' peak resident memory [MB], from the solver log's last lines (NaN if absent)."""
-    m = _MEMORY.search(solver_log.read_text(errors="replace")) if solver_log.exists() else None
+    m = _MEMORY.search(_solver_log_end(solver_log))
     return {"rss_max_MB": float(m[1]) if m else math.nan, "rss_mean_MB": float(m[2]) if m else math.nan}
 
 
@@ -55,7 +65,7 @@ def rank_timing(solver_log: Path) -> dict:
     """Each solver phase's seconds, most and mean over the ranks, from the solver log's last lines
     ({} if absent): {"ranks": n, "DEM": {"most_s": .., "mean_s": ..}, ...}. Their agreement says
     whether the phase shares of timing.dat (the master rank's) are the ranks' own work."""
-    m = _OVER_RANKS.search(solver_log.read_text(errors="replace")) if solver_log.exists() else None
+    m = _OVER_RANKS.search(_solver_log_end(solver_log))
     if not m:
         return {}
     words = m[1].split()
