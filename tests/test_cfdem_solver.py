@@ -70,7 +70,7 @@ def test_two_ranks_agree_with_serial(serial, parallel):
 
 def test_timing_breakdown_covers_every_phase(serial):
     t = serial["timing"]
-    phases = ["DEM", "locate", "voidFraction", "forces", "exchange", "alpha", "U", "p", "wait"]
+    phases = ["DEM", "locate", "voidFraction", "forces", "exchange", "smoothing", "alpha", "U", "p", "wait"]
     assert all(f"{p}_s" in t for p in phases)
     assert sum(t[f"{p}_pct"] for p in phases) == pytest.approx(100, abs=0.5)
     assert t["total_s"] > 0

@@ -70,7 +70,7 @@ def test_fluid_at_rest_over_the_settled_bed(run):
 def test_timing_breakdown(run):
     _, s = run
     t = s["timing"]
-    phases = ["DEM", "locate", "voidFraction", "forces", "exchange", "alpha", "U", "p"]
+    phases = ["DEM", "locate", "voidFraction", "forces", "exchange", "smoothing", "alpha", "U", "p"]
     assert sum(t[f"{p}_pct"] for p in phases) == pytest.approx(100, abs=0.5)
     assert t["time"] == pytest.approx(CASE.end_time)
     assert np.isfinite(t["total_s"]) and t["total_s"] > 0

@@ -62,8 +62,28 @@ def test_smoothed_void_fraction_holds_the_grains_volume(runs):
     grains = res.summary["particles"]["final"] * sphere_volume(8e-4)
     for t in (times[0], times[-1]):
         eps = read_internal_scalar(time_dirs(case, "voidfraction")[t] / "voidfraction", n)
-        assert ((1 - eps) * cell_volume).sum() == pytest.approx(grains, rel=1e-6), t
+        # to round-off: the smoothing's solve stops at 1e-6, its last step keeps the integral
+        assert ((1 - eps) * cell_volume).sum() == pytest.approx(grains, rel=1e-9), t
         assert eps.min() > 0.3  # smoothed: no cell near the floor of 0.2
+
+
+def test_the_smoothing_is_timed_as_its_own_phase_and_solved_to_its_tolerance(runs):
+    """Four solves a CFD step (eps, Ksl, the two solved components of Ksl Us) and one for the
+    grains' void fraction at the start, each within fvSolution's tolerance."""
+    import re
+
+    res = runs["serial"]
+    timing = res.summary["fluid"]["solver_timing"]
+    assert timing["smoothing_s"] > 0 and timing["smoothing_pct"] < 50
+    log = (res.path / "log.release").read_text()
+    steps = len(re.findall(r"^Time = ", log, re.M))
+    # reported at each write time: the last is the whole run's
+    reports = re.findall(r"^Coupling: smoothing: (\d+) solves, \S+ iterations each \(most (\d+)\), "
+                         r"worst final residual (\S+)$", log, re.M)
+    assert reports, "no smoothing report in the log"
+    solves, most, worst = reports[-1]
+    assert int(solves) == 4 * steps + 1
+    assert 0 < int(most) < 50 and float(worst) <= 1e-6
 
 
 def test_serial_and_two_ranks_agree(runs):

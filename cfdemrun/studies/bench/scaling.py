@@ -31,7 +31,7 @@ from .budget import SMALL
 
 SCALING_T = 0.5
 RANKS = (1, 2)
-COUPLING_PHASES = ["locate", "voidFraction", "forces", "exchange"]
+COUPLING_PHASES = ["locate", "voidFraction", "forces", "exchange", "smoothing"]
 PHASES = ["DEM", *COUPLING_PHASES, "alpha", "U", "p"]
 OUTPUTS = {"outputs": {"vtk": False, "plots": False, "profiles_T": [0.0], "velocity_T": [], "forces_T": []}}
 # the preset's slab is 3 grains wide (periodic); 12 grains give four times the beads on the same mesh

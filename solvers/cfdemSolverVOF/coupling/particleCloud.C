@@ -85,6 +85,13 @@ particleCloud::particleCloud
     {
         Info<< "Coupling: void fraction and drag fields smoothed over "
             << smoothingLength_ << " m" << endl;
+        smoother_.reset
+        (
+            new fieldSmoother
+            (
+                mesh, smoothingLength_, mesh.solverDict("smoothing")
+            )
+        );
     }
     if (relaxationTime_ < 0)
     {
@@ -101,20 +108,26 @@ particleCloud::particleCloud
 
 
 template<class Type>
-void particleCloud::smooth(GeometricField<Type, fvPatchField, volMesh>& f) const
+void particleCloud::smooth
+(
+    GeometricField<Type, fvPatchField, volMesh>& f,
+    const Field<Type>* guess
+)
 {
-    if (smoothingLength_ <= 0)
+    if (!smoother_.valid())
     {
         return;
     }
-    const GeometricField<Type, fvPatchField, volMesh> raw(f.name() + "Raw", f);
-    const dimensionedScalar D("D", dimArea, sqr(smoothingLength_));
-    fvMatrix<Type> eqn
-    (
-        fvm::Sp(dimensionedScalar("one", dimless, 1.0), f) - fvm::laplacian(D, f)
-     == raw
-    );
-    eqn.solve(mesh_.solverDict("smoothing"));
+    // Timed as its own phase inside the void fraction's or the forces'
+    const phaseTimer::phase outer = timer_.running();
+    timer_.stop();
+    timer_.start(phaseTimer::SMOOTHING);
+    smoother_->smooth(f, guess);
+    timer_.stop();
+    if (outer != phaseTimer::N)
+    {
+        timer_.start(outer);
+    }
 }
 
 
@@ -690,6 +703,10 @@ void particleCloud::reportWork() const
             << " property/atom cfdemSolverVOFmemo)" << endl;
     }
     Info<< "Coupling: stencils kept " << kept << ", rebuilt " << built << endl;
+    if (smoother_.valid())
+    {
+        Info<< "Coupling: " << smoother_->report().c_str() << endl;
+    }
 }
 
 } // End namespace Foam

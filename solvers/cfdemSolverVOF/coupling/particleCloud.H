@@ -46,6 +46,7 @@
 #include "dragModel.H"
 #include "phaseTimer.H"
 #include "particleMap.H"
+#include "fieldSmoother.H"
 
 #include <vector>
 
@@ -66,6 +67,8 @@ class particleCloud
     //- Length of the implicit diffusion that smooths the void fraction and
     //  the drag fields after each exchange (0: off)
     scalar smoothingLength_;
+    //- Its solver (null: off)
+    autoPtr<fieldSmoother> smoother_;
     //- Time constant of the first-order filter between the particles' void
     //  fraction and the one the fluid sees (0: off)
     scalar relaxationTime_;
@@ -161,11 +164,14 @@ class particleCloud
     //- The void fraction the fluid sees, the filter spanning this many
     //  exchanges
     void buildVoidFraction(label exchanges);
-    //- Solve (1 - L^2 laplacian) f_smooth = f: conserves the field's volume
-    //  integral (zero-gradient walls) and damps cell-to-cell noise, a
-    //  checkerboard by 1/(1 + pi^2 L^2/dx^2)
+    //- f smoothed over smoothingLength (fieldSmoother), from guess (from f
+    //  itself if null); timed as its own phase
     template<class Type>
-    void smooth(GeometricField<Type, fvPatchField, volMesh>& f) const;
+    void smooth
+    (
+        GeometricField<Type, fvPatchField, volMesh>& f,
+        const Field<Type>* guess = nullptr
+    );
     //- DEM steps, then hand the particles to the ranks that hold them and
     //  locate them (timed by phase)
     void advanceParticles(label demSteps);

@@ -12,8 +12,8 @@ namespace Foam
 {
 
 static const char* phaseNames[] =
-    {"DEM", "locate", "voidFraction", "forces", "exchange", "alpha", "U", "p",
-     "wait"};
+    {"DEM", "locate", "voidFraction", "forces", "exchange", "smoothing", "alpha",
+     "U", "p", "wait"};
 
 
 phaseTimer::phaseTimer(const fileName& caseDir, const bool barriers)

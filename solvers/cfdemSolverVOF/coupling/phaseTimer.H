@@ -21,8 +21,15 @@ class phaseTimer
 {
 public:
 
-    //- WAIT: time in the barrier before each phase (only with barriers)
-    enum phase { DEM, LOCATE, VOIDFRACTION, FORCES, EXCHANGE, ALPHA, U, P, WAIT, N };
+    //- SMOOTHING: the implicit diffusion of eps, Ksl and Ksl Us
+    //  (smoothingLength), timed apart from the void fraction and the forces
+    //  it serves; WAIT: time in the barrier before each phase (only with
+    //  barriers)
+    enum phase
+    {
+        DEM, LOCATE, VOIDFRACTION, FORCES, EXCHANGE, SMOOTHING, ALPHA, U, P,
+        WAIT, N
+    };
 
 private:
 
@@ -40,6 +47,11 @@ public:
 
     void start(phase p);
     void stop();
+    //- The phase being timed (N: none)
+    phase running() const
+    {
+        return running_;
+    }
 
     //- Append a line of cumulative times (master only)
     void write(scalar time);
