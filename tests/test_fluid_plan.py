@@ -204,6 +204,32 @@ def test_cfd_cells_follow_the_dem_slabs_so_each_rank_couples_its_own_grains():
     assert slab_ranks(plan, centres[x < cut]) is None
 
 
+def test_the_far_cells_even_out_the_fluid_and_the_grains_keep_their_rank():
+    """The collapse into water's two DEM slabs meet in the column: its second held 13,920 of the
+    14,400 cells. The tank's far end goes to the first rank, whole layers, until each holds
+    half; the cells the grains reach (runout 0.13-0.15 m, the gauges beyond) keep their slab."""
+    import numpy as np
+
+    from cfdemrun.families.granular.coupled import even_out_far_cells, slab_ranks
+
+    scene = build_scene(load_preset("collapse_into_water"))
+    plan = make_plan(scene, 2)
+    nx, _, nz = plan.fluid.cells
+    h = scene.fluid.cell
+    x, z = np.meshgrid((np.arange(nx) + 0.5) * h, (np.arange(nz) + 0.5) * h, indexing="ij")
+    centres = np.column_stack([x.ravel(), np.zeros(x.size), z.ravel()])
+    slabs = slab_ranks(plan, centres)
+    ranks = even_out_far_cells(slabs, centres, 0)
+    assert list(np.bincount(slabs)) == [480, 13920]
+    assert list(np.bincount(ranks)) == [7200, 7200]
+    moved = ranks != slabs
+    assert centres[moved, 0].min() == pytest.approx(0.40125) and np.all(ranks[centres[:, 0] > 0.4] == 0)
+    assert np.all(ranks[centres[:, 0] < 0.3] == slabs[centres[:, 0] < 0.3])
+    # slabs already even (four along z, as a tall box might be cut): nothing moves
+    even = np.minimum((centres[:, 2] / (nz * h / 4)).astype(int), 3)
+    assert np.array_equal(even_out_far_cells(even, centres, 2), even)
+
+
 def test_submerged_presets_use_the_face_form_and_name_it():
     for kind in ("collapse", "slide"):
         plan = make_plan(submerged(kind), 2)

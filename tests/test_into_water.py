@@ -130,3 +130,16 @@ def test_grains_run_out_shorter_into_water_and_nothing_is_lost(wave_runs):
     assert wet["particles"]["conserved"] and dry["particles"]["conserved"]
     assert wet["particles"]["initial"] == dry["particles"]["initial"]
     assert abs(wet["fluid"]["water_volume"]["max_relative_departure"]) < 1e-9
+
+
+@engine
+def test_the_two_ranks_hold_equal_shares_of_the_fluid_cells(wave_runs):
+    """The DEM's slabs meet in the column (96 of the 2,880 cells on the first rank): the tank's far
+    end goes to the first rank, a piece of its own, which no grain's copy is sent to."""
+    import re
+
+    run = wave_runs["wet"].path
+    counts = [int(re.search(r"nCells:(\d+)", (run / "cfd" / f"processor{p}" / "constant" / "polyMesh" / "owner")
+                            .read_text()[:4000])[1]) for p in (0, 1)]
+    assert counts == [1440, 1440]
+    assert "[0] Coupling: this rank's cells lie in 2 pieces" in (run / "log.release").read_text()

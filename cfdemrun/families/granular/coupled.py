@@ -131,12 +131,50 @@ def slab_ranks(plan: Plan, centres):
     return ranks if len(np.unique(ranks)) == n else None
 
 
+def even_out_far_cells(ranks, centres, axis: int):
+    """The slab ranks with the cells at the mesh's two ends handed, whole layers across the slab
+    axis, from a rank that holds more than an equal share to those that hold less.
+
+    The DEM's slabs are cut to split the mass, not the tank: the default collapse into water's
+    second slab held 13,920 of the 14,400 cells, so that one rank solved the fluid while the
+    other waited (the fluid's phases on 2 ranks took as long as on 1). The far ends of a tank are
+    where grains go last, if at all; a grain that does reach a handed layer is coupled through the
+    particle map, as any grain whose stencil spans two ranks."""
+    import numpy as np
+
+    ranks = ranks.copy()
+    n = int(ranks.max()) + 1
+    target = len(ranks) / n
+    coord = np.round(centres[:, axis], 12)
+    layers = np.unique(coord)
+    for ordered in (layers[::-1], layers):  # from the high end, then from the low end
+        counts = np.bincount(ranks, minlength=n)
+        donor = int(ranks[coord == ordered[0]][0])
+        short = [r for r in range(n) if counts[r] < target]
+        for layer in ordered:
+            cells = coord == layer
+            size = int(cells.sum())
+            if not short or np.any(ranks[cells] != donor) or counts[donor] - size < target - size / 2:
+                break
+            ranks[cells] = short[0]
+            counts[donor] -= size
+            counts[short[0]] += size
+            if counts[short[0]] >= target - size / 2:
+                short.pop(0)
+    return ranks
+
+
 def _align_decomposition(scene: Scene, plan: Plan, case: Path) -> None:
     """Give each CFD rank the cells of its DEM slab (constant/cellDecomposition): a particle is
     then located and sampled on the rank that owns it, and the coupling's work is split as the
     DEM's is (by mass). Otherwise (the template's simple slabs of equal cell counts) the rank
-    whose cells hold the grains would do all of it. The fluid's cells are split less evenly."""
-    ranks = slab_ranks(plan, cell_centres(case))
+    whose cells hold the grains would do all of it. The cells at the mesh's far ends even out the
+    fluid's share (even_out_far_cells)."""
+    centres = cell_centres(case)
+    ranks = slab_ranks(plan, centres)
+    if ranks is not None:
+        axis = next(a for a in range(3) if plan.stages[1].grid[a] > 1)
+        ranks = even_out_far_cells(ranks, centres, axis)
     if ranks is None:
         return
     body = "\n".join(str(r) for r in ranks)

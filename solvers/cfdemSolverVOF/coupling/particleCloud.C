@@ -14,12 +14,84 @@ static fileName caseFile(const fvMesh& mesh, const fileName& f)
 
 
 // This rank's particleMap: its own cells' box (lo > hi without cells)
+// The boxes of the pieces of this rank's cells: the cells' own boxes
+// merged where they touch or overlap along x, then along z, then along y
+// (a rank given both ends of a tank holds two pieces)
+static void splitPieces
+(
+    const List<boundBox>& cellBox,
+    const labelList& cells,
+    const direction axis,
+    List<labelList>& pieces
+)
+{
+    labelList order(cells.size());
+    {
+        scalarField lo(cells.size());
+        forAll(cells, i)
+        {
+            lo[i] = cellBox[cells[i]].min()[axis];
+        }
+        order = sortedOrder(lo);
+    }
+    DynamicList<label> piece;
+    scalar top = -GREAT;
+    const scalar tol = 1e-9*(cellBox.size() ? mag(cellBox[0].span()) : 1);
+    for (const label i : order)
+    {
+        const boundBox& b = cellBox[cells[i]];
+        if (piece.size() && b.min()[axis] > top + tol)
+        {
+            pieces.append(labelList(piece));
+            piece.clear();
+        }
+        piece.append(cells[i]);
+        top = max(top, b.max()[axis]);
+    }
+    if (piece.size())
+    {
+        pieces.append(labelList(piece));
+    }
+}
+
+
 static particleMap rankMap(const fvMesh& mesh)
 {
-    const boundBox box(mesh.points(), false);
-    const double lo[3] = {box.min().x(), box.min().y(), box.min().z()};
-    const double hi[3] = {box.max().x(), box.max().y(), box.max().z()};
-    return particleMap(MPI_COMM_WORLD, lo, hi);
+    List<boundBox> cellBox(mesh.nCells());
+    forAll(cellBox, c)
+    {
+        cellBox[c] = boundBox(mesh.points(), mesh.cellPoints()[c], false);
+    }
+    List<labelList> pieces(1, identity(mesh.nCells()));
+    const direction axes[] = {0, 2, 1};
+    for (const direction axis : axes)
+    {
+        List<labelList> split;
+        for (const labelList& piece : pieces)
+        {
+            splitPieces(cellBox, piece, axis, split);
+        }
+        pieces.transfer(split);
+    }
+    std::vector<double> boxes;
+    for (const labelList& piece : pieces)
+    {
+        boundBox b;
+        for (const label c : piece)
+        {
+            b.add(cellBox[c]);
+        }
+        for (const point& q : {b.min(), b.max()})
+        {
+            boxes.insert(boxes.end(), {q.x(), q.y(), q.z()});
+        }
+    }
+    if (pieces.size() > 1)
+    {
+        Pout<< "Coupling: this rank's cells lie in " << pieces.size()
+            << " pieces" << endl;
+    }
+    return particleMap(MPI_COMM_WORLD, boxes);
 }
 
 

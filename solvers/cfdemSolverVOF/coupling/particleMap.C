@@ -11,7 +11,7 @@ namespace Foam
 static const int messageTag = 7391;
 
 
-particleMap::particleMap(MPI_Comm comm, const double lo[3], const double hi[3])
+particleMap::particleMap(MPI_Comm comm, const std::vector<double>& boxes)
 :
     comm_(comm),
     nProcs_(1),
@@ -21,18 +21,33 @@ particleMap::particleMap(MPI_Comm comm, const double lo[3], const double hi[3])
 {
     MPI_Comm_size(comm_, &nProcs_);
     MPI_Comm_rank(comm_, &myRank_);
-    double box[6] = {lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]};
-    boxes_.resize(6*nProcs_);
-    MPI_Allgather(box, 6, MPI_DOUBLE, boxes_.data(), 6, MPI_DOUBLE, comm_);
+    const int mine = int(boxes.size());
+    std::vector<int> counts(nProcs_), offsets(nProcs_ + 1, 0);
+    MPI_Allgather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_);
+    for (int p = 0; p < nProcs_; ++p)
+    {
+        offsets[p + 1] = offsets[p] + counts[p];
+    }
+    boxes_.resize(offsets[nProcs_]);
+    MPI_Allgatherv
+    (
+        boxes.data(), mine, MPI_DOUBLE, boxes_.data(), counts.data(),
+        offsets.data(), MPI_DOUBLE, comm_
+    );
+    first_.resize(nProcs_ + 1);
+    for (int p = 0; p <= nProcs_; ++p)
+    {
+        first_[p] = offsets[p]/6;
+    }
 
     // A point on the face between two ranks' boxes reaches both: the cell
     // locator decides which of them holds it
     double span = 0;
-    for (int p = 0; p < nProcs_; ++p)
+    for (std::size_t b = 0; b < boxes_.size(); b += 6)
     {
         for (int d = 0; d < 3; ++d)
         {
-            span = std::max(span, boxes_[6*p + 3 + d] - boxes_[6*p + d]);
+            span = std::max(span, boxes_[b + 3 + d] - boxes_[b + d]);
         }
     }
     tolerance_ = 1e-9*span;
@@ -48,19 +63,22 @@ particleMap::particleMap(MPI_Comm comm, const double lo[3], const double hi[3])
 
 bool particleMap::reaches(int p, const double x[3], double reach) const
 {
-    const double* b = &boxes_[6*p];
-    double d2 = 0;
-    for (int d = 0; d < 3; ++d)
-    {
-        if (b[d] > b[3 + d])
-        {
-            return false;   // a rank without cells
-        }
-        const double out = std::max({0.0, b[d] - x[d], x[d] - b[3 + d]});
-        d2 += out*out;
-    }
     const double r = reach + tolerance_;
-    return d2 <= r*r;
+    for (int k = first_[p]; k < first_[p + 1]; ++k)
+    {
+        const double* b = &boxes_[6*k];
+        double d2 = 0;
+        for (int d = 0; d < 3; ++d)
+        {
+            const double out = std::max({0.0, b[d] - x[d], x[d] - b[3 + d]});
+            d2 += out*out;
+        }
+        if (d2 <= r*r)
+        {
+            return true;
+        }
+    }
+    return false;
 }
 
 

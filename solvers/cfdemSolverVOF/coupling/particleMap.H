@@ -4,8 +4,9 @@
     that hold a copy of it for their cells.
 
     The DEM and the CFD split the domain each their own way. Every rank knows
-    the bounding box of every rank's cells; an owned particle is sent to each
-    rank whose box lies within its stencil's reach (its centre's rank only,
+    the boxes of every rank's cells (one per piece: a rank may hold both ends
+    of a tank); an owned particle is sent to each rank with a box within its
+    stencil's reach (its centre's rank only,
     for a point stencil), and to no other. A rank thus holds its own
     particles plus a halo along its faces, ~N/P of them, never all N; where
     the two splits agree, nearly every particle stays on its rank.
@@ -44,8 +45,10 @@ private:
     int nProcs_;
     int myRank_;
 
-    //- Every rank's cell box, lo x y z, hi x y z (lo > hi: no cells)
+    //- Every rank's cell boxes, lo x y z, hi x y z each: rank p's are
+    //  boxes_[6 first_[p]] to boxes_[6 first_[p + 1]] (none: no cells)
     std::vector<double> boxes_;
+    std::vector<int> first_;
     double tolerance_;
 
     links all_;
@@ -63,8 +66,10 @@ private:
 
 public:
 
-    //- This rank's cell box; lo > hi for none. Collective.
-    particleMap(MPI_Comm comm, const double lo[3], const double hi[3]);
+    //- This rank's cell boxes (lo x y z, hi x y z each; none for no
+    //  cells): one per piece, as a rank may hold cells at both ends of a
+    //  tank, whose one box would reach every particle. Collective.
+    particleMap(MPI_Comm comm, const std::vector<double>& boxes);
 
     //- Whether a point lies within reach of rank p's cells
     bool reaches(int p, const double x[3], double reach) const;
