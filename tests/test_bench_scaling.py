@@ -4,7 +4,7 @@ import pytest
 
 import json
 
-from cfdemrun.studies.bench.scaling import PHASES, growth, per_exchange, scaling_scenes, share_settled_column
+from cfdemrun.studies.bench.scaling import COUPLING_PHASES, PHASES, growth, per_exchange, scaling_scenes, share_settled_column
 from cfdemrun.families.granular.plan import make_plan
 
 
@@ -19,10 +19,13 @@ def test_sizes_share_the_mesh_step_and_grow_the_beads():
 
 
 def test_time_per_exchange_and_growth_exponent():
-    timing = {f"{p}_s": 1.0 for p in PHASES} | {f"{p}_pct": 12.5 for p in PHASES} | {"total_s": 8.0}
+    n = len(PHASES)
+    timing = {f"{p}_s": 1.0 for p in PHASES} | {f"{p}_pct": 100 / n for p in PHASES} | {"total_s": float(n)}
     row = per_exchange(timing, 400)
-    assert row["DEM_ms"] == pytest.approx(2.5) and row["total_ms"] == pytest.approx(20.0)
-    assert row["coupling_pct"] == pytest.approx(50.0)
+    assert row["DEM_ms"] == pytest.approx(2.5) and row["total_ms"] == pytest.approx(2.5 * n)
+    # the smoothing counts as coupling: it is the grains' fields, smoothed for the fluid
+    assert "smoothing" in COUPLING_PHASES
+    assert row["coupling_pct"] == pytest.approx(100 * len(COUPLING_PHASES) / n)
     # linear in N on 1 rank, N^0.5 on 2
     t = pd.DataFrame({"ranks": [1, 1, 1, 2, 2], "particles": [1e3, 1e4, 1e5, 1e4, 1e6],
                       "total_ms": [1.0, 10.0, 100.0, 2.0, 20.0]})

@@ -81,19 +81,15 @@ void fieldSmoother::solve
 }
 
 
-void fieldSmoother::smooth(volScalarField& f, const scalarField* guess)
+void fieldSmoother::smooth(volScalarField& f)
 {
     const scalarField source(mesh_.V()*f.primitiveField());
-    if (guess)
-    {
-        f.primitiveFieldRef() = *guess;
-    }
     solve(f.primitiveFieldRef(), source, 0);
     f.correctBoundaryConditions();
 }
 
 
-void fieldSmoother::smooth(volVectorField& f, const vectorField* guess)
+void fieldSmoother::smooth(volVectorField& f)
 {
     const Vector<label> solved(mesh_.solutionD());
     for (direction cmpt = 0; cmpt < vector::nComponents; ++cmpt)
@@ -103,10 +99,7 @@ void fieldSmoother::smooth(volVectorField& f, const vectorField* guess)
             continue;
         }
         const scalarField source(mesh_.V()*f.primitiveField().component(cmpt));
-        scalarField x
-        (
-            guess ? guess->component(cmpt) : f.primitiveField().component(cmpt)
-        );
+        scalarField x(f.primitiveField().component(cmpt));
         solve(x, source, cmpt);
         f.primitiveFieldRef().replace(cmpt, x);
     }

@@ -14,7 +14,7 @@
     to the line between the cell centres, and there it is zero.
 
     Each field is solved component by component (the empty direction's
-    component kept), from a guess the caller gives.
+    component kept), starting from the raw field.
 \*---------------------------------------------------------------------------*/
 
 #ifndef fieldSmoother_H
@@ -43,7 +43,7 @@ class fieldSmoother
     label mostIterations_;
     scalar worstResidual_;
 
-    //- f (one component) from its guess in place; source V x the raw field
+    //- f (one component) solved in place; source V x the raw field
     void solve(scalarField& f, const scalarField& source, direction cmpt);
 
 public:
@@ -51,9 +51,9 @@ public:
     //- controls: the solver dictionary (fvSolution's "smoothing")
     fieldSmoother(const fvMesh& mesh, scalar length, const dictionary& controls);
 
-    //- f smoothed in place, starting from guess (from f itself if null)
-    void smooth(volScalarField& f, const scalarField* guess = nullptr);
-    void smooth(volVectorField& f, const vectorField* guess = nullptr);
+    //- f smoothed in place, the solve starting from f itself
+    void smooth(volScalarField& f);
+    void smooth(volVectorField& f);
 
     //- One line for the log: solves, iterations, the worst final residual
     string report() const;

@@ -13,7 +13,6 @@ static fileName caseFile(const fvMesh& mesh, const fileName& f)
 }
 
 
-// This rank's particleMap: its own cells' box (lo > hi without cells)
 // The boxes of the pieces of this rank's cells: the cells' own boxes
 // merged where they touch or overlap along x, then along z, then along y
 // (a rank given both ends of a tank holds two pieces)
@@ -180,11 +179,7 @@ particleCloud::particleCloud
 
 
 template<class Type>
-void particleCloud::smooth
-(
-    GeometricField<Type, fvPatchField, volMesh>& f,
-    const Field<Type>* guess
-)
+void particleCloud::smooth(GeometricField<Type, fvPatchField, volMesh>& f)
 {
     if (!smoother_.valid())
     {
@@ -194,7 +189,7 @@ void particleCloud::smooth
     const phaseTimer::phase outer = timer_.running();
     timer_.stop();
     timer_.start(phaseTimer::SMOOTHING);
-    smoother_->smooth(f, guess);
+    smoother_->smooth(f);
     timer_.stop();
     if (outer != phaseTimer::N)
     {

@@ -164,14 +164,10 @@ class particleCloud
     //- The void fraction the fluid sees, the filter spanning this many
     //  exchanges
     void buildVoidFraction(label exchanges);
-    //- f smoothed over smoothingLength (fieldSmoother), from guess (from f
-    //  itself if null); timed as its own phase
+    //- f smoothed over smoothingLength (fieldSmoother), timed as its own
+    //  phase
     template<class Type>
-    void smooth
-    (
-        GeometricField<Type, fvPatchField, volMesh>& f,
-        const Field<Type>* guess = nullptr
-    );
+    void smooth(GeometricField<Type, fvPatchField, volMesh>& f);
     //- DEM steps, then hand the particles to the ranks that hold them and
     //  locate them (timed by phase)
     void advanceParticles(label demSteps);
