@@ -172,11 +172,9 @@ def _align_decomposition(scene: Scene, plan: Plan, case: Path) -> None:
     fluid's share (even_out_far_cells)."""
     centres = cell_centres(case)
     ranks = slab_ranks(plan, centres)
-    if ranks is not None:
-        axis = next(a for a in range(3) if plan.stages[1].grid[a] > 1)
-        ranks = even_out_far_cells(ranks, centres, axis)
     if ranks is None:
         return
+    ranks = even_out_far_cells(ranks, centres, next(a for a in range(3) if plan.stages[1].grid[a] > 1))
     body = "\n".join(str(r) for r in ranks)
     (case / "constant" / "cellDecomposition").write_text(
         'FoamFile { version 2.0; format ascii; class labelList; object cellDecomposition; }\n'
