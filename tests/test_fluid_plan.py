@@ -9,6 +9,7 @@ from cfdemrun.errors import SceneError
 from cfdemrun.families.granular.plan import make_plan
 from cfdemrun.families.granular.scene import build_scene, load_preset
 from cfdemrun.scenefile import apply_sets
+from cfdemrun.studies.validate.impulse_wave import SMALL_INTO_WATER
 
 REFDATA = Path(__file__).resolve().parents[1].parent / "shared" / "refdata"
 
@@ -205,26 +206,30 @@ def test_cfd_cells_follow_the_dem_slabs_so_each_rank_couples_its_own_grains():
 
 
 def test_the_far_cells_even_out_the_fluid_and_the_grains_keep_their_rank():
-    """The collapse into water's two DEM slabs meet in the column: its second held 13,920 of the
-    14,400 cells. The tank's far end goes to the first rank, whole layers, until each holds
-    half; the cells the grains reach (runout 0.13-0.15 m, the gauges beyond) keep their slab."""
+    """The collapse into water's two DEM slabs meet in the column: its second held 8,784 of the
+    9,264 cells (13,920 of 14,400 before the far cells grew). The tank's far end goes to the first
+    rank, whole layers, until each holds half; the cells the grains reach (0.13-0.15 m) keep their
+    slab."""
     import numpy as np
 
     from cfdemrun.families.granular.coupled import even_out_far_cells, slab_ranks
+
+    from cfdemrun.families.granular.fluid_plan import x_faces
 
     scene = build_scene(load_preset("collapse_into_water"))
     plan = make_plan(scene, 2)
     nx, _, nz = plan.fluid.cells
     h = scene.fluid.cell
-    x, z = np.meshgrid((np.arange(nx) + 0.5) * h, (np.arange(nz) + 0.5) * h, indexing="ij")
+    faces = x_faces(plan.fluid.x_blocks)
+    x, z = np.meshgrid((faces[1:] + faces[:-1]) / 2, (np.arange(nz) + 0.5) * h, indexing="ij")
     centres = np.column_stack([x.ravel(), np.zeros(x.size), z.ravel()])
     slabs = slab_ranks(plan, centres)
     ranks = even_out_far_cells(slabs, centres, 0)
-    assert list(np.bincount(slabs)) == [480, 13920]
-    assert list(np.bincount(ranks)) == [7200, 7200]
+    assert list(np.bincount(slabs)) == [480, 8784]
+    assert list(np.bincount(ranks)) == [4608, 4656]
     moved = ranks != slabs
-    assert centres[moved, 0].min() == pytest.approx(0.40125) and np.all(ranks[centres[:, 0] > 0.4] == 0)
-    assert np.all(ranks[centres[:, 0] < 0.3] == slabs[centres[:, 0] < 0.3])
+    assert centres[moved, 0].min() == pytest.approx(0.26875) and np.all(ranks[centres[:, 0] > 0.268] == 0)
+    assert np.all(ranks[centres[:, 0] < 0.2] == slabs[centres[:, 0] < 0.2])
     # slabs already even (four along z, as a tall box might be cut): nothing moves
     even = np.minimum((centres[:, 2] / (nz * h / 4)).astype(int), 3)
     assert np.array_equal(even_out_far_cells(even, centres, 2), even)
@@ -292,3 +297,43 @@ def test_the_removed_smoothing_length_names_its_replacement():
         submerged("collapse", "fluid.smoothing_length=0.0025")
     assert err.value.problems == ["fluid.smoothing_length: replaced by fluid.averaging_length, in grain diameters "
                                   "(4.5 is the former one-cell smoothing of 2.5 mm cells, 0 no smoothing)"]
+
+
+def test_a_collapse_into_water_grows_its_cells_only_beyond_the_grains_reach_and_the_gauges():
+    import numpy as np
+
+    from cfdemrun.families.granular.fluid_plan import (FINE_BEYOND_GAUGE_DEPTHS, MAX_CELL_GROWTH, grains_reach,
+                                                       x_faces)
+
+    scene = build_scene(load_preset("collapse_into_water"))
+    f = make_plan(scene, 2).fluid
+    faces = x_faces(f.x_blocks)
+    sizes = np.diff(faces)
+    fine = f.x_blocks[0][1]
+    assert faces[0] == 0 and faces[-1] == pytest.approx(scene.geometry.tank_length, abs=1e-12)
+    assert len(sizes) == f.cells[0] == 193 and f.cells[0] * f.cells[2] == 9264  # 14,400 at 2.5 mm throughout
+    assert np.allclose(sizes[faces[:-1] < fine - 1e-9], scene.fluid.cell)
+    assert fine >= grains_reach(scene) > 0.15  # the column's grains reach 0.13-0.15 m
+    assert fine >= max(scene.fluid.gauges_x) + FINE_BEYOND_GAUGE_DEPTHS * scene.fluid.water_depth
+    assert np.all(sizes[1:] / sizes[:-1] <= MAX_CELL_GROWTH + 1e-9)
+    assert sizes.max() <= scene.fluid.far_cell + 1e-12
+    assert all(gauge["x_cell"] < fine for gauge in f.gauges)
+    # the small column's tank has no room beyond its gauges for the growth to 1 cm: one block
+    small = build_scene(apply_sets(load_preset("collapse_into_water"), SMALL_INTO_WATER + ["fluid.far_cell=0.01"]))
+    assert make_plan(small, 1).fluid.x_blocks == [(0.0, 0.3, 120, 1.0)]
+
+
+@pytest.mark.parametrize("sets, words", [
+    (["fluid.far_cell=0.02"], "fluid.far_cell: 0.02 m must lie in [fluid.cell, 4 fluid.cell] = [0.0025, 0.01] m"),
+    (["fluid.far_cell=0.001"], "fluid.far_cell: 0.001 m must lie in"),
+])
+def test_far_cells_outside_the_measured_range_are_refused_in_one_line(sets, words):
+    with pytest.raises(SceneError) as err:
+        make_plan(build_scene(apply_sets(load_preset("collapse_into_water"), sets)), 1)
+    assert len(err.value.problems) == 1 and err.value.problems[0].startswith(words)
+
+
+def test_a_slide_is_refused_far_cells_for_want_of_a_reach_law():
+    assert refused("fluid.far_cell=0.005", kind="slide") == [
+        "fluid.far_cell: growing far cells are planned for a collapse only (no law here bounds a slide's reach); "
+        "unset it"]

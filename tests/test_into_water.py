@@ -98,6 +98,26 @@ def engine(test):
     return test
 
 
+@engine
+def test_blockmesh_puts_the_growing_cells_where_the_plan_does(tmp_path):
+    import numpy as np
+
+    from cfdemrun.engines.openfoam import cell_centres, utility
+    from cfdemrun.families.granular.fluid_plan import x_faces
+
+    scene = into_water()
+    plan = make_plan(scene, 1)
+    case = coupled.render_case(scene, plan, tmp_path)
+    utility(case, ["blockMesh"])
+    utility(case, ["checkMesh"])
+    assert "Mesh OK." in (case / "log.checkMesh").read_text()
+    (case / "0").mkdir()
+    columns = np.unique(np.round(cell_centres(case)[:, 0], 12))
+    faces = x_faces(plan.fluid.x_blocks)
+    assert len(columns) == plan.fluid.cells[0] == 193
+    assert np.abs(columns - (faces[1:] + faces[:-1]) / 2).max() < 1e-9
+
+
 @pytest.fixture(scope="module")
 def wave_runs(tmp_path_factory):
     base = tmp_path_factory.mktemp("into_water")
@@ -134,12 +154,16 @@ def test_grains_run_out_shorter_into_water_and_nothing_is_lost(wave_runs):
 
 @engine
 def test_the_two_ranks_hold_equal_shares_of_the_fluid_cells(wave_runs):
-    """The DEM's slabs meet in the column (96 of the 2,880 cells on the first rank): the tank's far
+    """The DEM's slabs meet in the column (96 of the 2,424 cells on the first rank): the tank's far
     end goes to the first rank, a piece of its own, which no grain's copy is sent to."""
     import re
 
     run = wave_runs["wet"].path
     counts = [int(re.search(r"nCells:(\d+)", (run / "cfd" / f"processor{p}" / "constant" / "polyMesh" / "owner")
                             .read_text()[:4000])[1]) for p in (0, 1)]
-    assert counts == [1440, 1440]
+    assert counts == [1200, 1224]
+    # the growing cells beyond 0.21 m: located by the table, not by a search of the mesh; no grain got there
+    log = (run / "log.release").read_text()
+    assert "Cell locator: graded Cartesian lattice 101 x 1 x 24" in log
+    assert wave_runs["wet"].summary["fluid"]["mesh"]["grains_stayed_on_fine_cells"]
     assert "[0] Coupling: this rank's cells lie in 2 pieces" in (run / "log.release").read_text()

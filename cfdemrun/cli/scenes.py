@@ -47,6 +47,11 @@ def _execute(data: dict, opts: RunOptions):
         click.echo("  fluid: water_surface.csv/surfaces.png, fluid_velocity.csv/fluid_velocity_T*.png, cfd/ "
                    f"(OpenFOAM case); water volume change {s['fluid']['water_volume'].get('relative_change', 0):.1e}, "
                    f"St {s['regime']['St']:.2f}, r {s['regime']['r']:.2f} ({s['regime']['regime']})")
+        mesh = s["fluid"]["mesh"]
+        if not mesh["grains_stayed_on_fine_cells"]:
+            click.echo(f"  warning: grains reached x = {mesh['grains_furthest_m']:.3g} m, beyond the fine cells "
+                       f"(to {mesh['fine_until_m']:.3g} m): the fluid saw them through larger cells there; "
+                       "rerun without fluid.far_cell")
     if "waves" in s:
         w = s["waves"]
         click.echo(f"  waves: waves.csv/waves.png; front Froude number Fr_f {w['froude_front']:.2f}, leading wave "

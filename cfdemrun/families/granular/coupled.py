@@ -51,12 +51,41 @@ def _solid_boxes(scene: Scene, plan: Plan) -> list[tuple[float, float, float]]:
     return boxes
 
 
+def _blocks(plan: Plan, width: float, height: float) -> dict:
+    """blockMeshDict's vertices, blocks and patch faces for the plan's blocks along x (one cell in
+    y, the plan's cells in z). The vertex of edge k at y index j and z index l is 4 k + 2 l + j;
+    every face is listed with its normal out of the mesh."""
+    f = plan.fluid
+    edges = [b[0] for b in f.x_blocks] + [f.x_blocks[-1][1]]
+    vertices = [(x, y, z) for x in edges for z in (0.0, height) for y in (0.0, width)]
+
+    def v(k, j, l):
+        return 4 * k + 2 * l + j
+
+    blocks, walls, atmosphere, sides = [], [], [], []
+    for k, (_, _, n, expansion) in enumerate(f.x_blocks):
+        blocks.append({"corners": [v(k, 0, 0), v(k + 1, 0, 0), v(k + 1, 1, 0), v(k, 1, 0),
+                                   v(k, 0, 1), v(k + 1, 0, 1), v(k + 1, 1, 1), v(k, 1, 1)],
+                       "cells": [n, 1, f.cells[2]], "grading": [expansion, 1, 1]})
+        walls.append([v(k, 0, 0), v(k, 1, 0), v(k + 1, 1, 0), v(k + 1, 0, 0)])  # the floor
+        atmosphere.append([v(k, 0, 1), v(k + 1, 0, 1), v(k + 1, 1, 1), v(k, 1, 1)])
+        sides += [[v(k, 0, 0), v(k + 1, 0, 0), v(k + 1, 0, 1), v(k, 0, 1)],
+                  [v(k, 1, 0), v(k, 1, 1), v(k + 1, 1, 1), v(k + 1, 1, 0)]]
+    last = len(f.x_blocks)
+    walls += [[v(0, 0, 0), v(0, 0, 1), v(0, 1, 1), v(0, 1, 0)],  # the back wall, the end wall
+              [v(last, 0, 0), v(last, 1, 0), v(last, 1, 1), v(last, 0, 1)]]
+    return {"vertices": vertices, "blocks": blocks,
+            "patches": [{"name": "walls", "type": "wall", "faces": walls},
+                        {"name": "atmosphere", "type": "patch", "faces": atmosphere},
+                        {"name": "frontAndBack", "type": "empty", "faces": sides}]}
+
+
 def context(scene: Scene, plan: Plan) -> dict:
     fl, f, g = scene.fluid, plan.fluid, scene.geometry
     # Turbulence starts from 1 % intensity of the velocity scale, mixing length of a cell.
     k0 = 1.5 * (0.01 * f.velocity_scale) ** 2
     return {
-        "box": [g.tank_length, g.width, fl.tank_height],
+        "mesh": _blocks(plan, g.width, fl.tank_height),
         "cells": list(f.cells),
         "water_depth": fl.water_depth,
         "water_x": list(f.water_x),

@@ -79,6 +79,20 @@ MAX_RELAXATION_OVER_T = 0.2
 # the small collapse to T = 8: final runout within 1 % of the finest point up to 4, 2.8 % at 8.
 AUTO_COURANT = 0.2
 AUTO_MAX_EXCHANGES = 4
+# fluid.far_cell: a collapse's tank beyond where the grains can go and the wave is measured holds only
+# water and air for the pressure and the phase to solve; there the cells grow in x. The grains reach at
+# most L0 (1 + max(2.7 a, 3.7 a^0.64)): the longest runout law of refdata/granular_collapse_scaling_laws.csv
+# (Bougouin & Lacaze 2018, dry and immersed, free-fall and inertial regimes: 2.7 a below a = 2, 3.7 a^0.64
+# above; Lube's 1.2 a and Lajeunesse's 1.8 a are shorter), both branches taken at every a. The default
+# collapse into water (a = 2) reached 0.13-0.15 m against this bound's 0.34 m.
+REACH_LINEAR, REACH_POWER, REACH_EXPONENT = 2.7, 3.7, 0.64
+# The fine cells go on this many water depths beyond the last gauge, so that the crest has passed the
+# gauge before anything the growing cells reflect comes back to it.
+FINE_BEYOND_GAUGE_DEPTHS = 2.0
+# Beyond the fine cells each cell at most this much longer than the one before it, and at most
+# MAX_FAR_CELL_RATIO cells long (the largest ratio measured: docs/physics.md).
+MAX_CELL_GROWTH = 1.1
+MAX_FAR_CELL_RATIO = 4.0
 # Above the water, the fluid gate keeps rising this far before it is gone [cells].
 GATE_EXIT_CELLS = 2
 # The kernel through which the fluid sees the grains (fluid.averaging_length). A void fraction model
@@ -117,6 +131,7 @@ class FluidPlan:
     incline: dict | None
     models: dict
     regime: dict
+    x_blocks: list[tuple[float, float, int, float]] = field(default_factory=list)  # see x_blocks()
     water_depth: float = 0.0
     water_x: tuple[float, float] = (0.0, 0.0)
     gauges: list[dict] = field(default_factory=list)
@@ -132,10 +147,13 @@ def _whole_cells(length: float, cell: float) -> int | None:
 def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: float,
                     t_unit: float, nranks: int) -> FluidPlan:
     f, m, g = scene.fluid, scene.material, scene.geometry
-    problems = []
+    problems = _far_cell_problems(scene)
+    blocks = x_blocks(scene) if not problems else [(0.0, g.tank_length, 0, 1.0)]
     cells = {}
-    for key, length in (("geometry.tank_length", g.tank_length), ("fluid.tank_height", f.tank_height),
-                        ("geometry.column_length", g.column_length)):
+    lengths = [("fluid.tank_height", f.tank_height), ("geometry.column_length", g.column_length)]
+    if len(blocks) == 1:  # graded: the fine cells end on a whole number of cells by construction
+        lengths.insert(0, ("geometry.tank_length", g.tank_length))
+    for key, length in lengths:
         n = _whole_cells(length, f.cell)
         if n is None:
             lo = math.floor(length / f.cell) * f.cell
@@ -208,7 +226,9 @@ def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: f
     if problems:
         raise SceneError(problems)
 
-    nx, nz = cells["geometry.tank_length"], cells["fluid.tank_height"]
+    if len(blocks) == 1:
+        blocks = [(0.0, g.tank_length, cells["geometry.tank_length"], 1.0)]
+    nx, nz = sum(b[2] for b in blocks), cells["fluid.tank_height"]
     gate = None
     if f.gate_in_fluid and not scene.closed_box:
         z_bottom, _ = gate_span(scene)
@@ -237,6 +257,7 @@ def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: f
         filter_text=_filter_text(scene, relax),
         averaging=averaging,
         grid=cfd_grid(nranks, nx, nz),
+        x_blocks=blocks,
         gate=gate,
         incline=incline,
         models={"void_fraction": f.void_fraction_model, "drag": f.drag,
@@ -249,6 +270,67 @@ def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: f
         gauge_every_steps=max(1, int(round(f.gauge_every_T * t_unit / dt))),
         pore_probes=pore_pressure_probes(scene),
     )
+
+
+def grains_reach(scene: Scene) -> float:
+    """The furthest x [m] a collapse's grains may reach by the longest runout law (REACH_*)."""
+    g = scene.geometry
+    a = g.column_height / g.column_length
+    return g.column_length * (1 + max(REACH_LINEAR * a, REACH_POWER * a**REACH_EXPONENT))
+
+
+def fine_until(scene: Scene) -> float:
+    """Where in x the cells of fluid.cell end [m]: a whole number of them beyond the grains' reach
+    and FINE_BEYOND_GAUGE_DEPTHS water depths beyond the last gauge."""
+    f = scene.fluid
+    need = max([grains_reach(scene)] + [x + FINE_BEYOND_GAUGE_DEPTHS * f.water_depth for x in f.gauges_x])
+    return math.ceil(need / f.cell - 1e-9) * f.cell
+
+
+def x_blocks(scene: Scene) -> list[tuple[float, float, int, float]]:
+    """The mesh's blocks along x, (from, to, cells, last cell / first cell): one of fluid.cell
+    throughout, or with fluid.far_cell the cells of fluid.cell up to fine_until(), then cells
+    growing by a constant ratio (at most MAX_CELL_GROWTH) to fluid.far_cell, then cells of at most
+    fluid.far_cell to the end wall. One block where the tank has no room for the growth."""
+    f, length = scene.fluid, scene.geometry.tank_length
+    uniform = [(0.0, length, round(length / f.cell), 1.0)]
+    if f.far_cell is None or f.far_cell <= f.cell:
+        return uniform
+    x0 = fine_until(scene)
+    steps = math.ceil(math.log(f.far_cell / f.cell) / math.log(MAX_CELL_GROWTH) - 1e-9)
+    r = (f.far_cell / f.cell) ** (1 / steps)
+    grown = f.cell * r * (r**steps - 1) / (r - 1)  # cells of cell r, ..., cell r^steps = far_cell
+    rest = length - x0 - grown
+    if rest < f.far_cell:
+        return uniform
+    return [(0.0, x0, round(x0 / f.cell), 1.0), (x0, x0 + grown, steps, r ** (steps - 1)),
+            (x0 + grown, length, math.ceil(rest / f.far_cell - 1e-9), 1.0)]
+
+
+def x_faces(blocks: list[tuple[float, float, int, float]]) -> np.ndarray:
+    """The x of every mesh face across x, as blockMesh places them (a block's cells in geometric
+    progression from its first to its last)."""
+    faces = [blocks[0][0]]
+    for x0, x1, n, expansion in blocks:
+        if expansion == 1.0:
+            faces += list(x0 + (x1 - x0) * np.arange(1, n + 1) / n)
+        else:
+            r = expansion ** (1 / (n - 1))
+            faces += list(x0 + (x1 - x0) * (1 - r ** np.arange(1, n + 1)) / (1 - r**n))
+    return np.array(faces)
+
+
+def _far_cell_problems(scene: Scene) -> list[str]:
+    f, g = scene.fluid, scene.geometry
+    if f.far_cell is None:
+        return []
+    if g.kind != "collapse":
+        return ["fluid.far_cell: growing far cells are planned for a collapse only (no law here bounds a slide's "
+                "reach); unset it"]
+    if not f.cell <= f.far_cell <= MAX_FAR_CELL_RATIO * f.cell:
+        return [f"fluid.far_cell: {f.far_cell:.4g} m must lie in [fluid.cell, {MAX_FAR_CELL_RATIO:g} fluid.cell] = "
+                f"[{f.cell:.4g}, {MAX_FAR_CELL_RATIO * f.cell:.4g}] m (larger ones are not measured)"]
+    return []
 
 
 def water_span(scene: Scene) -> tuple[float, float]:

@@ -25,9 +25,9 @@ class FluidFrames:
     """The written fluid fields of a run on their x-z grid."""
 
     def __init__(self, case: Path, cell: float):
-        self.case, self.cell = case, cell
+        self.case, self.cell = case, cell  # cell: the size in z (and in x up to fluid.far_cell's growth)
         self.centres = cell_centres(case)
-        self.ix = np.floor(self.centres[:, 0] / cell).astype(int)
+        self.x_columns, self.ix = np.unique(np.round(self.centres[:, 0], 12), return_inverse=True)
         self.iz = np.floor(self.centres[:, 2] / cell).astype(int)
         self.times = written_times(case)
 
@@ -45,11 +45,11 @@ class FluidFrames:
         """Free-surface height per mesh column: the column's floor plus its water depth
         sum(alpha dz) (alpha is water per fluid volume, so grains do not count as water)."""
         alpha = self.scalar(t, "alpha.water")
-        nx = self.ix.max() + 1
+        nx = len(self.x_columns)
         depth = np.bincount(self.ix, weights=alpha * self.cell, minlength=nx)
         floor = np.full(nx, np.inf)
         np.minimum.at(floor, self.ix, self.iz * self.cell)
-        return pd.DataFrame({"x": (np.arange(nx) + 0.5) * self.cell, "z_surface": floor + depth})
+        return pd.DataFrame({"x": self.x_columns, "z_surface": floor + depth})
 
     def velocity(self, t: float) -> pd.DataFrame:
         """Interstitial fluid velocity of the water cells."""
@@ -73,7 +73,19 @@ def water_volume_change(out: Path) -> dict:
             "max_relative_departure": float(np.abs(v - v[0]).max() / v[0])}
 
 
-def report_fluid(scene, plan, out: Path, summary: dict, profiles: pd.DataFrame) -> dict[str, pd.DataFrame]:
+def mesh_summary(plan, runout: pd.DataFrame) -> dict:
+    """The mesh along x and whether the grains stayed on the cells of fluid.cell, which the void
+    fraction model and the averaging length were planned for."""
+    blocks = plan.fluid.x_blocks
+    fine_until = blocks[0][1]
+    furthest = float(runout["front_x"].max())
+    return {"x_blocks": [{"from_m": b[0], "to_m": b[1], "cells": b[2], "last_over_first": b[3]} for b in blocks],
+            "fine_until_m": fine_until, "grains_furthest_m": furthest,
+            "grains_stayed_on_fine_cells": furthest < fine_until}
+
+
+def report_fluid(scene, plan, out: Path, summary: dict, profiles: pd.DataFrame,
+                 runout: pd.DataFrame) -> dict[str, pd.DataFrame]:
     """Water surfaces and fluid velocity tables, plots and the fluid's headline numbers."""
     case = out / CFD_DIR
     frames = FluidFrames(case, plan.fluid.cell)
@@ -101,6 +113,7 @@ def report_fluid(scene, plan, out: Path, summary: dict, profiles: pd.DataFrame) 
         "models": plan.fluid.models,
         "cell_m": plan.fluid.cell,
         "cells": int(len(frames.centres)),
+        "mesh": mesh_summary(plan, runout),
         "cfd_timestep_s": plan.fluid.dt,
         "coupling_interval": plan.fluid.coupling_interval,
         "exchanges_per_cfd_step": plan.fluid.exchanges_per_cfd_step,

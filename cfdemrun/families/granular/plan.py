@@ -174,7 +174,13 @@ class Plan:
             rows += [("water", f"{1e3 * f.water_depth:g} mm deep from x = {x0:g} m"
                                + (" (the gate, which holds it)" if x0 > 0 else " (the back wall)")
                                + f" to {x1:g} m, air above" + (f"; gauges at x = {gauges} m" if gauges else ""))]
-            rows += [("fluid mesh", f"{_grid(f.cells, ' x ')} cells of {1e3 * f.cell:g} mm on {_grid(f.grid)} ranks"),
+            mesh = f"{_grid(f.cells, ' x ')} cells of {1e3 * f.cell:g} mm on {_grid(f.grid)} ranks"
+            if len(f.x_blocks) > 1:
+                (_, fine, _, _), (_, _, grown, _), (x0, x1, n, _) = f.x_blocks
+                mesh = (f"{_grid(f.cells, ' x ')} cells on {_grid(f.grid)} ranks: of {1e3 * f.cell:g} mm to x = {fine:.4g} m "
+                        f"(beyond the grains' reach and the gauges), growing over {grown} cells to "
+                        f"{1e3 * (x1 - x0) / n:.3g} mm beyond")
+            rows += [("fluid mesh", mesh),
                      ("CFD step", f"{f.dt:.3g} s (Courant {f.courant:.2f}; capillary limit {f.capillary_dt:.2g} s), "
                                   f"{f.exchanges_per_cfd_step} exchanges per CFD step, one every "
                                   f"{f.coupling_interval} DEM steps"),

@@ -167,7 +167,7 @@ def report(scene: Scene, plan: Plan, out: Path, status: dict):
         _plots(scene, out, runout, profiles, velocity, force_tables, summary, cell)
     tables = {"runout": runout, "profiles": profiles, "velocity": velocity}
     if scene.fluid:
-        tables |= report_fluid(scene, plan, out, summary, profiles)
+        tables |= report_fluid(scene, plan, out, summary, profiles, runout)
         summary["numerical_error"] = numerical_error(scene)
     if scene.fluid and scene.fluid.gauges_x:
         summary["waves"], tables["waves"] = wave_summary(scene, plan, out, runout)

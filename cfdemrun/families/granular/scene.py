@@ -126,8 +126,9 @@ class Rest(Strict):
 class Fluid(Strict):
     """Water with air above it, solved by cfdemSolverVOF on a 2D mesh one cell thick in y.
 
-    The mesh is uniform, cells of `cell` in x and z and the slab width in y; the tank must be a
-    whole number of cells long and high and the gate must stand on a mesh face.
+    The mesh has cells of `cell` in x and z and the slab width in y; the tank must be a whole
+    number of cells long and high and the gate must stand on a mesh face. With `far_cell`, a
+    collapse's tank beyond the grains' reach and the last gauge grows its cells in x up to it.
     """
 
     water_depth: float = Field(0.07, gt=0, description="still-water level above the floor [m]")
@@ -146,6 +147,11 @@ class Fluid(Strict):
     air_viscosity: float = Field(1e-5, gt=0, description="dynamic viscosity [Pa s]")
     surface_tension: float = Field(0.07, ge=0, description="[N/m]")
     cell: float = Field(2.5e-3, gt=0, description="CFD cell size in x and z [m]")
+    far_cell: float | None = Field(
+        None, gt=0,
+        description="largest cell in x [m] of a collapse's tank beyond the grains' reach and the last gauge, where "
+                    "the cells grow from `cell` by at most 10 % a cell (fluid_plan.x_blocks); None: `cell` "
+                    "throughout")
     coupling_interval: int = Field(20, ge=1, le=100000, description="DEM steps per exchange")
     exchanges_per_cfd_step: int | Literal["auto"] = Field(
         "auto",

@@ -15,12 +15,13 @@ from .checks import NO_PICTURES, Check
 
 CASE = "impulse_wave"
 # The small column into water of the quick case (tests/test_into_water.py runs it too): 2 x 4 cm of 2 mm
-# beads (~700), water 1.5 cm deep from the gate, gauges 5 and 9 cm beyond the column's dry runout, 120 x 24
-# cells of 2.5 mm; the void fraction filter within 0.2 T of this short column (the default, two pore-water
+# beads (~700), water 1.5 cm deep from the gate, gauges 5 and 9 cm beyond the column's dry runout, 101 x 24
+# cells: of 2.5 mm to 0.21 m, growing to 6.6 mm beyond (the far cells at 3 cells, where the preset's 4
+# find no room); the void fraction filter within 0.2 T of this short column (the default, two pore-water
 # times of 2 mm beads, is 0.0198 s).
 SMALL_INTO_WATER = [
     "geometry.column_length=0.02", "geometry.column_height=0.04", "geometry.tank_length=0.3",
-    "fluid.water_x=[0.02,0.3]", "fluid.water_depth=0.015", "fluid.tank_height=0.06",
+    "fluid.water_x=[0.02,0.3]", "fluid.water_depth=0.015", "fluid.tank_height=0.06", "fluid.far_cell=0.0075",
     "fluid.gauges_x=[0.12,0.18]", "fluid.void_fraction_relaxation_time=0.012", "numerics.settle_time=0.12",
     "end_T=10", "outputs.profiles_T=[0,2]", "outputs.velocity_T=[2]",
 ]

@@ -1,104 +1,127 @@
 #include "cellLocator.H"
 
-#include <cmath>
-
 namespace Foam
 {
 
 cellLocator::cellLocator(const fvMesh& mesh)
 :
     mesh_(mesh),
-    lattice_(false),
-    origin_(Zero),
-    invH_(Zero),
-    nx_(0),
-    ny_(0),
-    nz_(0)
+    lattice_(false)
 {
     string why;
     lattice_ = detect(why);
-    if (lattice_)
-    {
-        Info<< "Cell locator: uniform Cartesian lattice " << nx_ << " x "
-            << ny_ << " x " << nz_ << " of ("
-            << 1/invH_.x() << " " << 1/invH_.y() << " " << 1/invH_.z()
-            << ") m, table lookup" << endl;
-    }
-    else
+    if (!lattice_)
     {
         Info<< "Cell locator: mesh.findCell (" << why.c_str() << ")" << endl;
+        return;
     }
+    const bool uniform =
+        axes_[0].nUniform == axes_[0].cells()
+     && axes_[1].nUniform == axes_[1].cells()
+     && axes_[2].nUniform == axes_[2].cells();
+    Info<< "Cell locator: " << (uniform ? "uniform" : "graded")
+        << " Cartesian lattice " << axes_[0].cells() << " x "
+        << axes_[1].cells() << " x " << axes_[2].cells() << " of ("
+        << 1/axes_[0].invH << " " << 1/axes_[1].invH << " "
+        << 1/axes_[2].invH << ") m";
+    if (!uniform)
+    {
+        Info<< " over the first (" << axes_[0].nUniform << " "
+            << axes_[1].nUniform << " " << axes_[2].nUniform << ") cells";
+    }
+    Info<< ", table lookup" << endl;
 }
 
 
 bool cellLocator::detect(string& why)
 {
-    // Relative tolerance on sizes and volumes; lattice offsets in cells
+    // Relative tolerance on volumes and, in the smallest cell, on coordinates
     const scalar tol = 1e-6;
-    const scalar offsetTol = 1e-4;
 
     const pointField& pts = mesh_.points();
     const labelListList& cellPts = mesh_.cellPoints();
     const scalarField& V = mesh_.cellVolumes();
 
-    // Every local cell an axis-aligned box of one size: a cell whose volume
-    // equals that of its bounding box fills the box
+    // Every local cell an axis-aligned box: a cell whose volume equals that
+    // of its bounding box fills the box
     bool boxes = true;
-    vector h(Zero);
-    pointField lower(mesh_.nCells());
+    List<boundBox> bounds(mesh_.nCells());
+    vector hMin = vector::uniform(GREAT);
     forAll(cellPts, celli)
     {
-        const boundBox bb(pts, cellPts[celli], false);
-        const vector s = bb.span();
-        if (celli == 0)
-        {
-            h = s;
-        }
+        bounds[celli] = boundBox(pts, cellPts[celli], false);
+        const vector s = bounds[celli].span();
         const scalar Vbox = s.x()*s.y()*s.z();
-        if (mag(s - h) > tol*mag(h) || mag(V[celli] - Vbox) > tol*Vbox)
+        if (mag(V[celli] - Vbox) > tol*Vbox)
         {
             boxes = false;
             break;
         }
-        lower[celli] = bb.min();
+        hMin = min(hMin, s);
     }
     reduce(boxes, andOp<bool>());
     if (!boxes)
     {
-        why = "cells are not all axis-aligned boxes of one size";
+        why = "cells are not all axis-aligned boxes";
         return false;
     }
-
-    // The same size on every rank (a rank may hold no cells)
-    const bool any = mesh_.nCells() > 0;
-    vector hMin = any ? h : vector::uniform(GREAT);
-    vector hMax = any ? h : vector::uniform(-GREAT);
     reduce(hMin, minOp<vector>());
-    reduce(hMax, maxOp<vector>());
-    if (mag(hMax - hMin) > tol*mag(hMin))
-    {
-        why = "cell sizes differ between ranks";
-        return false;
-    }
-    h = hMin;
 
-    // Lattice over the global bounding box
-    const boundBox global(pts, true);
-    origin_ = global.min();
-    invH_ = vector(1/h.x(), 1/h.y(), 1/h.z());
-    const vector n = cmptMultiply(global.span(), invH_);
-    nx_ = label(std::lround(n.x()));
-    ny_ = label(std::lround(n.y()));
-    nz_ = label(std::lround(n.z()));
-    if (mag(n - vector(nx_, ny_, nz_)) > offsetTol)
+    // Each axis's faces: the cells' lower and upper coordinates on every
+    // rank, merged where closer than a small part of the smallest cell
+    for (direction d = 0; d < 3; ++d)
     {
-        why = "the bounding box is not a whole number of cells";
-        return false;
+        List<scalarList> all(Pstream::nProcs());
+        scalarList& mine = all[Pstream::myProcNo()];
+        mine.setSize(2*bounds.size());
+        forAll(bounds, celli)
+        {
+            mine[2*celli] = bounds[celli].min()[d];
+            mine[2*celli + 1] = bounds[celli].max()[d];
+        }
+        Pstream::gatherList(all);
+        Pstream::scatterList(all);
+        DynamicList<scalar> coords;
+        for (const scalarList& l : all)
+        {
+            coords.append(l);
+        }
+        std::sort(coords.begin(), coords.end());
+        const scalar merge = 1e-3*hMin[d];
+        DynamicList<scalar> faces;
+        for (const scalar c : coords)
+        {
+            if (faces.empty() || c - faces.last() > merge)
+            {
+                faces.append(c);
+            }
+        }
+        if (faces.size() < 2)
+        {
+            why = "a rank-wide axis has no cell";
+            return false;
+        }
+        axis& a = axes_[d];
+        a.faces.transfer(faces);
+        // The leading run of equal cells, and its size
+        const scalar h = a.faces[1] - a.faces[0];
+        a.invH = 1/h;
+        a.nUniform = 1;
+        while
+        (
+            a.nUniform < a.cells()
+         && mag(a.faces[a.nUniform + 1] - a.faces[0] - (a.nUniform + 1)*h)
+          < tol*h
+        )
+        {
+            ++a.nUniform;
+        }
     }
 
     // Dense table; a very sparse lattice (a thin oblique channel) would waste
     // memory, there findCell is the better choice
-    const scalar nTable = scalar(nx_)*ny_*nz_;
+    const label nx = axes_[0].cells(), ny = axes_[1].cells();
+    const scalar nTable = scalar(nx)*ny*axes_[2].cells();
     const scalar nGlobal = returnReduce(mesh_.nCells(), sumOp<label>());
     if (nTable > 8*nGlobal + 1000)
     {
@@ -106,25 +129,40 @@ bool cellLocator::detect(string& why)
         return false;
     }
 
+    // Each cell spans exactly one lattice interval per axis
     table_.setSize(label(nTable), -1);
     bool aligned = true;
-    forAll(lower, celli)
+    forAll(bounds, celli)
     {
-        const vector r = cmptMultiply(lower[celli] - origin_, invH_);
-        const label i = label(std::lround(r.x()));
-        const label j = label(std::lround(r.y()));
-        const label k = label(std::lround(r.z()));
-        if
-        (
-            mag(r - vector(i, j, k)) > offsetTol
-         || i < 0 || i >= nx_ || j < 0 || j >= ny_ || k < 0 || k >= nz_
-         || table_[i + nx_*(j + ny_*k)] != -1
-        )
+        label ijk[3];
+        for (direction d = 0; d < 3 && aligned; ++d)
+        {
+            const scalarList& f = axes_[d].faces;
+            const scalar lo = bounds[celli].min()[d];
+            const scalar hi = bounds[celli].max()[d];
+            const label i = label
+            (
+                std::lower_bound(f.cbegin(), f.cend(), lo - 1e-3*hMin[d])
+              - f.cbegin()
+            );
+            const scalar tolD = 1e-3*hMin[d];
+            aligned =
+                i + 1 < f.size()
+             && mag(f[i] - lo) < tolD
+             && mag(f[i + 1] - hi) < tolD;
+            ijk[d] = i;
+        }
+        if (!aligned)
+        {
+            break;
+        }
+        label& entry = table_[ijk[0] + nx*(ijk[1] + ny*ijk[2])];
+        if (entry != -1)
         {
             aligned = false;
             break;
         }
-        table_[i + nx_*(j + ny_*k)] = celli;
+        entry = celli;
     }
     reduce(aligned, andOp<bool>());
     if (!aligned)

@@ -3,9 +3,12 @@
 
     mesh.findCell walks an octree and the cell's tets: with 25k particles and
     ~80 sub-volume points each, per coupling step, that dominates the run.
-    The coupled scenes use block meshes of equal axis-aligned boxes (cells
-    may be missing: removed by subsetMesh, or on another rank), where a point
-    maps to its cell by floor((p - origin)/h) and a table lookup.
+    The coupled scenes use block meshes of axis-aligned boxes on one
+    rectilinear lattice: each axis has its own list of face coordinates, equal
+    spacing or graded (a tank's far end; cells may be missing: removed by
+    subsetMesh, or on another rank). A point maps to its cell by an index per
+    axis and a table lookup: floor((x - x0)/h) over the axis's leading run of
+    equal cells (where the grains are), a binary search beyond it.
 
     The lattice is detected once at start-up; any other mesh falls back on
     mesh.findCell. Either way a point outside the mesh, in a removed cell or
@@ -18,32 +21,56 @@
 
 #include "fvMesh.H"
 
+#include <algorithm>
+#include <cmath>
+
 namespace Foam
 {
 
 class cellLocator
 {
+    //- One axis of the lattice: its face coordinates, the first nUniform
+    //  cells of size h from faces[0]
+    struct axis
+    {
+        scalarList faces;
+        label nUniform = 0;
+        scalar invH = 0;
+
+        label cells() const { return faces.size() - 1; }
+
+        //- Cell index of x along the axis, -1 outside (or NaN)
+        label index(scalar x) const
+        {
+            const label n = cells();
+            const scalar s = (x - faces[0])*invH;
+            if (!(s >= 0) || !(x <= faces[n]))
+            {
+                return -1;
+            }
+            if (s < nUniform)
+            {
+                return min(label(s), n - 1);
+            }
+            // Beyond the equal cells: the last face at or below x
+            const label i = label
+            (
+                std::upper_bound(faces.cbegin() + nUniform, faces.cend(), x)
+              - faces.cbegin()
+            ) - 1;
+            return min(i, n - 1);  // the upper boundary face: last cell
+        }
+    };
+
     const fvMesh& mesh_;
     bool lattice_;
-    point origin_;
-    vector invH_;
-    label nx_, ny_, nz_;
+    axis axes_[3];
 
     //- Lattice index i + nx (j + ny k) -> local cell, -1 if none here
     labelList table_;
 
-    //- Build the table if the mesh is a lattice; else say why not
+    //- Build the axes and the table if the mesh is a lattice; else say why not
     bool detect(string& why);
-
-    static label axisIndex(scalar x, scalar x0, scalar invH, label n)
-    {
-        const scalar s = (x - x0)*invH;
-        if (!(s >= 0) || s > n)
-        {
-            return -1;  // outside (or NaN)
-        }
-        return min(label(s), n - 1);  // the upper boundary face: last cell
-    }
 
 public:
 
@@ -53,7 +80,8 @@ public:
     bool lattice() const { return lattice_; }
 
     //- How far p may move along any axis without crossing a lattice face,
-    //  so that it keeps its cell (0 off the lattice: no such promise)
+    //  so that it keeps its cell (0 off the lattice or outside it: no such
+    //  promise)
     scalar faceMargin(const point& p) const
     {
         if (!lattice_)
@@ -63,9 +91,13 @@ public:
         scalar m = GREAT;
         for (direction d = 0; d < 3; ++d)
         {
-            const scalar s = (p[d] - origin_[d])*invH_[d];
-            const scalar f = s - std::floor(s);
-            m = min(m, min(f, 1 - f)/invH_[d]);
+            const label i = axes_[d].index(p[d]);
+            if (i < 0)
+            {
+                return 0;
+            }
+            const scalarList& f = axes_[d].faces;
+            m = min(m, min(p[d] - f[i], f[i + 1] - p[d]));
         }
         return m;
     }
@@ -77,14 +109,14 @@ public:
         {
             return mesh_.findCell(p);
         }
-        const label i = axisIndex(p.x(), origin_.x(), invH_.x(), nx_);
-        const label j = axisIndex(p.y(), origin_.y(), invH_.y(), ny_);
-        const label k = axisIndex(p.z(), origin_.z(), invH_.z(), nz_);
+        const label i = axes_[0].index(p.x());
+        const label j = axes_[1].index(p.y());
+        const label k = axes_[2].index(p.z());
         if (i < 0 || j < 0 || k < 0)
         {
             return -1;
         }
-        return table_[i + nx_*(j + ny_*k)];
+        return table_[i + axes_[0].cells()*(j + axes_[1].cells()*k)];
     }
 };
 

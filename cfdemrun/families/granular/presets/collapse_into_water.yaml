@@ -7,7 +7,7 @@ geometry:
   kind: collapse
   column_length: 0.05      # a = 2, as the papers' columns (aspect ratios 0.5-3)
   column_height: 0.1
-  tank_length: 0.75        # 300 cells of 2.5 mm: the wave reaches the end wall after the run's end
+  tank_length: 0.75        # the wave reaches the end wall after the run's end
   width: 0.006             # periodic DEM slab, 3 diameters = the mesh's one cell in y
 material:
   # 2 mm glass beads: the papers found the grain size and density to matter little to the wave; against
@@ -22,6 +22,8 @@ fluid:
   water_x: [0.05, 0.75]    # from the gate, which holds the water until it rises, to the end wall
   tank_height: 0.12
   cell: 0.0025
+  far_cell: 0.01           # beyond x = 0.37 m (the grains' reach and 2 depths past the last gauge) the cells grow to
+                           # 1 cm: 9,264 cells for 14,400, the solver 0.82 times as long, A/h0 within its seeds' scatter
   averaging_length: 1.8    # grain diameters: 3.6 mm, the submerged collapse's kernel in metres
   coupling_interval: 14    # an exchange every 2.8e-4 s, one per CFD step (Courant 0.16 at free fall from the top)
   gauges_x: [0.22, 0.27, 0.32]   # 0.17-0.27 m ahead of the gate: beyond the grains' reach (0.13-0.15 m)
