@@ -208,7 +208,7 @@ def test_cfd_cells_follow_the_dem_slabs_so_each_rank_couples_its_own_grains():
 def test_the_far_cells_even_out_the_fluid_and_the_grains_keep_their_rank():
     """The collapse into water's two DEM slabs meet in the column: its second held 8,784 of the
     9,264 cells (13,920 of 14,400 before the far cells grew). The tank's far end goes to the first
-    rank, whole layers, until each holds half; the cells the grains reach (0.13-0.15 m) keep their
+    rank, whole layers, until each holds half; the cells the grains reach (to 0.18 m) keep their
     slab."""
     import numpy as np
 
@@ -313,7 +313,7 @@ def test_a_collapse_into_water_grows_its_cells_only_beyond_the_grains_reach_and_
     assert faces[0] == 0 and faces[-1] == pytest.approx(scene.geometry.tank_length, abs=1e-12)
     assert len(sizes) == f.cells[0] == 193 and f.cells[0] * f.cells[2] == 9264  # 14,400 at 2.5 mm throughout
     assert np.allclose(sizes[faces[:-1] < fine - 1e-9], scene.fluid.cell)
-    assert fine >= grains_reach(scene) > 0.15  # the column's grains reach 0.13-0.15 m
+    assert fine >= grains_reach(scene) > 0.15  # the column's furthest grain stops at 0.17-0.18 m
     assert fine >= max(scene.fluid.gauges_x) + FINE_BEYOND_GAUGE_DEPTHS * scene.fluid.water_depth
     assert np.all(sizes[1:] / sizes[:-1] <= MAX_CELL_GROWTH + 1e-9)
     assert sizes.max() <= scene.fluid.far_cell + 1e-12

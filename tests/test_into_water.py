@@ -167,3 +167,15 @@ def test_the_two_ranks_hold_equal_shares_of_the_fluid_cells(wave_runs):
     assert "Cell locator: graded Cartesian lattice 101 x 1 x 24" in log
     assert wave_runs["wet"].summary["fluid"]["mesh"]["grains_stayed_on_fine_cells"]
     assert "[0] Coupling: this rank's cells lie in 2 pieces" in (run / "log.release").read_text()
+
+
+@engine
+def test_the_cost_row_splits_the_solvers_time_into_the_dem_the_coupling_and_the_fluid(wave_runs):
+    from cfdemrun.studies.bench.coupled_cost import cost_row
+
+    row = cost_row("collapse_into_water", wave_runs["wet"].path)
+    assert row["solver_over_DEM"] > 1 and row["solver_wall_s"] >= row["solver_s"]
+    dem_pct = 100 * row["DEM_s"] / row["solver_s"]
+    assert 95 < dem_pct + row["coupling_pct"] + row["fluid_pct"] <= 100.01  # the rest: the gate, the writes
+    assert 0 < row["smoothing_pct"] < row["coupling_pct"] and 0 < row["p_pct"] < row["fluid_pct"]
+    assert len(row["A_over_h0"]) == 2 and row["cells"] == 2424 and abs(row["water_volume_departure"]) < 1e-9

@@ -119,7 +119,7 @@ def stress(scene, nranks, out, jobs):
 
 @main.command()
 @click.argument("scene", type=click.Choice(["collapse", "dambreak", "error_budget", "static_bed", "dem_speed",
-                                            "dem_limit", "balance", "scaling", "waves"]))
+                                            "dem_limit", "coupled_cost", "balance", "scaling", "waves"]))
 @click.argument("of", required=False, type=click.Choice(["collapse_submerged", "slide_submerged"]))
 @click.option("--full-size", is_flag=True,
               help="error_budget: the preset itself, its seeds only, each to T = 10 (2 ranks, one at a time)")
@@ -143,6 +143,8 @@ def bench(scene, of, full_size, out, tolerance, jobs):
     on every other engine of the machine);
     dem_limit: the default submerged collapse to rest on 2 ranks, its wall time per stage against a
     run that did nothing but the DEM at the engine's own rate;
+    coupled_cost: every preset that runs cfdemSolverVOF to a short end, the solver's time over its DEM
+    phase and the fluid's and the coupling's shares;
     balance: the dry slide to rest on 2 ranks, then every T its grains binned onto the processor grids
     of 2-64 ranks: the plan's fixed grid and the best one for that moment, their speed-up bounds;
     scaling: the coupled step's wall time by phase for 3 particle counts (2.5e3 to 1.1e5) on 1 and
@@ -199,6 +201,13 @@ def bench(scene, of, full_size, out, tolerance, jobs):
         click.echo(f"results: {out / 'dem_limit.csv'}, {out / 'dem_limit.json'}")
         click.echo(table.to_string(index=False))
         click.echo(f"  final runout {info['final_runout']:.3f}, at rest from T = {info['time_of_rest_T']}")
+        return
+    if scene == "coupled_cost":
+        from cfdemrun.studies.bench.coupled_cost import bench_coupled_cost
+
+        table, _ = _or_fail(bench_coupled_cost, out, echo=click.echo)
+        click.echo(f"results: {out / 'coupled_cost.csv'}, {out / 'coupled_cost.json'}")
+        click.echo(table.to_string(index=False, float_format="%.3g"))
         return
     if scene == "balance":
         from cfdemrun.studies.bench.balance import bench_balance

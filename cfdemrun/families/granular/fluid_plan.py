@@ -84,7 +84,7 @@ AUTO_MAX_EXCHANGES = 4
 # most L0 (1 + max(2.7 a, 3.7 a^0.64)): the longest runout law of refdata/granular_collapse_scaling_laws.csv
 # (Bougouin & Lacaze 2018, dry and immersed, free-fall and inertial regimes: 2.7 a below a = 2, 3.7 a^0.64
 # above; Lube's 1.2 a and Lajeunesse's 1.8 a are shorter), both branches taken at every a. The default
-# collapse into water (a = 2) reached 0.13-0.15 m against this bound's 0.34 m.
+# collapse into water (a = 2): its furthest grain stopped at 0.169-0.176 m (five seeds), this bound is 0.34 m.
 REACH_LINEAR, REACH_POWER, REACH_EXPONENT = 2.7, 3.7, 0.64
 # The fine cells go on this many water depths beyond the last gauge, so that the crest has passed the
 # gauge before anything the growing cells reflect comes back to it.
@@ -148,7 +148,7 @@ def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: f
                     t_unit: float, nranks: int) -> FluidPlan:
     f, m, g = scene.fluid, scene.material, scene.geometry
     problems = _far_cell_problems(scene)
-    blocks = x_blocks(scene) if not problems else [(0.0, g.tank_length, 0, 1.0)]
+    blocks = x_blocks(scene) if not problems else [(0.0, g.tank_length, 0, 1.0)]  # refused below anyway
     cells = {}
     lengths = [("fluid.tank_height", f.tank_height), ("geometry.column_length", g.column_length)]
     if len(blocks) == 1:  # graded: the fine cells end on a whole number of cells by construction

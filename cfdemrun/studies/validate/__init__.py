@@ -29,6 +29,7 @@ from .fluidisation import ergun, fluidisation, wen_yu_umf
 from .heap_at_rest import heap_at_rest
 from .hindered_settling import hindered_settling
 from .impulse_wave import impulse_wave
+from .loose_dense import loose_dense
 from .report import _write_reports
 from .static_bed import static_bed
 from .still_water import still_water
@@ -64,6 +65,8 @@ REGISTRY = [
          "against the dry one, time of rest, regime", submerged_slide, quick=False),
     Case("static_bed", "a packed column held under still water (cfdemSolverVOF) on 5 mm cells and filling a closed "
          "box: grains and water at rest, hydrostatic pore pressure, both kept", static_bed, quick=False),
+    Case("loose_dense", "a loose and a dense column in a liquid of 20 mPa s (cfdemSolverVOF) and dry: runout and "
+         "the floor's excess pore pressure against Rondon et al. 2011", loose_dense, quick=False),
     Case("submerged_conservation", "submerged collapse (cfdemSolverVOF): grains and water volume kept, its regime "
          "numbers",
          submerged_conservation),

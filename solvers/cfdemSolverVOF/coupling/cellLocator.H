@@ -79,27 +79,34 @@ public:
     //- Whether the lattice lookup is used (else mesh.findCell)
     bool lattice() const { return lattice_; }
 
-    //- How far p may move along any axis without crossing a lattice face,
-    //  so that it keeps its cell (0 off the lattice or outside it: no such
-    //  promise)
+    //- How far p may move along any axis and keep its cell, or stay
+    //  outside the lattice (0 off the lattice: no such promise). A point
+    //  outside along some axis stays outside while it moves less than its
+    //  distance to the lattice along the axis where that is largest: the
+    //  sub-volume points of a grain at a wall or across the slab's width lie
+    //  outside, and a margin of 0 there would rebuild its stencil every step
     scalar faceMargin(const point& p) const
     {
         if (!lattice_)
         {
             return 0;
         }
-        scalar m = GREAT;
+        scalar inside = GREAT, outside = -1;
         for (direction d = 0; d < 3; ++d)
         {
-            const label i = axes_[d].index(p[d]);
-            if (i < 0)
-            {
-                return 0;
-            }
             const scalarList& f = axes_[d].faces;
-            m = min(m, min(p[d] - f[i], f[i + 1] - p[d]));
+            const label i = axes_[d].index(p[d]);
+            if (i >= 0)
+            {
+                inside = min(inside, min(p[d] - f[i], f[i + 1] - p[d]));
+            }
+            else
+            {
+                const scalar gap = max(f.first() - p[d], p[d] - f.last());
+                outside = max(outside, gap > 0 ? gap : 0);  // 0 for NaN
+            }
         }
-        return m;
+        return outside >= 0 ? outside : inside;
     }
 
     //- Local cell holding p, -1 if none on this rank
