@@ -86,6 +86,17 @@ def test_the_smoothing_is_timed_as_its_own_phase_and_solved_to_its_tolerance(run
     assert 0 < int(most) < 50 and float(worst) <= 1e-6
 
 
+def test_a_grains_stencil_is_kept_while_its_points_keep_their_cells(runs):
+    """Most grains of a packed column barely move in a step, those at the floor and the slab's sides
+    too, whose sub-volume points lie outside the mesh: 40 stencils are kept for each rebuilt (a
+    margin of 0 outside the mesh once rebuilt one in three on the default submerged collapse)."""
+    import re
+
+    log = (runs["serial"].path / "log.release").read_text()
+    kept, rebuilt = map(int, re.findall(r"^Coupling: stencils kept (\d+), rebuilt (\d+)$", log, re.M)[-1])
+    assert kept > 10 * rebuilt > 0
+
+
 def test_serial_and_two_ranks_agree(runs):
     # The DEM is chaotic: grains take other paths on other decompositions, so the runout
     # distance L (front from the back wall) is compared, within 3 % (one grain is 1.4 % of L

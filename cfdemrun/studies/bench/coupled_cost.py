@@ -52,9 +52,8 @@ def cost_row(preset: str, run: Path) -> dict:
                 "water_volume_departure": summary["fluid"]["water_volume"]["max_relative_departure"]}
         if "waves" in summary:
             row["A_over_h0"] = [g.get("A_over_h0") for g in summary["waves"]["gauges"]]
-    else:
-        row |= {"cells": summary.get("cells"), "water_volume_departure": summary["volume"]["max_rel_error"]}
-        for key in ("terminal_velocity_rel_error", "particles_last"):
+    else:  # a bead scene: its headline, its beads and its water
+        for key in ("terminal_velocity_rel_error", "particles_last", "water_volume_max_rel_dev"):
             if key in summary:
                 row[key] = summary[key]
     return row

@@ -25,9 +25,12 @@ PACKINGS = {"loose": 0.58, "dense": 0.63}
 VISCOUS = ["fluid.water_viscosity=0.02", "fluid.coupling_interval=5"]
 # Not at rest by then in the liquid (its columns creep on for tens of T; docs/physics.md), at rest dry.
 END_T = 20.0
-DRY_TANK = ["geometry.tank_length=0.15"]  # 5 l0: room for the dry runout (about 1.55)
+DRY_TANK = ["geometry.tank_length=0.15"]  # 5 l0: room for the dry runout (about 1.55 at this wall friction)
 EARLY_T = (2.0, 4.0)
+# The insertion seeds (the preset's first): at T = 20 the loose / dense ratio was 1.62 and 1.45 at the first two.
+SEEDS = (5731, 1234, 4242)
 PORE_WINDOW_T = (0.0, 3.0)  # the first part of the collapse, where Rondon read the sign
+PLOT_SMOOTHING_T = 0.5      # the figure's running mean: the contacts' jitter is +-20 Pa step to step
 RONDON = "Rondon et al. 2011 (refdata impulse_wave_laboratory_statements.csv): the loose column runs about twice as far"
 # Measured (docs/physics.md): the loose column's floor reads -33 Pa over T = 0-1 and about zero after: 0.58
 # is near the critical state, not the contracting loose state of Rondon's 0.55, out of this preparation's reach.
@@ -36,40 +39,55 @@ NOT_LOOSE_ENOUGH = ("the loosest packing the settling reaches with these beads i
 
 
 def loose_dense(out: Path, quick: bool) -> list[Check]:
+    """Each packing in the liquid and dry, at every seed; the checks on the means over the seeds."""
     runs = {}
     for kind, packing in PACKINGS.items():
         packed = [f"numerics.packing={packing}", "numerics.settle_friction=null"]
         for wet in (True, False):
-            name = f"{kind}_{'viscous' if wet else 'dry'}"
-            sets = NO_PICTURES + packed + (SMALL_SUBMERGED + VISCOUS + [f"end_T={END_T}"] if wet
-                                           else SMALL_COLUMN + DRY_TANK)
-            preset = "collapse_submerged" if wet else "collapse"
-            scene = build_scene(apply_sets(load_preset(preset), sets + ["outputs.velocity_T=[]", "outputs.forces_T=[]"]))
-            runs[name] = granular.run(scene, out / name, np=2, force=True, progress=False).summary
+            for seed in SEEDS:
+                name = _name(kind, wet, seed)
+                sets = NO_PICTURES + packed + [f"numerics.seed={seed}"]
+                sets += SMALL_SUBMERGED + VISCOUS + [f"end_T={END_T}"] if wet else SMALL_COLUMN + DRY_TANK
+                sets += ["outputs.velocity_T=[]", "outputs.forces_T=[]"]
+                data = apply_sets(load_preset("collapse_submerged"), sets)
+                scene = build_scene(data if wet else data | {"fluid": None})  # dry: the same grains and frictions
+                runs[name] = granular.run(scene, out / name, np=2, force=True, progress=False).summary
     runout = {name: pd.read_csv(out / name / "runout.csv") for name in runs}
-    pore = {kind: _floor_excess(out / f"{kind}_viscous") for kind in PACKINGS}
-    wet_ratio = runs["loose_viscous"]["final_runout"] / runs["dense_viscous"]["final_runout"]
-    dry_ratio = runs["loose_dry"]["final_runout"] / runs["dense_dry"]["final_runout"]
-    st = runs["loose_viscous"]["regime"]["St"]
+
+    def mean(kind: str, wet: bool, of) -> float:
+        return sum(of(_name(kind, wet, seed)) for seed in SEEDS) / len(SEEDS)
+
+    def final(kind: str, wet: bool) -> float:
+        return mean(kind, wet, lambda name: runs[name]["final_runout"])
+
+    wet_ratio, dry_ratio = (final("loose", wet) / final("dense", wet) for wet in (True, False))
+    pore = {kind: mean(kind, True, lambda name: _floor_excess(out / name)) for kind in PACKINGS}
+    st = runs[_name("loose", True, SEEDS[0])]["regime"]["St"]
     figure = "loose_dense.png"
-    checks = [Check(CASE, f"runout at T = {END_T:g}, loose / dense, 20 mPa s (St {st:.2g})", wet_ratio, 2.0, 1.5,
-                    math.inf, "-", RONDON, figure)]
-    checks += [Check(CASE, f"runout at T = {T:g}, loose / dense, 20 mPa s (the loose column ahead early)",
-                     _at(runout["loose_viscous"], T) / _at(runout["dense_viscous"], T), 2.0, 1.0, math.inf, "-",
+    over = f"mean of {len(SEEDS)} seeds"
+    checks = [Check(CASE, f"runout at T = {END_T:g}, loose / dense, 20 mPa s (St {st:.2g}; {over})", wet_ratio, 2.0,
+                    1.5, math.inf, "-", RONDON, figure)]
+    checks += [Check(CASE, f"runout at T = {T:g}, loose / dense, 20 mPa s (the loose column ahead early; {over})",
+                     mean("loose", True, lambda name: _at(runout[name], T))
+                     / mean("dense", True, lambda name: _at(runout[name], T)), 2.0, 1.0, math.inf, "-",
                      RONDON + ", fast from the start", figure) for T in EARLY_T]
     lo, hi = PORE_WINDOW_T
     checks += [
-        Check(CASE, f"excess pore pressure on the floor under the loose column, mean over T = {lo:g}-{hi:g} (Pa)",
+        Check(CASE, f"excess pore pressure on the floor under the loose column, T = {lo:g}-{hi:g} ({over}, Pa)",
               pore["loose"], 0.0, 0.0, math.inf, "Pa", "Rondon et al. 2011: positive under a loose column", figure,
               known_failure=NOT_LOOSE_ENOUGH),
-        Check(CASE, f"excess pore pressure on the floor under the dense column, mean over T = {lo:g}-{hi:g} (Pa)",
+        Check(CASE, f"excess pore pressure on the floor under the dense column, T = {lo:g}-{hi:g} ({over}, Pa)",
               pore["dense"], 0.0, -math.inf, 0.0, "Pa", "Rondon et al. 2011: negative under a dense column", figure),
-        Check(CASE, f"|loose / dense - 1| at T = {END_T:g} in the liquid less that of the final runouts dry",
+        Check(CASE, f"|loose / dense - 1| at T = {END_T:g} in the liquid less that of the final runouts dry ({over})",
               abs(wet_ratio - 1) - abs(dry_ratio - 1), 0.0, 0.0, math.inf, "-",
               "Rondon et al. 2011: the packing controls the deposit under a liquid, the aspect ratio dry", figure),
     ]
-    _plot(out / figure, runout, {kind: _floor_table(out / f"{kind}_viscous") for kind in PACKINGS}, runs, checks)
+    _plot(out / figure, out, runout, runs, checks)
     return checks
+
+
+def _name(kind: str, wet: bool, seed: int) -> str:
+    return f"{kind}_{'viscous' if wet else 'dry'}_{seed}"
 
 
 def _at(runout: pd.DataFrame, T: float) -> float:
@@ -89,25 +107,34 @@ def _floor_excess(run: Path) -> float:
     return float(table["floor_Pa"][(table["T"] >= lo) & (table["T"] <= hi)].mean())
 
 
-def _plot(path: Path, runout: dict, pore: dict, runs: dict, checks: list[Check]) -> None:
+def _plot(path: Path, out: Path, runout: dict, runs: dict, checks: list[Check]) -> None:
+    """Runout against T in the liquid and dry, and the floor's excess pore pressure (a running mean
+    over PLOT_SMOOTHING_T), every seed (the preset's thicker)."""
     plt = _pyplot()
-    fig, (left, right) = plt.subplots(1, 2, figsize=(9, 3.6))
+    fig, (wet_ax, dry_ax, pore_ax) = plt.subplots(1, 3, figsize=(12, 3.6))
     for k, kind in enumerate(PACKINGS):
-        for wet, style in ((True, "-"), (False, ":")):
-            name = f"{kind}_{'viscous' if wet else 'dry'}"
-            r = runout[name]
-            left.plot(r["T"], r["runout"], style, color=f"C{k}",
-                      label=f"{kind} ({runs[name]['initial_packing_fraction']:.3f}), {'20 mPa s' if wet else 'dry'}")
-        table = pore[kind].assign(smooth=lambda t: t["floor_Pa"].rolling(25, center=True, min_periods=1).mean())
-        right.plot(table["T"], table["smooth"], color=f"C{k}", label=f"{kind}, floor under the column")
-    right.axhline(0, color="k", lw=0.6)
-    right.axvspan(*PORE_WINDOW_T, color="0.9", label="the window of the sign checks")
-    left.set_xlabel("T = t / sqrt(h0 / g)")
-    left.set_ylabel("(L - l0) / l0")
-    left.legend(fontsize=7)
-    right.set_xlabel("T")
-    right.set_ylabel("excess pore pressure [Pa]")
-    right.legend(fontsize=7)
-    fig.suptitle(f"loose and dense columns, 20 mPa s and dry: {sum(c.passed for c in checks)} of {len(checks)} PASS",
-                 fontsize=9)
+        for seed in SEEDS:
+            first = seed == SEEDS[0]
+            for wet, ax in ((True, wet_ax), (False, dry_ax)):
+                name = _name(kind, wet, seed)
+                r = runout[name]
+                ax.plot(r["T"], r["runout"], color=f"C{k}", lw=1.2 if first else 0.5,
+                        label=f"{kind} ({runs[name]['initial_packing_fraction']:.3f})" if first else None)
+            table = _floor_table(out / _name(kind, True, seed))
+            window = max(1, int(round(PLOT_SMOOTHING_T * len(table) / max(float(table["T"].iloc[-1]), 1e-12))))
+            pore_ax.plot(table["T"], table["floor_Pa"].rolling(window, center=True, min_periods=1).mean(),
+                         color=f"C{k}", lw=1.0 if first else 0.4, label=f"{kind}, floor under the column" if first else None)
+    pore_ax.axhline(0, color="k", lw=0.6)
+    pore_ax.axvspan(*PORE_WINDOW_T, color="0.9", label="the window of the sign checks")
+    for ax, title in ((wet_ax, "in 20 mPa s"), (dry_ax, "dry")):
+        ax.set_xlabel("T = t / sqrt(h0 / g)")
+        ax.set_ylabel("(L - l0) / l0")
+        ax.set_title(title, fontsize=8)
+        ax.legend(fontsize=7)
+    pore_ax.set_xlabel("T")
+    pore_ax.set_ylabel(f"excess pore pressure [Pa], mean over {PLOT_SMOOTHING_T:g} T")
+    pore_ax.set_title("in 20 mPa s", fontsize=8)
+    pore_ax.legend(fontsize=7)
+    fig.suptitle(f"loose and dense columns, {len(SEEDS)} seeds each: {sum(c.passed for c in checks)} of {len(checks)} "
+                 "PASS", fontsize=9)
     _save(plt, fig, path)
