@@ -1,6 +1,6 @@
 """What each coupled preset's fluid costs: every preset that runs cfdemSolverVOF, on 2 ranks (the bead
 scenes on 1, as the CLI runs them) to a short end, the solver's own phase times (postProcessing/timing.dat)
-against its DEM's: the solver's wall time over the DEM phase, the fluid's own phases (alpha, U, p) and
+against its DEM's: the solver's time over its DEM phase, the fluid's own phases (alpha, U, p) and
 the coupling's (locate, void fraction, forces, exchange, smoothing) as shares of the solver's time, and
 the headline numbers at that end. `cost_row` reads any run directory, so that runs of older code (whose
 timing.dat has no smoothing phase: it was inside forces and void fraction) go in the same table.

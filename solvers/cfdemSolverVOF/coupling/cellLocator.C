@@ -67,18 +67,33 @@ bool cellLocator::detect(string& why)
     }
     reduce(hMin, minOp<vector>());
 
-    // Each axis's faces: the cells' lower and upper coordinates on every
-    // rank, merged where closer than a small part of the smallest cell
+    // Each axis's faces: the cells' lower and upper coordinates, merged
+    // where closer than a small part of the smallest cell, on each rank and
+    // then over the ranks (only the distinct ones travel)
     for (direction d = 0; d < 3; ++d)
     {
-        List<scalarList> all(Pstream::nProcs());
-        scalarList& mine = all[Pstream::myProcNo()];
-        mine.setSize(2*bounds.size());
-        forAll(bounds, celli)
+        const scalar merge = 1e-3*hMin[d];
+        auto distinct = [merge](DynamicList<scalar>& coords)
         {
-            mine[2*celli] = bounds[celli].min()[d];
-            mine[2*celli + 1] = bounds[celli].max()[d];
+            std::sort(coords.begin(), coords.end());
+            DynamicList<scalar> kept;
+            for (const scalar c : coords)
+            {
+                if (kept.empty() || c - kept.last() > merge)
+                {
+                    kept.append(c);
+                }
+            }
+            return kept;
+        };
+        DynamicList<scalar> local(2*bounds.size());
+        for (const boundBox& bb : bounds)
+        {
+            local.append(bb.min()[d]);
+            local.append(bb.max()[d]);
         }
+        List<scalarList> all(Pstream::nProcs());
+        all[Pstream::myProcNo()] = distinct(local);
         Pstream::gatherList(all);
         Pstream::scatterList(all);
         DynamicList<scalar> coords;
@@ -86,16 +101,7 @@ bool cellLocator::detect(string& why)
         {
             coords.append(l);
         }
-        std::sort(coords.begin(), coords.end());
-        const scalar merge = 1e-3*hMin[d];
-        DynamicList<scalar> faces;
-        for (const scalar c : coords)
-        {
-            if (faces.empty() || c - faces.last() > merge)
-            {
-                faces.append(c);
-            }
-        }
+        DynamicList<scalar> faces(distinct(coords));
         if (faces.size() < 2)
         {
             why = "a rank-wide axis has no cell";
