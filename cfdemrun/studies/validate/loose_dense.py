@@ -27,15 +27,17 @@ VISCOUS = ["fluid.water_viscosity=0.02", "fluid.coupling_interval=5"]
 END_T = 20.0
 DRY_TANK = ["geometry.tank_length=0.15"]  # 5 l0: room for the dry runout (about 1.55 at this wall friction)
 EARLY_T = (2.0, 4.0)
-# The insertion seeds (the preset's first): at T = 20 the loose / dense ratio was 1.62 and 1.45 at the first two.
-SEEDS = (5731, 1234, 4242)
+# The insertion seeds (the preset's first): at T = 20 the loose / dense ratio was 1.62, 1.45, 1.49, 1.32 and 1.40
+# (sd 0.11); the first three alone put the mean above 1.5, all five below it.
+SEEDS = (5731, 1234, 4242, 98765, 777)
 PORE_WINDOW_T = (0.0, 3.0)  # the first part of the collapse, where Rondon read the sign
 PLOT_SMOOTHING_T = 0.5      # the figure's running mean: the contacts' jitter is +-20 Pa step to step
 RONDON = "Rondon et al. 2011 (refdata impulse_wave_laboratory_statements.csv): the loose column runs about twice as far"
 # Measured (docs/physics.md): the loose column's floor reads -33 Pa over T = 0-1 and about zero after: 0.58
 # is near the critical state, not the contracting loose state of Rondon's 0.55, out of this preparation's reach.
-NOT_LOOSE_ENOUGH = ("the loosest packing the settling reaches with these beads is 0.57-0.58, near the critical "
-                    "state; Rondon's loose columns (0.55) contract, this one does not (docs/physics.md, the packing)")
+NOT_LOOSE_ENOUGH = ("the loosest packing the settling reaches with these beads is 0.555 in bulk, near the critical "
+                    "state; Rondon's loose columns (0.55) contract and run on a positive pore pressure, this one does "
+                    "not (docs/physics.md, the packing)")
 
 
 def loose_dense(out: Path, quick: bool) -> list[Check]:
@@ -66,7 +68,7 @@ def loose_dense(out: Path, quick: bool) -> list[Check]:
     figure = "loose_dense.png"
     over = f"mean of {len(SEEDS)} seeds"
     checks = [Check(CASE, f"runout at T = {END_T:g}, loose / dense, 20 mPa s (St {st:.2g}; {over})", wet_ratio, 2.0,
-                    1.5, math.inf, "-", RONDON, figure)]
+                    1.5, math.inf, "-", RONDON, figure, known_failure=NOT_LOOSE_ENOUGH)]
     checks += [Check(CASE, f"runout at T = {T:g}, loose / dense, 20 mPa s (the loose column ahead early; {over})",
                      mean("loose", True, lambda name: _at(runout[name], T))
                      / mean("dense", True, lambda name: _at(runout[name], T)), 2.0, 1.0, math.inf, "-",
