@@ -22,8 +22,9 @@ from cfdemrun.rundir import load_status
 from cfdemrun.scenefile import apply_sets
 
 RANKS = 2
-# Each granular preset to a short end [T]: the slides' fluid costs 7.5 min per T on 2 cores (the slide into
-# water's 68 min to T = 9), the collapses' a minute or less; the collapse into water to its own end.
+# Each granular preset to a short end [T]: a slide takes about a minute and a half to T = 0.5 on 2 cores and
+# longer per T as its mass spreads (the slide into water 68 min to T = 9), a collapse to T = 2 a minute; the
+# collapse into water to its own end.
 GRANULAR_END_T = {"collapse_submerged": 2.0, "slide_submerged": 0.5, "collapse_into_water": 7.0,
                   "slide_into_water": 0.5}
 BEAD_PRESETS = ("settle", "suspension")
