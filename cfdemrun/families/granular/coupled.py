@@ -41,10 +41,10 @@ def template_dirs(scene: Scene) -> list[str]:
 def _solid_boxes(scene: Scene, plan: Plan) -> list[tuple[float, float, float]]:
     """One box per mesh column left of the toe, up to the incline at the column's centre:
     a cell whose centre lies under the incline is removed (a staircase of the 45 degree wall)."""
-    f = plan.fluid
+    faces = fluid_plan.x_faces(plan.fluid.x_blocks)
     boxes = []
-    for i in range(f.cells[0]):
-        x0, x1 = i * f.cell, (i + 1) * f.cell
+    for x0, x1 in zip(faces[:-1], faces[1:]):
+        x0, x1 = float(x0), float(x1)
         top = incline_height(scene, 0.5 * (x0 + x1))
         if top > 0:
             boxes.append((x0, x1, top))

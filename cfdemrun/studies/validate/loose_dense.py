@@ -63,7 +63,8 @@ def loose_dense(out: Path, quick: bool) -> list[Check]:
         return mean(kind, wet, lambda name: runs[name]["final_runout"])
 
     wet_ratio, dry_ratio = (final("loose", wet) / final("dense", wet) for wet in (True, False))
-    pore = {kind: mean(kind, True, lambda name: _floor_excess(out / name)) for kind in PACKINGS}
+    floor = {name: _floor_table(out / name) for name in runs if "_viscous_" in name}
+    pore = {kind: mean(kind, True, lambda name: _floor_excess(floor[name])) for kind in PACKINGS}
     st = runs[_name("loose", True, SEEDS[0])]["regime"]["St"]
     figure = "loose_dense.png"
     over = f"mean of {len(SEEDS)} seeds"
@@ -84,7 +85,7 @@ def loose_dense(out: Path, quick: bool) -> list[Check]:
               abs(wet_ratio - 1) - abs(dry_ratio - 1), 0.0, 0.0, math.inf, "-",
               "Rondon et al. 2011: the packing controls the deposit under a liquid, the aspect ratio dry", figure),
     ]
-    _plot(out / figure, out, runout, runs, checks)
+    _plot(out / figure, runout, floor, runs, checks)
     return checks
 
 
@@ -103,13 +104,13 @@ def _floor_table(run: Path) -> pd.DataFrame:
     return pd.DataFrame({"T": table["T"], "floor_Pa": table[floor].mean(axis=1)})
 
 
-def _floor_excess(run: Path) -> float:
-    table = _floor_table(run)
+def _floor_excess(table: pd.DataFrame) -> float:
+    """The floor's mean excess pore pressure over PORE_WINDOW_T [Pa]."""
     lo, hi = PORE_WINDOW_T
     return float(table["floor_Pa"][(table["T"] >= lo) & (table["T"] <= hi)].mean())
 
 
-def _plot(path: Path, out: Path, runout: dict, runs: dict, checks: list[Check]) -> None:
+def _plot(path: Path, runout: dict, floor: dict, runs: dict, checks: list[Check]) -> None:
     """Runout against T in the liquid and dry, and the floor's excess pore pressure (a running mean
     over PLOT_SMOOTHING_T), every seed (the preset's thicker)."""
     plt = _pyplot()
@@ -122,7 +123,7 @@ def _plot(path: Path, out: Path, runout: dict, runs: dict, checks: list[Check]) 
                 r = runout[name]
                 ax.plot(r["T"], r["runout"], color=f"C{k}", lw=1.2 if first else 0.5,
                         label=f"{kind} ({runs[name]['initial_packing_fraction']:.3f})" if first else None)
-            table = _floor_table(out / _name(kind, True, seed))
+            table = floor[_name(kind, True, seed)]
             window = max(1, int(round(PLOT_SMOOTHING_T * len(table) / max(float(table["T"].iloc[-1]), 1e-12))))
             pore_ax.plot(table["T"], table["floor_Pa"].rolling(window, center=True, min_periods=1).mean(),
                          color=f"C{k}", lw=1.0 if first else 0.4, label=f"{kind}, floor under the column" if first else None)
