@@ -275,6 +275,32 @@ def test_smoothing_kernel_variance_on_the_mesh_is_two_L_squared():
     assert (smoothed * x**2).sum() == pytest.approx(2 * L**2, rel=1e-9)
 
 
+def test_explicit_smoothing_steps_spread_a_source_by_two_L_squared_and_keep_it_positive():
+    """The solver's explicit smoothing (fieldSmoother): n steps f <- f + (1/n) L^2 laplacian f, n the
+    fewest that keep each step's share to the neighbours (1/n) 2 L^2 / dx^2 per axis within 0.8. The
+    same second moment as the implicit solve, the integral kept, no negative weight, and a
+    checkerboard damped at least as much."""
+    import numpy as np
+
+    n, dx = 401, 1.0
+    lap = (np.diag(np.full(n - 1, 1.0), -1) + np.diag(np.full(n - 1, 1.0), 1) - 2 * np.eye(n)) / dx**2
+    lap[0, 0] = lap[-1, -1] = -1 / dx**2
+    x = (np.arange(n) - n // 2) * dx
+    for L in (0.5, 0.99, 2.2):
+        steps = math.ceil(2 * L**2 / dx**2 / 0.8)
+        step = np.eye(n) + L**2 / steps * lap
+        f = np.zeros(n)
+        f[n // 2] = 1.0
+        board = (-1.0) ** np.arange(n)
+        for _ in range(steps):
+            f, board = step @ f, step @ board
+        assert f.sum() == pytest.approx(1.0, rel=1e-12)
+        assert (f * x**2).sum() == pytest.approx(2 * L**2, rel=1e-9)
+        assert f.min() >= 0
+        implicit = np.linalg.solve(np.eye(n) - L**2 * lap, (-1.0) ** np.arange(n))
+        assert abs(board[n // 2]) <= abs(implicit[n // 2])
+
+
 def test_averaging_length_outside_what_the_mesh_and_the_mass_allow_is_refused():
     narrow = refused("fluid.averaging_length=0.6")
     assert len(narrow) == 1 and narrow[0].startswith("fluid.averaging_length: 0.6 d is below the spread")
@@ -286,8 +312,12 @@ def test_averaging_length_outside_what_the_mesh_and_the_mass_allow_is_refused():
     small = ["geometry.column_length=0.03", "geometry.column_height=0.015", "geometry.tank_length=0.09",
              "fluid.tank_height=0.04", "fluid.water_depth=0.025"]
     wide = refused(*small, "fluid.averaging_length=7")
+    assert len(wide) == 1 and "half way up, the bed keeps 91.2 %" in wide[0] and "allowed <= 5.77 d" in wide[0]
+    make_plan(submerged("collapse", *small, "fluid.averaging_length=5.75"), 2)
+    # the implicit kernel (an exponential of the same variance) puts less of the bed beyond h / 2
+    wide = refused(*small, "fluid.averaging_length=7", "fluid.smoothing=implicit")
     assert len(wide) == 1 and "half way up, the bed keeps 92.4 %" in wide[0] and "allowed <= 5.81 d" in wide[0]
-    make_plan(submerged("collapse", *small, "fluid.averaging_length=5.8"), 2)
+    make_plan(submerged("collapse", *small, "fluid.averaging_length=5.8", "fluid.smoothing=implicit"), 2)
 
 
 def test_the_removed_smoothing_length_names_its_replacement():

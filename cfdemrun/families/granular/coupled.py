@@ -109,6 +109,7 @@ def context(scene: Scene, plan: Plan) -> dict:
         "face_drag": fl.face_drag,
         "void_fraction_min": fl.void_fraction_min,
         "smoothing_length": f.averaging["smoothing_length_m"],
+        "smoothing_method": f.averaging["smoothing"],
         "void_fraction_relaxation_time": f.void_fraction_relaxation_time,
         "particle_density": scene.material.density,
         "gate": f.gate,

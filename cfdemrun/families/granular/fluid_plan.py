@@ -422,12 +422,16 @@ def model_spread(scene: Scene) -> float:
     return math.sqrt(f.cell**2 / 12 + spread_radius**2 / 5)
 
 
-def bed_kept_at_half_height(smoothing: float, height: float) -> float:
+def bed_kept_at_half_height(smoothing: float, height: float, method: str = "explicit") -> float:
     """The fraction of a bed's solid fraction that the smoothing over `smoothing` [m] leaves at half
-    the height of a bed `height` [m] high on the floor."""
+    the height of a bed `height` [m] high on the floor: the floor a mirror, the kernel's tails beyond
+    the bed's top (h/2 away) and beyond its mirror image (3h/2 away). The implicit kernel is the
+    exponential exp(-|x|/L)/2L, the explicit one near the Gaussian of the same variance, 2 L^2."""
     if smoothing <= 0:
         return 1.0
-    return 1.0 - 0.5 * (math.exp(-height / (2 * smoothing)) + math.exp(-1.5 * height / smoothing))
+    if method == "implicit":
+        return 1.0 - 0.5 * (math.exp(-height / (2 * smoothing)) + math.exp(-1.5 * height / smoothing))
+    return 1.0 - 0.5 * (math.erfc(height / (4 * smoothing)) + math.erfc(3 * height / (4 * smoothing)))
 
 
 def averaging_of(scene: Scene) -> dict:
@@ -442,9 +446,9 @@ def averaging_of(scene: Scene) -> dict:
             f"void fraction model on {f.cell:.4g} m cells ({spread / d:.2f} d): allowed 0 (no smoothing) or "
             f">= {spread / d:.2f} d (less needs finer cells)")
     smoothing = math.sqrt(max(sigma**2 - spread**2, 0.0) / 2) if sigma > 0 else 0.0
-    kept = bed_kept_at_half_height(smoothing, height)
+    kept = bed_kept_at_half_height(smoothing, height, f.smoothing)
     if kept < MIN_BED_KEPT_AT_HALF_HEIGHT:
-        widest = physics.increasing_root(lambda L: 1 - bed_kept_at_half_height(L, height),
+        widest = physics.increasing_root(lambda L: 1 - bed_kept_at_half_height(L, height, f.smoothing),
                                          1 - MIN_BED_KEPT_AT_HALF_HEIGHT, hi=height)
         problems.append(
             f"fluid.averaging_length: {f.averaging_length:g} d smears the mass ({1e3 * height:.3g} mm high) over its "
@@ -452,7 +456,8 @@ def averaging_of(scene: Scene) -> dict:
             f"{100 * MIN_BED_KEPT_AT_HALF_HEIGHT:g} %, or the drag there falls by a quarter); allowed "
             f"<= {math.sqrt(2 * widest**2 + spread**2) / d:.2f} d")
     return {"length_m": sigma, "diameters": f.averaging_length, "model_spread_m": spread,
-            "smoothing_length_m": smoothing, "bed_kept_at_half_height": kept, "problems": problems}
+            "smoothing_length_m": smoothing, "smoothing": f.smoothing, "bed_kept_at_half_height": kept,
+            "problems": problems}
 
 
 def _gate_speed(scene: Scene) -> float:

@@ -266,7 +266,7 @@ def _averaging(a: dict, model: str) -> str:
     if a["length_m"] == 0:
         return f"the cells alone ({model}, spread {1e3 * a['model_spread_m']:.2g} mm), no smoothing"
     return (f"{a['diameters']:g} d = {1e3 * a['length_m']:.3g} mm: {model} on the cells "
-            f"{1e3 * a['model_spread_m']:.2g} mm and smoothing over {1e3 * a['smoothing_length_m']:.3g} mm "
+            f"{1e3 * a['model_spread_m']:.2g} mm and {a['smoothing']} smoothing over {1e3 * a['smoothing_length_m']:.3g} mm "
             f"(the bed keeps {100 * a['bed_kept_at_half_height']:.1f} % of its solid fraction half way up)")
 
 

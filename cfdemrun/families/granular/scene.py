@@ -181,6 +181,15 @@ class Fluid(Strict):
                     "grain diameters: its standard deviation per direction, the void fraction model's own "
                     "spread over the cells plus the smoothing the solver adds to reach it, so that a mesh can be "
                     "refined at a fixed averaging length (fluid_plan.averaging); 0: no smoothing, the cells alone")
+    # explicit, not implicit (Dec 24): the same second moment, so the same averaging length, in five
+    # matrix products and no global sum, where the implicit solve took seven PCG iterations with two each:
+    # the smoothing from 8.2 % to 1.4 % of the collapse into water, its five seeds' wave amplitudes,
+    # runouts and rest times within their scatter of the implicit's (docs/physics.md)
+    smoothing: Literal["explicit", "implicit"] = Field(
+        "explicit",
+        description="how the solver smooths the void fraction and drag fields to the averaging length: explicit "
+                    "heat-equation steps (a near-Gaussian kernel) or one implicit diffusion solve (an exponential "
+                    "kernel); both of the same standard deviation")
     void_fraction_relaxation_time: float | None = Field(
         None, ge=0, le=1,
         description="time constant of the filter through which the fluid sees the grains' void fraction [s]; "

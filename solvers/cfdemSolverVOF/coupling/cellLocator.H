@@ -79,34 +79,72 @@ public:
     //- Whether the lattice lookup is used (else mesh.findCell)
     bool lattice() const { return lattice_; }
 
-    //- How far p may move along any axis and keep its cell, or stay
-    //  outside the lattice (0 off the lattice: no such promise). A point
+    //- Where a coordinate lies along one axis of the lattice: its cell
+    //  index (-1 outside) and its margin along that axis alone (its distance
+    //  to the nearer face inside, to the lattice outside; 0 for NaN)
+    struct place
+    {
+        label i;
+        scalar margin;
+    };
+
+    place placeOn(direction d, scalar x) const
+    {
+        const scalarList& f = axes_[d].faces;
+        const label i = axes_[d].index(x);
+        if (i >= 0)
+        {
+            return {i, min(x - f[i], f[i + 1] - x)};
+        }
+        const scalar gap = max(f.first() - x, x - f.last());
+        return {-1, gap > 0 ? gap : 0};
+    }
+
+    //- How far a point placed at a, b, c on the three axes may move along
+    //  any axis and keep its cell, or stay outside the lattice. A point
     //  outside along some axis stays outside while it moves less than its
     //  distance to the lattice along the axis where that is largest: the
     //  sub-volume points of a grain at a wall or across the slab's width lie
     //  outside, and a margin of 0 there would rebuild its stencil every step
+    static scalar faceMargin(const place& a, const place& b, const place& c)
+    {
+        scalar inside = GREAT, outside = -1;
+        for (const place* q : {&a, &b, &c})
+        {
+            if (q->i >= 0)
+            {
+                inside = min(inside, q->margin);
+            }
+            else
+            {
+                outside = max(outside, q->margin);
+            }
+        }
+        return outside >= 0 ? outside : inside;
+    }
+
+    //- The local cell at lattice indices a, b, c; -1 if none on this rank
+    label cellAt(const place& a, const place& b, const place& c) const
+    {
+        if (a.i < 0 || b.i < 0 || c.i < 0)
+        {
+            return -1;
+        }
+        return table_[a.i + axes_[0].cells()*(b.i + axes_[1].cells()*c.i)];
+    }
+
+    //- How far p may move along any axis and keep its cell, or stay
+    //  outside the lattice (0 off the lattice: no such promise)
     scalar faceMargin(const point& p) const
     {
         if (!lattice_)
         {
             return 0;
         }
-        scalar inside = GREAT, outside = -1;
-        for (direction d = 0; d < 3; ++d)
-        {
-            const scalarList& f = axes_[d].faces;
-            const label i = axes_[d].index(p[d]);
-            if (i >= 0)
-            {
-                inside = min(inside, min(p[d] - f[i], f[i + 1] - p[d]));
-            }
-            else
-            {
-                const scalar gap = max(f.first() - p[d], p[d] - f.last());
-                outside = max(outside, gap > 0 ? gap : 0);  // 0 for NaN
-            }
-        }
-        return outside >= 0 ? outside : inside;
+        return faceMargin
+        (
+            placeOn(0, p.x()), placeOn(1, p.y()), placeOn(2, p.z())
+        );
     }
 
     //- Local cell holding p, -1 if none on this rank
@@ -116,14 +154,7 @@ public:
         {
             return mesh_.findCell(p);
         }
-        const label i = axes_[0].index(p.x());
-        const label j = axes_[1].index(p.y());
-        const label k = axes_[2].index(p.z());
-        if (i < 0 || j < 0 || k < 0)
-        {
-            return -1;
-        }
-        return table_[i + axes_[0].cells()*(j + axes_[1].cells()*k)];
+        return cellAt(placeOn(0, p.x()), placeOn(1, p.y()), placeOn(2, p.z()));
     }
 };
 

@@ -6,10 +6,16 @@
 namespace Foam
 {
 
+// 0.8: the cell keeps at least 0.2 of itself and a checkerboard is at most
+// -0.6 times itself after a step; five steps where L is about one cell (2-D)
+const scalar fieldSmoother::MAX_STEP_SHARE = 0.8;
+
+
 fieldSmoother::fieldSmoother
 (
     const fvMesh& mesh,
     const scalar length,
+    const word& method,
     const dictionary& controls
 )
 :
@@ -28,8 +34,15 @@ fieldSmoother::fieldSmoother
     solves_(0),
     iterations_(0),
     mostIterations_(0),
-    worstResidual_(0)
+    worstResidual_(0),
+    steps_(0)
 {
+    if (method != "implicit" && method != "explicit")
+    {
+        FatalErrorInFunction
+            << "smoothingMethod must be implicit or explicit, got " << method
+            << exit(FatalError);
+    }
     const dimensionedScalar D("D", dimArea, sqr(length));
     const fvScalarMatrix m
     (
@@ -51,10 +64,22 @@ fieldSmoother::fieldSmoother
     bouCoeffs_ = FieldField<Field, scalar>(m.boundaryCoeffs());
     intCoeffs_ = FieldField<Field, scalar>(m.internalCoeffs());
     interfaces_ = work_.boundaryField().scalarInterfaces();
-    solver_ = lduMatrix::solver::New
-    (
-        "smoothing", matrix_(), bouCoeffs_, intCoeffs_, interfaces_, controls
-    );
+    if (method == "implicit")
+    {
+        solver_ = lduMatrix::solver::New
+        (
+            "smoothing", matrix_(), bouCoeffs_, intCoeffs_, interfaces_, controls
+        );
+        return;
+    }
+
+    // The matrix is V - L^2 laplacian: a cell's share to its neighbours in a
+    // step of tau is tau (diag/V - 1), and the steps are as many as keep the
+    // largest share anywhere (on every rank) below MAX_STEP_SHARE
+    const scalarField& V = mesh.V().field();
+    const scalar share = gMax(diag/V - 1);
+    steps_ = max(1, label(std::ceil(share/MAX_STEP_SHARE)));
+    tauByV_ = 1.0/(steps_*V);
 }
 
 
@@ -81,10 +106,37 @@ void fieldSmoother::solve
 }
 
 
+void fieldSmoother::diffuse(scalarField& f, const direction cmpt)
+{
+    // f <- f + tau L^2 laplacian(f) = f + tau (V f - A f)/V
+    // (one loop, no temporary fields: they were a third of the step)
+    const scalarField& V = mesh_.V().field();
+    scalarField Af(f.size());
+    for (label step = 0; step < steps_; ++step)
+    {
+        matrix_->Amul(Af, tmp<scalarField>(f), bouCoeffs_, interfaces_, cmpt);
+        forAll(f, i)
+        {
+            f[i] += tauByV_[i]*(V[i]*f[i] - Af[i]);
+        }
+    }
+    ++solves_;
+    iterations_ += steps_;
+    mostIterations_ = steps_;
+}
+
+
 void fieldSmoother::smooth(volScalarField& f)
 {
-    const scalarField source(mesh_.V()*f.primitiveField());
-    solve(f.primitiveFieldRef(), source, 0);
+    if (steps_)
+    {
+        diffuse(f.primitiveFieldRef(), 0);
+    }
+    else
+    {
+        const scalarField source(mesh_.V()*f.primitiveField());
+        solve(f.primitiveFieldRef(), source, 0);
+    }
     f.correctBoundaryConditions();
 }
 
@@ -98,9 +150,16 @@ void fieldSmoother::smooth(volVectorField& f)
         {
             continue;
         }
-        const scalarField source(mesh_.V()*f.primitiveField().component(cmpt));
         scalarField x(f.primitiveField().component(cmpt));
-        solve(x, source, cmpt);
+        if (steps_)
+        {
+            diffuse(x, cmpt);
+        }
+        else
+        {
+            const scalarField source(mesh_.V()*x);
+            solve(x, source, cmpt);
+        }
         f.primitiveFieldRef().replace(cmpt, x);
     }
     f.correctBoundaryConditions();
@@ -110,6 +169,12 @@ void fieldSmoother::smooth(volVectorField& f)
 string fieldSmoother::report() const
 {
     std::ostringstream os;
+    if (steps_)
+    {
+        os << "smoothing: " << solves_ << " fields, explicit, " << steps_
+           << " steps each";
+        return os.str();
+    }
     os << "smoothing: " << solves_ << " solves, "
        << (solves_ ? scalar(iterations_)/solves_ : 0) << " iterations each"
        << " (most " << mostIterations_ << "), worst final residual "

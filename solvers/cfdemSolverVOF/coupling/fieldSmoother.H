@@ -1,20 +1,30 @@
 /*---------------------------------------------------------------------------*\
-    cfdemSolverVOF - the implicit diffusion that smooths the void fraction
-    and the drag fields over a length L: (1 - L^2 laplacian) f_s = f with
-    zero-gradient walls. It keeps the field's volume integral and damps
-    cell-to-cell noise (a checkerboard by 1/(1 + pi^2 L^2/dx^2)).
+    cfdemSolverVOF - the smoothing of the void fraction and the drag fields
+    over a length L, by one of two methods of the same second moment.
 
-    The matrix is the same for every field and every step (the mesh does
-    not move), so it is built once, with its solver. Before, each of the
-    four solves of a CFD step built its own matrix, with the laplacian's
-    non-orthogonal correction (a gradient of the field), and its own
-    solver from the dictionary: a third of the smoothing's time on the
-    small collapse into water. The correction is left out here: the fluid
-    meshes are boxes and staircases of hexahedra, whose faces are normal
-    to the line between the cell centres, and there it is zero.
+    Implicit: the diffusion (1 - L^2 laplacian) f_s = f with zero-gradient
+    walls. It keeps the field's volume integral and damps cell-to-cell
+    noise (a checkerboard by 1/(1 + pi^2 L^2/dx^2)). The matrix is the same
+    for every field and every step (the mesh does not move), so it is built
+    once, with its solver. Before, each of the four solves of a CFD step
+    built its own matrix, with the laplacian's non-orthogonal correction (a
+    gradient of the field), and its own solver from the dictionary: a third
+    of the smoothing's time on the small collapse into water. The
+    correction is left out here: the fluid meshes are boxes and staircases
+    of hexahedra, whose faces are normal to the line between the cell
+    centres, and there it is zero. Each field is solved component by
+    component (the empty direction's component kept), starting from the
+    raw field.
 
-    Each field is solved component by component (the empty direction's
-    component kept), starting from the raw field.
+    Explicit: the same second moment (2 L^2 per axis, so the same averaging
+    length) without a solve: n steps of the heat equation
+    f <- f + tau L^2 laplacian(f) with n tau = 1, n the fewest that keep
+    every cell's share to its neighbours within MAX_STEP_SHARE (the kernel
+    stays positive and a checkerboard never grows: it is multiplied by
+    1 - 2 x the share each step). Each step is one product with the same
+    matrix and no global sum, where a PCG iteration has two; the volume
+    integral is kept to round-off, as fluxes between cells. Its kernel is
+    near a Gaussian, the implicit one an exponential.
 \*---------------------------------------------------------------------------*/
 
 #ifndef fieldSmoother_H
@@ -38,6 +48,10 @@ class fieldSmoother
     lduInterfaceFieldPtrsList interfaces_;
     autoPtr<lduMatrix::solver> solver_;
 
+    //- Explicit method: the steps and tau / V (0 steps: the implicit solve)
+    label steps_;
+    scalarField tauByV_;
+
     label solves_;
     label iterations_;
     label mostIterations_;
@@ -46,10 +60,24 @@ class fieldSmoother
     //- f (one component) solved in place; source V x the raw field
     void solve(scalarField& f, const scalarField& source, direction cmpt);
 
+    //- f (one component) smoothed in place by the explicit steps
+    void diffuse(scalarField& f, direction cmpt);
+
 public:
 
-    //- controls: the solver dictionary (fvSolution's "smoothing")
-    fieldSmoother(const fvMesh& mesh, scalar length, const dictionary& controls);
+    //- The largest share of a cell's own value one explicit step moves to
+    //  its neighbours (1 - its weight in the kernel of one step)
+    static const scalar MAX_STEP_SHARE;
+
+    //- method "implicit" (controls: the solver dictionary, fvSolution's
+    //  "smoothing") or "explicit" (controls unused)
+    fieldSmoother
+    (
+        const fvMesh& mesh,
+        scalar length,
+        const word& method,
+        const dictionary& controls
+    );
 
     //- f smoothed in place, the solve starting from f itself
     void smooth(volScalarField& f);

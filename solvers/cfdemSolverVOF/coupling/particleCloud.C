@@ -154,15 +154,22 @@ particleCloud::particleCloud
         << (twoWay_ ? "two-way" : "one-way") << " momentum coupling" << endl;
     if (smoothingLength_ > 0)
     {
-        Info<< "Coupling: void fraction and drag fields smoothed over "
-            << smoothingLength_ << " m" << endl;
+        // Runs written before the explicit method had only the implicit one
+        const word method
+        (
+            dict_.getOrDefault<word>("smoothingMethod", "implicit")
+        );
         smoother_.reset
         (
             new fieldSmoother
             (
-                mesh, smoothingLength_, mesh.solverDict("smoothing")
+                mesh, smoothingLength_, method,
+                method == "implicit"
+              ? mesh.solverDict("smoothing") : dictionary::null
             )
         );
+        Info<< "Coupling: void fraction and drag fields smoothed over "
+            << smoothingLength_ << " m (" << method << ")" << endl;
     }
     if (relaxationTime_ < 0)
     {
