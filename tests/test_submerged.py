@@ -67,9 +67,13 @@ def test_smoothed_void_fraction_holds_the_grains_volume(runs):
         assert eps.min() > 0.3  # smoothed: no cell near the floor of 0.2
 
 
-def test_the_smoothing_is_timed_as_its_own_phase_and_solved_to_its_tolerance(runs):
-    """Four solves a CFD step (eps, Ksl, the two solved components of Ksl Us) and one for the
-    grains' void fraction at the start, each within fvSolution's tolerance."""
+def test_the_smoothing_is_timed_as_its_own_phase_and_takes_the_steps_its_length_needs(runs):
+    """Four fields a CFD step (eps, Ksl, the two solved components of Ksl Us) and one for the
+    grains' void fraction at the start, each by the explicit steps its length needs on the cells:
+    the fewest n that keep a cell's share to its neighbours, 4 L^2 / (n dx^2) on a 2-D mesh, within
+    0.8 (fieldSmoother::MAX_STEP_SHARE)."""
+    import json
+    import math
     import re
 
     res = runs["serial"]
@@ -78,12 +82,13 @@ def test_the_smoothing_is_timed_as_its_own_phase_and_solved_to_its_tolerance(run
     log = (res.path / "log.release").read_text()
     steps = len(re.findall(r"^Time = ", log, re.M))
     # reported at each write time: the last is the whole run's
-    reports = re.findall(r"^Coupling: smoothing: (\d+) solves, \S+ iterations each \(most (\d+)\), "
-                         r"worst final residual (\S+)$", log, re.M)
+    reports = re.findall(r"^Coupling: smoothing: (\d+) fields, explicit, (\d+) steps each$", log, re.M)
     assert reports, "no smoothing report in the log"
-    solves, most, worst = reports[-1]
-    assert int(solves) == 4 * steps + 1
-    assert 0 < int(most) < 50 and float(worst) <= 1e-6
+    fields, each = reports[-1]
+    assert int(fields) == 4 * steps + 1
+    L = json.loads((res.path / "plan.json").read_text())["fluid"]["averaging"]["smoothing_length_m"]
+    dx = submerged().fluid.cell
+    assert int(each) == math.ceil(4 * L**2 / dx**2 / 0.8) == 5
 
 
 def test_a_grains_stencil_is_kept_while_its_points_keep_their_cells(runs):

@@ -48,14 +48,14 @@ class fieldSmoother
     lduInterfaceFieldPtrsList interfaces_;
     autoPtr<lduMatrix::solver> solver_;
 
-    //- Explicit method: the steps and tau / V (0 steps: the implicit solve)
-    label steps_;
-    scalarField tauByV_;
-
     label solves_;
     label iterations_;
     label mostIterations_;
     scalar worstResidual_;
+
+    //- Explicit method: the steps and tau / V (0 steps: the implicit solve)
+    label steps_;
+    scalarField tauByV_;
 
     //- f (one component) solved in place; source V x the raw field
     void solve(scalarField& f, const scalarField& source, direction cmpt);
