@@ -70,6 +70,13 @@ def ergun_drag_rate(d: float, porosity: float, rho_p: float, mu_f: float) -> flo
     return 150.0 * (1.0 - porosity) ** 2 / porosity**3 * mu_f / (rho_p * d**2)
 
 
+def darcy_drainage_speed(d: float, packing: float, rho_p: float, rho_f: float, mu_f: float) -> float:
+    """k (1 - eps) (rho_p - rho_f) g / mu [m/s], k Carman-Kozeny's at eps = 1 - packing: the Darcy
+    flux through a bed that its grains' buoyant weight drives, the speed at which a column drains
+    (or draws in) its pore liquid as it contracts (or dilates)."""
+    return carman_kozeny_permeability(d, 1.0 - packing) * packing * (rho_p - rho_f) * G / mu_f
+
+
 def regime_numbers(d: float, rho_p: float, rho_f: float, mu_f: float, sin_theta: float = 1.0) -> dict:
     """Courrech du Pont et al. (2003) Stokes number St, density ratio r and Re = St / r."""
     st = math.sqrt(rho_p * (rho_p - rho_f) * G * sin_theta * d**3) / (18.0 * math.sqrt(2.0) * mu_f)

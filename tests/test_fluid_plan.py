@@ -367,3 +367,15 @@ def test_a_slide_is_refused_far_cells_for_want_of_a_reach_law():
     assert refused("fluid.far_cell=0.005", kind="slide") == [
         "fluid.far_cell: growing far cells are planned for a collapse only (no law here bounds a slide's reach); "
         "unset it"]
+
+
+def test_darcy_drainage_speed_is_the_flux_the_grains_buoyant_weight_drives_through_the_bed():
+    # 0.8 mm glass at 0.6 in 20 mPa s: k = d^2 0.4^3 / (180 0.6^2) = 6.3e-10 m2, the weight of the
+    # grains in a unit of bed 0.6 x 1500 x 9.81 N/m3: 0.28 mm/s; ten times slower in a liquid ten times
+    # as viscous
+    from cfdemrun import physics
+
+    k = 0.0008**2 * 0.4**3 / (180 * 0.6**2)
+    u = physics.darcy_drainage_speed(0.0008, 0.6, 2500.0, 1000.0, 0.02)
+    assert u == pytest.approx(k * 0.6 * 1500 * 9.81 / 0.02, rel=1e-12) == pytest.approx(2.79e-4, rel=1e-2)
+    assert physics.darcy_drainage_speed(0.0008, 0.6, 2500.0, 1000.0, 0.2) == pytest.approx(u / 10)

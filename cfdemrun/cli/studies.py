@@ -119,7 +119,8 @@ def stress(scene, nranks, out, jobs):
 
 @main.command()
 @click.argument("scene", type=click.Choice(["collapse", "dambreak", "error_budget", "static_bed", "dem_speed",
-                                            "dem_limit", "coupled_cost", "balance", "scaling", "waves"]))
+                                            "dem_limit", "coupled_cost", "balance", "scaling", "waves",
+                                            "loose_dense_viscosity"]))
 @click.argument("of", required=False, type=click.Choice(["collapse_submerged", "slide_submerged"]))
 @click.option("--full-size", is_flag=True,
               help="error_budget: the preset itself, its seeds only, each to T = 10 (2 ranks, one at a time)")
@@ -150,7 +151,9 @@ def bench(scene, of, full_size, out, tolerance, jobs):
     scaling: the coupled step's wall time by phase for 3 particle counts (2.5e3 to 1.1e5) on 1 and
     2 ranks;
     waves: the column collapsing into water over 4 water depths (spanning the front Froude number) and
-    lighter grains, the leading wave's A/h0 against the piston law, and the column dry (2 ranks)."""
+    lighter grains, the leading wave's A/h0 against the piston law, and the column dry (2 ranks);
+    loose_dense_viscosity: validate's loose and dense columns at 1, 10, 20 and 50 mPa s, 2 seeds each
+    (1 rank, 2 at a time), the loose / dense runout ratio and the pore pressures against the regime."""
     if (of is None) != (scene != "error_budget"):
         _fail(SceneError(["bench: error_budget takes the scene it budgets (collapse_submerged or slide_submerged), "
                           "no other bench takes one"]))
@@ -201,6 +204,13 @@ def bench(scene, of, full_size, out, tolerance, jobs):
         click.echo(f"results: {out / 'dem_limit.csv'}, {out / 'dem_limit.json'}")
         click.echo(table.to_string(index=False))
         click.echo(f"  final runout {info['final_runout']:.3f}, at rest from T = {info['time_of_rest_T']}")
+        return
+    if scene == "loose_dense_viscosity":
+        from cfdemrun.studies.bench.loose_dense_viscosity import bench_loose_dense_viscosity
+
+        table = _or_fail(bench_loose_dense_viscosity, out, jobs or 2, echo=click.echo)
+        click.echo(f"results: {out / 'points.csv'}, {out / 'viscosity.csv'}, {out / 'viscosity.png'}")
+        click.echo(table.to_string(index=False, float_format="%.3g"))
         return
     if scene == "coupled_cost":
         from cfdemrun.studies.bench.coupled_cost import bench_coupled_cost

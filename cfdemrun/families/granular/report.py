@@ -135,7 +135,7 @@ def report(scene: Scene, plan: Plan, out: Path, status: dict):
         "static_speed_m_s": static,
         "rest": rest_summary(scene, plan, out),
         "front_regimes": _front_regimes(scene, runout),
-        "regime": _regime(scene),
+        "regime": _regime(scene, n0 * physics.sphere_volume(d) / (area0 * g.width), h0),
         "time_unit_s": t_unit,
         "end_T": T_final,
         "plan": {"timestep_s": plan.timestep, "rayleigh_fraction": plan.rayleigh_fraction,
@@ -205,12 +205,17 @@ def rest_summary(scene: Scene, plan: Plan, out: Path) -> dict:
     }
 
 
-def _regime(scene: Scene) -> dict:
-    """Courrech du Pont's St and r for the ambient fluid: water when submerged, else air."""
+def _regime(scene: Scene, packing: float, h0: float) -> dict:
+    """Courrech du Pont's St and r for the ambient fluid (water when submerged, else air), and under
+    water the column's Darcy drainage speed and its ratio to sqrt(g h0)."""
     g, m, f = scene.geometry, scene.material, scene.fluid
     sin_theta = 1.0 if g.kind == "collapse" else math.sin(math.radians(g.slope_angle_deg))
     rho_f, mu_f = (f.water_density, f.water_viscosity) if f else (1.204, 1.813e-5)
-    return {"fluid": "water" if f else "air"} | physics.regime_numbers(m.diameter, m.density, rho_f, mu_f, sin_theta)
+    numbers = {"fluid": "water" if f else "air"} | physics.regime_numbers(m.diameter, m.density, rho_f, mu_f, sin_theta)
+    if f:
+        drainage = physics.darcy_drainage_speed(m.diameter, packing, m.density, rho_f, mu_f)
+        numbers |= {"drainage_speed_m_s": drainage, "drainage_over_sqrt_gh0": drainage / math.sqrt(physics.G * h0)}
+    return numbers
 
 
 def _front_regimes(scene: Scene, runout: pd.DataFrame) -> dict | None:
