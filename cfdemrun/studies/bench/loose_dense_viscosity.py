@@ -27,7 +27,7 @@ from ..validate.loose_dense import END_T, PACKINGS, _floor_excess, _floor_table
 # 20 mPa s (a pore pressure coupling number of 0.03 for the dense column) and at 10 mPa s (the plan's
 # 'auto' gives 1e-4 s there, 0.06, which it warns of), 2 at 50 mPa s (0.03); None: the preset's (water)
 VISCOSITIES = {0.001: None, 0.01: 5, 0.02: 5, 0.05: 2}
-SEEDS = (5731, 1234)  # two: the four viscosities x two packings took ~40 min on the 2 cores
+SEEDS = (5731, 1234)  # two: the sixteen runs took 14 min on the 2 cores (Dec 24)
 RUNOUT_T = (4.0, END_T)
 
 
