@@ -112,13 +112,14 @@ def report(scene: Scene, plan: Plan, out: Path, status: dict):
     xc0, top0 = mass.surface_profile(first["x"], first["z"], d, l0)
     speed_final = np.sqrt(final["vx"] ** 2 + final["vy"] ** 2 + final["vz"] ** 2)
     area0 = l0 * h0 if g.kind == "collapse" else 0.5 * l0 * h0
+    packing0 = n0 * physics.sphere_volume(d) / (area0 * g.width)
     summary = {
         "scene": scene.name,
         "kind": g.kind,
         "engines": plan.engines,
         "width_m": g.width,
         "particles": {"initial": n0, "final": n_end, "conserved": n0 == n_end},
-        "initial_packing_fraction": n0 * physics.sphere_volume(d) / (area0 * g.width),
+        "initial_packing_fraction": packing0,
         "packing": {"requested": scene.numerics.packing,
                     "interior": interior_fraction(scene, first["x"], first["y"], first["z"], plan.trim_height + d / 2),
                     "preparation": plan.preparation},
@@ -135,7 +136,7 @@ def report(scene: Scene, plan: Plan, out: Path, status: dict):
         "static_speed_m_s": static,
         "rest": rest_summary(scene, plan, out),
         "front_regimes": _front_regimes(scene, runout),
-        "regime": _regime(scene, n0 * physics.sphere_volume(d) / (area0 * g.width), h0),
+        "regime": _regime(scene, packing0, h0),
         "time_unit_s": t_unit,
         "end_T": T_final,
         "plan": {"timestep_s": plan.timestep, "rayleigh_fraction": plan.rayleigh_fraction,

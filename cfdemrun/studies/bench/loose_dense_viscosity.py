@@ -4,13 +4,14 @@ to T = END_T, one rank a point, two points at a time. The CFD step shrinks with 
 the pore pressure coupling number stays near the 0.03 below which the plan does not warn (water keeps
 the preset's step).
 
-Per viscosity: the Stokes number and the ratio of the grains' Darcy drainage speed to sqrt(g h0) (the
-plan's regime), the mean +- sd over the seeds of each packing's runout at T = 4 and T = END_T, their
-ratio, and the floor's mean excess pore pressure over loose_dense's window.
+Per viscosity: the Stokes number; per packing the ratio of the column's Darcy drainage speed to
+sqrt(g h0) (summary.json's regime), the mean +- sd over the seeds of the runout at T = 4 and T = END_T
+and of the floor's mean excess pore pressure over loose_dense's window; the loose / dense ratios.
 Results: points.csv (every run), viscosity.csv (the table of docs/physics.md), viscosity.png.
 """
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pandas as pd
@@ -51,7 +52,7 @@ def bench_loose_dense_viscosity(out: Path, jobs: int = 2, echo=print) -> pd.Data
             echo(f"  {p.label()}: {status.get('state')} ({status.get('error', '')})")
             continue
         run = out / p.key / RUN
-        summary = pd.read_json(run / "summary.json", typ="series")
+        summary = json.loads((run / "summary.json").read_text())
         runout = pd.read_csv(run / "runout.csv")
         records.append({"viscosity_Pa_s": p.params["fluid.water_viscosity"],
                         "kind": kind_of[p.params["numerics.packing"]], "seed": p.params["numerics.seed"],
@@ -72,11 +73,11 @@ def _by_viscosity(table: pd.DataFrame) -> pd.DataFrame:
     """One row per viscosity: the regime, each packing's mean and sd over the seeds, the ratios."""
     rows = []
     for mu, runs in table.groupby("viscosity_Pa_s"):
-        row = {"viscosity_mPa_s": 1e3 * mu, "St": runs["St"].mean(),
-               "drainage_over_sqrt_gh0": runs["drainage_over_sqrt_gh0"].mean(), "seeds": runs["seed"].nunique()}
+        row = {"viscosity_mPa_s": 1e3 * mu, "St": runs["St"].mean(), "seeds": runs["seed"].nunique()}
         for kind in PACKINGS:
             mine = runs[runs["kind"] == kind]
             row[f"{kind}_packing"] = mine["packing"].mean()
+            row[f"{kind}_drainage_over_sqrt_gh0"] = mine["drainage_over_sqrt_gh0"].mean()
             for column in [f"runout_T{T:g}" for T in RUNOUT_T] + ["floor_excess_Pa"]:
                 row[f"{kind}_{column}"] = mine[column].mean()
                 row[f"{kind}_{column}_sd"] = mine[column].std()
