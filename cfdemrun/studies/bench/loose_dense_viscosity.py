@@ -22,7 +22,7 @@ from cfdemrun.scenefile import apply_sets
 
 from ..sweep import RUN, resolve, run_points
 from ..validate.checks import NO_PICTURES, SMALL_SUBMERGED, _pyplot, _save
-from ..validate.loose_dense import END_T, PACKINGS, _floor_excess, _floor_table
+from ..validate.loose_dense import END_T, PACKINGS, floor_excess, floor_table, runout_at
 
 # viscosity [Pa s] -> DEM steps per exchange (the CFD step is one exchange or two): loose_dense's 5 at
 # 20 mPa s (a pore pressure coupling number of 0.03 for the dense column) and at 10 mPa s (the plan's
@@ -58,9 +58,8 @@ def bench_loose_dense_viscosity(out: Path, jobs: int = 2, echo=print) -> pd.Data
                         "kind": kind_of[p.params["numerics.packing"]], "seed": p.params["numerics.seed"],
                         "packing": summary["initial_packing_fraction"], "St": summary["regime"]["St"],
                         "drainage_over_sqrt_gh0": summary["regime"].get("drainage_over_sqrt_gh0"),
-                        **{f"runout_T{T:g}": float(runout.iloc[(runout["T"] - T).abs().argmin()]["runout"])
-                           for T in RUNOUT_T},
-                        "floor_excess_Pa": _floor_excess(_floor_table(run)), "point": p.key})
+                        **{f"runout_T{T:g}": runout_at(runout, T) for T in RUNOUT_T},
+                        "floor_excess_Pa": floor_excess(floor_table(run)), "point": p.key})
     table = pd.DataFrame(records)
     table.to_csv(out / "points.csv", index=False)
     summary = _by_viscosity(table)

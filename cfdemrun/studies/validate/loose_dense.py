@@ -63,16 +63,16 @@ def loose_dense(out: Path, quick: bool) -> list[Check]:
         return mean(kind, wet, lambda name: runs[name]["final_runout"])
 
     wet_ratio, dry_ratio = (final("loose", wet) / final("dense", wet) for wet in (True, False))
-    floor = {name: _floor_table(out / name) for name in runs if "_viscous_" in name}
-    pore = {kind: mean(kind, True, lambda name: _floor_excess(floor[name])) for kind in PACKINGS}
+    floor = {name: floor_table(out / name) for name in runs if "_viscous_" in name}
+    pore = {kind: mean(kind, True, lambda name: floor_excess(floor[name])) for kind in PACKINGS}
     st = runs[_name("loose", True, SEEDS[0])]["regime"]["St"]
     figure = "loose_dense.png"
     over = f"mean of {len(SEEDS)} seeds"
     checks = [Check(CASE, f"runout at T = {END_T:g}, loose / dense, 20 mPa s (St {st:.2g}; {over})", wet_ratio, 2.0,
                     1.5, math.inf, "-", RONDON, figure, known_failure=NOT_LOOSE_ENOUGH)]
     checks += [Check(CASE, f"runout at T = {T:g}, loose / dense, 20 mPa s (the loose column ahead early; {over})",
-                     mean("loose", True, lambda name: _at(runout[name], T))
-                     / mean("dense", True, lambda name: _at(runout[name], T)), 2.0, 1.0, math.inf, "-",
+                     mean("loose", True, lambda name: runout_at(runout[name], T))
+                     / mean("dense", True, lambda name: runout_at(runout[name], T)), 2.0, 1.0, math.inf, "-",
                      RONDON + ", fast from the start", figure) for T in EARLY_T]
     lo, hi = PORE_WINDOW_T
     checks += [
@@ -93,18 +93,18 @@ def _name(kind: str, wet: bool, seed: int) -> str:
     return f"{kind}_{'viscous' if wet else 'dry'}_{seed}"
 
 
-def _at(runout: pd.DataFrame, T: float) -> float:
+def runout_at(runout: pd.DataFrame, T: float) -> float:
     return float(runout.iloc[(runout["T"] - T).abs().argmin()]["runout"])
 
 
-def _floor_table(run: Path) -> pd.DataFrame:
+def floor_table(run: Path) -> pd.DataFrame:
     """T and the mean excess pore pressure of the floor probes [Pa]."""
     table = pd.read_csv(run / "pore_pressure.csv")
     floor = [c for c in table.columns if c.startswith("floor_")]
     return pd.DataFrame({"T": table["T"], "floor_Pa": table[floor].mean(axis=1)})
 
 
-def _floor_excess(table: pd.DataFrame) -> float:
+def floor_excess(table: pd.DataFrame) -> float:
     """The floor's mean excess pore pressure over PORE_WINDOW_T [Pa]."""
     lo, hi = PORE_WINDOW_T
     return float(table["floor_Pa"][(table["T"] >= lo) & (table["T"] <= hi)].mean())

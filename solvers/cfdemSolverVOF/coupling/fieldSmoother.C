@@ -121,8 +121,6 @@ void fieldSmoother::diffuse(scalarField& f, const direction cmpt)
         }
     }
     ++solves_;
-    iterations_ += steps_;
-    mostIterations_ = steps_;
 }
 
 

@@ -39,7 +39,6 @@ divided::divided
     {
         coords_[i] = -1 + (2*i + 1.0)/n;
     }
-    DynamicList<vector> pts;
     DynamicList<FixedList<label, 3>> indices;
     for (label i = 0; i < n; ++i)
     {
@@ -47,16 +46,13 @@ divided::divided
         {
             for (label k = 0; k < n; ++k)
             {
-                const vector o(coords_[i], coords_[j], coords_[k]);
-                if (magSqr(o) <= 1)
+                if (magSqr(vector(coords_[i], coords_[j], coords_[k])) <= 1)
                 {
-                    pts.append(o);
                     indices.append(FixedList<label, 3>({i, j, k}));
                 }
             }
         }
     }
-    offsets_.transfer(pts);
     offsetIndices_.transfer(indices);
     for (direction d = 0; d < 3; ++d)
     {
@@ -146,8 +142,9 @@ scalar divided::stencil
         // a point outside along an axis has the margin of its distance out
         return inside ? margin : min(centreMargin, pointMargin);
     }
-    for (const vector& o : offsets_)
+    for (const FixedList<label, 3>& ijk : offsetIndices_)
     {
+        const vector o(coords_[ijk[0]], coords_[ijk[1]], coords_[ijk[2]]);
         const point p(centre + radius*o);
         margin = min(margin, locator_.faceMargin(p));
         const label c = locator_.findCell(p);

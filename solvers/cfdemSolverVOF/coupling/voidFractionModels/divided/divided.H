@@ -24,10 +24,8 @@ namespace voidFractionModels
 
 class divided : public voidFractionModel
 {
-    //- Sub-volume centres of a unit sphere (cubic lattice clipped to it)
-    List<vector> offsets_;
-
-    //- The n coordinates of the lattice along an axis, and each offset's
+    //- Sub-volume centres of a unit sphere (cubic lattice clipped to it):
+    //  the n coordinates of the lattice along an axis, and each centre's
     //  three indices into them
     scalarList coords_;
     List<FixedList<label, 3>> offsetIndices_;
