@@ -15,6 +15,7 @@ import pandas as pd
 from cfdemrun import disk
 from cfdemrun.claim import CLAIM, claim, refuse_if_held
 from cfdemrun.errors import RunError, SceneError
+from cfdemrun.scenefile import changed_fields
 
 STATUS = "status.json"
 
@@ -87,6 +88,14 @@ def _holds_files(out: Path) -> bool:
     return out.exists() and any(entry.name != CLAIM for entry in out.iterdir())
 
 
+def differing_fields(scene, scene_file: Path) -> list[str]:
+    """The fields in which a scene differs from the one written to scene_file; a field the run
+    was written without (older code) counts as differing, since its default may change physics."""
+    import yaml
+
+    return changed_fields(yaml.safe_load(scene_file.read_text()) or {}, scene.model_dump(mode="json"))
+
+
 def prepare_directory(scene, out: Path, force: bool, resume: bool, extend=None) -> dict:
     """Claims the run directory without destroying anything unless --force was given.
 
@@ -98,10 +107,11 @@ def prepare_directory(scene, out: Path, force: bool, resume: bool, extend=None) 
         if resume:
             if not scene_file.exists():
                 raise SceneError([f"--resume: {out} holds no cfdemrun run (no scene.yaml)"])
-            if scene_file.read_text() != scene.to_yaml():
+            changed = scene_file.read_text() != scene.to_yaml() and differing_fields(scene, scene_file)
+            if changed:
                 if extend is None:
-                    raise SceneError([f"--resume: the scene differs from the one run in {out}; "
-                                      "use --force to start it again"])
+                    raise SceneError([f"--resume: the scene differs from the one run in {out} in "
+                                      f"{', '.join(changed)}; use --force to start it again"])
                 return extend(scene, out, scene_file)
             return load_status(out)
         if not force:

@@ -44,6 +44,34 @@ def format_validation_error(exc: ValidationError) -> list[str]:
     return lines
 
 
+def leaves(data: dict, prefix: str = ""):
+    """(dotted path, value) of every leaf of a nested dict (an empty dict is a leaf)."""
+    for key, value in data.items():
+        path = f"{prefix}{key}"
+        if isinstance(value, dict) and value:
+            yield from leaves(value, path + ".")
+        else:
+            yield path, value
+
+
+def value_at(data: dict, path: str, default):
+    """The value at a dotted path of a nested dict, or default where the path is absent."""
+    value = data
+    for part in path.split("."):
+        if not isinstance(value, dict) or part not in value:
+            return default
+        value = value[part]
+    return value
+
+
+def changed_fields(old: dict, new: dict) -> list[str]:
+    """The dotted fields in which two scene dicts differ, a field present in only one included
+    (a scene written before a field existed)."""
+    missing = object()
+    return sorted({path for path, _ in [*leaves(old), *leaves(new)]
+                   if value_at(old, path, missing) != value_at(new, path, missing)})
+
+
 def deep_merge(base: dict, override: dict) -> dict:
     out = dict(base)
     for key, value in override.items():

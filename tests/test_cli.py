@@ -154,9 +154,17 @@ def test_resume_with_a_later_end_continues_a_finished_run_and_nothing_else(tmp_p
     save_status(out, {"settle_done": True, "release_started": True, "release_done": True, "state": "done"})
     with pytest.raises(SceneError) as err:  # another physics is another run
         prepare_directory(scene("material.friction_wall=0.2", f"rest.max_T={cap + 10}"), out, force=False, resume=True)
-    assert "only a later end_T or rest.max_T" in err.value.problems[0]
-    with pytest.raises(SceneError):  # an earlier end is not a continuation
+    assert "differs in material.friction_wall (only a later end_T or rest.max_T" in err.value.problems[0]
+    with pytest.raises(SceneError) as err:  # an earlier end is not a continuation
         prepare_directory(scene(f"rest.max_T={cap - 10}"), out, force=False, resume=True)
+    assert f"T = {cap - 10:g}, is not later than the run's T = {cap:g}" in err.value.problems[0]
+    # a run written before a field existed: its default now may not be the physics it ran with
+    written = (out / "scene.yaml").read_text()
+    (out / "scene.yaml").write_text(written.replace("  smoothing: explicit\n", ""))
+    with pytest.raises(SceneError) as err:
+        prepare_directory(scene(f"rest.max_T={cap + 10}"), out, force=False, resume=True)
+    assert "differs in fluid.smoothing (" in err.value.problems[0]
+    (out / "scene.yaml").write_text(written)
     status = prepare_directory(scene(f"rest.max_T={cap + 10}"), out, force=False, resume=True)
     assert status["release_done"] is False and status["settle_done"]
     assert status["extended"] == [{"from_T": cap, "to_T": cap + 10}]

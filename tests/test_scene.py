@@ -5,7 +5,7 @@ from cfdemrun.errors import SceneError
 from cfdemrun.families.granular.plan import make_plan
 from cfdemrun.families.granular.scene import build_scene, load_preset
 from cfdemrun.pipeline import load_scene_file
-from cfdemrun.scenefile import apply_sets, coerce_numbers
+from cfdemrun.scenefile import apply_sets, changed_fields, coerce_numbers
 
 
 def problems(*sets, preset="collapse"):
@@ -80,6 +80,13 @@ def test_set_parses_lists_and_numbers():
     assert data == {"outputs": {"profiles_T": [0, 1.5]}, "material": {"youngs_modulus": 1e7}, "name": "x"}
     with pytest.raises(SceneError):
         apply_sets({}, ["novalue"])
+
+
+def test_changed_fields_name_each_differing_leaf_and_a_field_only_one_side_has():
+    old = {"end_T": 8, "fluid": {"cell": 0.0025, "drag": "DiFelice"}, "gone": None}
+    new = {"end_T": 8, "fluid": {"cell": 0.002, "drag": "DiFelice", "smoothing": "explicit"}}
+    assert changed_fields(old, new) == ["fluid.cell", "fluid.smoothing", "gone"]
+    assert changed_fields(new, new) == []
 
 
 def test_soft_particles_below_liggghts_floor_are_refused():

@@ -32,7 +32,7 @@ from cfdemrun.engines.process import PROGRESS_FILE, die_with_parent, stop_on_sig
 from cfdemrun.errors import RunError, SceneError
 from cfdemrun.pipeline import FAMILIES, Family, family_of, headline, load_scene_file
 from cfdemrun.rundir import save_status
-from cfdemrun.scenefile import coerce_numbers, deep_merge, read_yaml_file
+from cfdemrun.scenefile import changed_fields, coerce_numbers, deep_merge, leaves, read_yaml_file, value_at
 
 from .progress import PROGRESS, StudyProgress
 
@@ -138,28 +138,10 @@ def point_key(family: Family, base: dict, params: dict, scene) -> str:
     are one point, and the order of keys does not matter)."""
     resolved = scene.model_dump(mode="json")
     user = {k: v for k, v in base.items() if k not in ("preset", "family")}
-    chosen = {path: _at(resolved, path, value) for path, value in [*_leaves(user), *params.items()]}
+    chosen = {path: value_at(resolved, path, value) for path, value in [*leaves(user), *params.items()]}
     text = json.dumps({"family": family.name, "preset": base.get("preset"), "set": chosen},
                       sort_keys=True, separators=(",", ":"), default=str)
     return hashlib.sha1(text.encode()).hexdigest()[:10]
-
-
-def _leaves(data: dict, prefix: str = ""):
-    for key, value in data.items():
-        path = f"{prefix}{key}"
-        if isinstance(value, dict) and value:
-            yield from _leaves(value, path + ".")
-        else:
-            yield path, value
-
-
-def _at(resolved: dict, path: str, default):
-    value = resolved
-    for part in path.split("."):
-        if not isinstance(value, dict) or part not in value:
-            return default
-        value = value[part]
-    return value
 
 
 def resolve(base: dict, params_list: list[dict], nranks: int) -> list[Point]:
@@ -231,8 +213,7 @@ def stale_fields(point_dir: Path, point: Point) -> list[str]:
         return ["params.yaml"]
     ran.pop("family", None)
     today = point.scene.model_dump(mode="json")
-    return sorted({path for path, _ in [*_leaves(ran), *_leaves(today)]
-                   if _at(ran, path, None) != _at(today, path, None)})
+    return changed_fields(ran, today)
 
 
 # Set in a worker once its point was stopped: the pool has already handed the worker the next

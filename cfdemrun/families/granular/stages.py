@@ -14,7 +14,7 @@ from cfdemrun.engines.process import Watch, mpi_command, run_engine
 from cfdemrun.errors import RunError, SceneError
 from cfdemrun.io.dumps import positions_at
 from cfdemrun.io.logs import latest_release_restart, rest_state, rest_step
-from cfdemrun.rundir import Result, load_status, prepare_directory, running, save_status
+from cfdemrun.rundir import Result, differing_fields, load_status, prepare_directory, running, save_status
 
 from . import balance
 from . import case as render
@@ -36,13 +36,13 @@ def _extend(scene: Scene, out: Path, scene_file: Path) -> dict:
     import yaml
 
     old = Scene.model_validate(yaml.safe_load(scene_file.read_text()))
-    same = {k: v for k, v in scene.model_dump().items() if k not in ("end_T", "rest")}
-    rest = scene.rest.model_dump() | {"max_T": old.rest.max_T}
-    if ({k: v for k, v in old.model_dump().items() if k not in ("end_T", "rest")} != same
-            or old.rest.model_dump() != rest or old.stops_at_rest != scene.stops_at_rest
-            or scene.last_T <= old.last_T):
-        raise SceneError([f"--resume: the scene differs from the one run in {out} (only a later end_T or "
-                          "rest.max_T continues a run); use --force to start it again"])
+    changed = [f for f in differing_fields(scene, scene_file) if f not in ("end_T", "rest.max_T")]
+    if changed or old.stops_at_rest != scene.stops_at_rest or scene.last_T <= old.last_T:
+        why = (f"it differs in {', '.join(changed)}" if changed else
+               f"its end, T = {scene.last_T:g}, is not later than the run's T = {old.last_T:g}"
+               if old.stops_at_rest == scene.stops_at_rest else "end_T 'auto' and a number do not mix")
+        raise SceneError([f"--resume: the scene differs from the one run in {out}: {why} (only a later end_T "
+                          "or rest.max_T continues a run); use --force to start it again"])
     status = load_status(out)
     scene_file.rename(out / f"scene.yaml.until_T{old.last_T:g}")
     scene_file.write_text(scene.to_yaml())
