@@ -44,3 +44,24 @@ def test_the_dem_limit_counts_every_particle_step_and_holds_the_dem_inside_the_w
         assert row["dem_loop_s"] <= row["wall_s"] and row["wall_over_dem"] >= 1
     assert rows["whole run"]["limit_s"] == rows["settle"]["dem_loop_s"] + release["limit_s"]
     assert (tmp_path / "dem_limit.csv").exists() and list(table["stage"]) == list(rows)
+
+
+def test_the_dem_step_bench_changes_only_the_dem_step_and_flags_a_halving_beyond_the_seeds():
+    import pandas as pd
+
+    from cfdemrun.studies.bench.dem_step import PRESET_FRACTION, halved, points_params
+
+    coupled = points_params("collapse_submerged")
+    # the exchange's interval in time is the preset's (10 DEM steps at 0.2 Rayleigh times) at every step
+    assert {p["fluid.coupling_interval"] * p["numerics.rayleigh_fraction"] for p in coupled} == {2.0}
+    assert all("fluid.coupling_interval" not in p for p in points_params("collapse"))
+    runs = [{"scene": "s", "rolling_model": m, "rayleigh_fraction": f, "seed": seed, "runout_T8": 0.5,
+             "runout_T12": None, "final_runout": final}
+            for m, shift in (("steady", 0.0), ("moving", -0.08)) for seed, noise in enumerate((-0.01, 0.0, 0.01))
+            for f, final in ((PRESET_FRACTION, 0.8 + noise), (PRESET_FRACTION / 2, 0.8 + shift + noise))]
+    rows = halved(pd.DataFrame(runs)).set_index(["rolling_model", "quantity"])
+    assert rows.loc[("steady", "final_runout"), "converged"]
+    # -10 % against a pooled sd of 0.01: beyond max(2 sd, 3 %) = 0.024
+    assert not rows.loc[("moving", "final_runout"), "converged"]
+    assert abs(rows.loc[("moving", "final_runout"), "change_pct"] + 10) < 1e-9
+    assert ("moving", "runout_T12") not in rows.index  # no run reached T = 12

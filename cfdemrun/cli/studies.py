@@ -120,7 +120,7 @@ def stress(scene, nranks, out, jobs):
 @main.command()
 @click.argument("scene", type=click.Choice(["collapse", "dambreak", "error_budget", "static_bed", "dem_speed",
                                             "dem_limit", "coupled_cost", "balance", "scaling", "waves",
-                                            "loose_dense_viscosity"]))
+                                            "loose_dense_viscosity", "dem_step"]))
 @click.argument("of", required=False, type=click.Choice(["collapse_submerged", "slide_submerged"]))
 @click.option("--full-size", is_flag=True,
               help="error_budget: the preset itself, its seeds only, each to T = 10 (2 ranks, one at a time)")
@@ -153,7 +153,10 @@ def bench(scene, of, full_size, out, tolerance, jobs):
     waves: the column collapsing into water over 4 water depths (spanning the front Froude number) and
     lighter grains, the leading wave's A/h0 against the piston law, and the column dry (2 ranks);
     loose_dense_viscosity: validate's loose and dense columns at 1, 10, 20 and 50 mPa s, 2 seeds each
-    (1 rank, 2 at a time), the loose / dense runout ratio and the pore pressures against the regime."""
+    (1 rank, 2 at a time), the loose / dense runout ratio and the pore pressures against the regime;
+    dem_step: the small dry collapse, dry slide and submerged collapse to rest in the cdt and epsd rolling
+    resistance models at 0.4-0.05 Rayleigh times, 3 seeds each (1 rank, 2 at a time), and whether halving
+    the presets' step moves the final runout by more than max(2 seed sd, 3 %)."""
     if (of is None) != (scene != "error_budget"):
         _fail(SceneError(["bench: error_budget takes the scene it budgets (collapse_submerged or slide_submerged), "
                           "no other bench takes one"]))
@@ -211,6 +214,16 @@ def bench(scene, of, full_size, out, tolerance, jobs):
         table = _or_fail(bench_loose_dense_viscosity, out, jobs or 2, echo=click.echo)
         click.echo(f"results: {out / 'points.csv'}, {out / 'viscosity.csv'}, {out / 'viscosity.png'}")
         click.echo(table.to_string(index=False, float_format="%.3g"))
+        return
+    if scene == "dem_step":
+        from cfdemrun.studies.bench.dem_step import bench_dem_step
+
+        steps, halving = _or_fail(bench_dem_step, out, jobs or 2, echo=click.echo)
+        click.echo(f"results: {out / 'points.csv'}, {out / 'dem_step.csv'}, {out / 'halving.csv'}, "
+                   f"{out / 'dem_step.png'}")
+        click.echo(steps[["scene", "rolling_model", "rayleigh_fraction", "final_runout", "final_runout_sd",
+                          "time_of_rest_T", "deposit_angle_deg", "release_wall_s"]].to_string(index=False, float_format="%.3g"))
+        click.echo(halving.to_string(index=False, float_format="%.3g"))
         return
     if scene == "coupled_cost":
         from cfdemrun.studies.bench.coupled_cost import bench_coupled_cost
