@@ -221,8 +221,9 @@ def bench(scene, of, full_size, out, tolerance, jobs):
         steps, halving = _or_fail(bench_dem_step, out, jobs or 2, echo=click.echo)
         click.echo(f"results: {out / 'points.csv'}, {out / 'dem_step.csv'}, {out / 'halving.csv'}, "
                    f"{out / 'dem_step.png'}")
-        click.echo(steps[["scene", "rolling_model", "rayleigh_fraction", "final_runout", "final_runout_sd",
-                          "time_of_rest_T", "deposit_angle_deg", "release_wall_s"]].to_string(index=False, float_format="%.3g"))
+        columns = ["scene", "rolling_model", "rayleigh_fraction", "final_runout", "final_runout_sd", "time_of_rest_T",
+                   "deposit_angle_deg", "release_wall_s"]
+        click.echo(steps[columns].to_string(index=False, float_format="%.3g"))
         click.echo(halving.to_string(index=False, float_format="%.3g"))
         return
     if scene == "coupled_cost":

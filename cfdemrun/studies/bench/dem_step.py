@@ -45,8 +45,8 @@ PRESET_FRACTION = 0.2
 SEEDS = (5731, 1234, 98765)
 RUNOUT_T = (4.0, 8.0, 12.0)
 HALVED = ("runout_T8", "runout_T12", "final_runout")
-COLUMNS = ["final_runout", "runout_T4", "runout_T8", "runout_T12", "time_of_rest_T", "deposit_angle_deg", "final_mean_speed_m_s",
-           "release_wall_s"]
+COLUMNS = ["final_runout", "runout_T4", "runout_T8", "runout_T12", "time_of_rest_T", "deposit_angle_deg",
+           "final_mean_speed_m_s", "release_wall_s"]
 
 
 def points_params(scene: str) -> list[dict]:
@@ -104,7 +104,8 @@ def by_step(table: pd.DataFrame) -> pd.DataFrame:
         for column in COLUMNS:
             row[column], row[f"{column}_sd"] = runs[column].mean(), runs[column].std()
         rows.append(row)
-    return pd.DataFrame(rows).sort_values(["scene", "rolling_model", "rayleigh_fraction"], ascending=[True, True, False])
+    return pd.DataFrame(rows).sort_values(["scene", "rolling_model", "rayleigh_fraction"],
+                                         ascending=[True, True, False])
 
 
 def halved(table: pd.DataFrame) -> pd.DataFrame:
