@@ -64,5 +64,7 @@ def test_a_release_run_in_segments_on_one_grid_is_the_release_run_whole_to_the_b
     segments = json.loads((tmp_path / "cut" / "status.json").read_text())["segments"]
     assert len(segments) >= 5 and {s["grid"] for s in segments} == {balance.grid_name(make_plan(scene, 2).stages[1].grid)}
     assert whole.summary["rest"]["stopped_at_rest"] and 5 < whole.summary["rest"]["detected_T"] < 8
+    # the mass's front over the quiet window: within the criterion's 0.5 d per T
+    assert 0 <= whole.summary["rest"]["front_creep_d_per_T"] < scene.rest.front_diameters_per_T
     assert cut.summary["rest"]["detected_T"] == whole.summary["rest"]["detected_T"]
     assert (tmp_path / "cut" / "runout.csv").read_bytes() == (tmp_path / "whole" / "runout.csv").read_bytes()

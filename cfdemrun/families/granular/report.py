@@ -134,7 +134,7 @@ def report(scene: Scene, plan: Plan, out: Path, status: dict):
         "final_mean_speed_m_s": float(speed_final.mean()),
         "final_max_speed_m_s": float(speed_final.max()),
         "static_speed_m_s": static,
-        "rest": rest_summary(scene, plan, out),
+        "rest": rest_summary(scene, plan, out, runout),
         "front_regimes": _front_regimes(scene, runout),
         "regime": _regime(scene, packing0, h0),
         "time_unit_s": t_unit,
@@ -188,21 +188,30 @@ def report(scene: Scene, plan: Plan, out: Path, status: dict):
     return Result(out, summary, tables)
 
 
-def rest_summary(scene: Scene, plan: Plan, out: Path) -> dict:
+def rest_summary(scene: Scene, plan: Plan, out: Path, runout: pd.DataFrame) -> dict:
     """When the release's rest check (plan.rest) found the mass at rest: time_of_rest_T is the
-    start of the quiet window, detected_T its end (where end_T 'auto' stops the run)."""
+    start of the quiet window, detected_T its end (where end_T 'auto' stops the run). The mass's
+    front may still creep inside the criterion: front_creep_d_per_T is how fast it went over the
+    window (issue 40: on the floor of friction 0.1 the small submerged column's front still went
+    0.3-0.47 d per T there, against the criterion's 0.5; the dry column's 0.03)."""
     step = rest_step(out / CFD_DIR / "log.liggghts" if scene.fluid else out / "log.release")
     detected = None if step is None else step * plan.timestep / plan.time_unit
     rest = plan.rest
+    window = rest["window_checks"] * rest["check_every_T"]
+    creep = None
+    if step is not None:
+        front = np.interp([detected - window, detected], runout["T"], runout["front_x"])
+        creep = float((front[1] - front[0]) / scene.material.diameter / window)
     return {
         "at_rest": step is not None,
-        "time_of_rest_T": None if step is None else detected - rest["window_checks"] * rest["check_every_T"],
+        "time_of_rest_T": None if step is None else detected - window,
         "detected_T": detected,
+        "front_creep_d_per_T": creep,
         "stopped_at_rest": rest["stop"] and step is not None,
         "cap_T": rest["cap_T"],
         "cap_reached": rest["stop"] and step is None,
         "criterion": {"max_rms_speed_m_s": rest["max_rms_speed_m_s"], "max_front_move_m": rest["max_front_move_m"],
-                      "window_T": rest["window_checks"] * rest["check_every_T"]},
+                      "window_T": window},
     }
 
 
