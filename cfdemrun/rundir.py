@@ -100,8 +100,8 @@ def prepare_directory(scene, out: Path, force: bool, resume: bool, extend=None) 
     """Claims the run directory without destroying anything unless --force was given.
 
     scene: any family's scene (it has to_yaml). --resume with a changed scene goes to
-    extend(scene, out, scene_file) where the family allows some changes (a later end), and is
-    refused otherwise."""
+    extend(scene, out, scene_file, changed) - changed: the dotted fields that differ - where the
+    family allows some changes (a later end), and is refused otherwise."""
     scene_file = out / "scene.yaml"
     if _holds_files(out):
         if resume:
@@ -112,7 +112,7 @@ def prepare_directory(scene, out: Path, force: bool, resume: bool, extend=None) 
                 if extend is None:
                     raise SceneError([f"--resume: the scene differs from the one run in {out} in "
                                       f"{', '.join(changed)}; use --force to start it again"])
-                return extend(scene, out, scene_file)
+                return extend(scene, out, scene_file, changed)
             return load_status(out)
         if not force:
             raise SceneError([f"out: {out} already holds files; use --force to replace them "

@@ -198,13 +198,14 @@ def rest_summary(scene: Scene, plan: Plan, out: Path, runout: pd.DataFrame) -> d
     detected = None if step is None else step * plan.timestep / plan.time_unit
     rest = plan.rest
     window = rest["window_checks"] * rest["check_every_T"]
-    creep = None
+    start = creep = None
     if step is not None:
-        front = np.interp([detected - window, detected], runout["T"], runout["front_x"])
+        start = detected - window
+        front = np.interp([start, detected], runout["T"], runout["front_x"])
         creep = float((front[1] - front[0]) / scene.material.diameter / window)
     return {
         "at_rest": step is not None,
-        "time_of_rest_T": None if step is None else detected - window,
+        "time_of_rest_T": start,
         "detected_T": detected,
         "front_creep_d_per_T": creep,
         "stopped_at_rest": rest["stop"] and step is not None,

@@ -14,7 +14,7 @@ from cfdemrun.engines.process import Watch, mpi_command, run_engine
 from cfdemrun.errors import RunError, SceneError
 from cfdemrun.io.dumps import positions_at
 from cfdemrun.io.logs import latest_release_restart, rest_state, rest_step
-from cfdemrun.rundir import Result, differing_fields, load_status, prepare_directory, running, save_status
+from cfdemrun.rundir import Result, load_status, prepare_directory, running, save_status
 
 from . import balance
 from . import case as render
@@ -30,13 +30,13 @@ def claim_directory(scene: Scene, out: Path, force: bool, resume: bool) -> dict:
     return prepare_directory(scene, out, force, resume, extend=_extend)
 
 
-def _extend(scene: Scene, out: Path, scene_file: Path) -> dict:
+def _extend(scene: Scene, out: Path, scene_file: Path, changed: list[str]) -> dict:
     """--resume with a later end (end_T, or rest.max_T of end_T 'auto') and nothing else changed:
     the release goes on from its last restart; the scene run so far is kept as scene.yaml.until_T."""
     import yaml
 
     old = Scene.model_validate(yaml.safe_load(scene_file.read_text()))
-    changed = [f for f in differing_fields(scene, scene_file) if f not in ("end_T", "rest.max_T")]
+    changed = [f for f in changed if f not in ("end_T", "rest.max_T")]
     if changed or old.stops_at_rest != scene.stops_at_rest or scene.last_T <= old.last_T:
         why = (f"it differs in {', '.join(changed)}" if changed else
                f"its end, T = {scene.last_T:g}, is not later than the run's T = {old.last_T:g}"

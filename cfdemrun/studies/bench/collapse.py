@@ -13,11 +13,10 @@ from pathlib import Path
 
 import pandas as pd
 
-from cfdemrun.errors import SceneError
 from cfdemrun.families.granular.scene import load_preset
 from cfdemrun.scenefile import deep_merge
 
-from ..sweep import resolve, run_points, summary_row
+from ..sweep import refuse_bad, resolve, run_points, summary_row
 
 # The small collapse of the tests (a = 0.5, ~2.7 k beads), stopped at T = 4 when it is at rest.
 SMALL_COLLAPSE = {
@@ -67,9 +66,7 @@ def bench_collapse(out: Path, tolerance: float = 0.05, jobs: int = 1, echo=print
     """Run the ladder one point at a time (honest timings), then tabulate and plot."""
     base = deep_merge(load_preset("collapse"), SMALL_COLLAPSE)
     resolved = resolve(base, points or ladder(), 1)
-    bad = [f"{p.label()}: {x}" for p in resolved for x in p.problems]
-    if bad:
-        raise SceneError(bad)
+    refuse_bad(resolved)
     out.mkdir(parents=True, exist_ok=True)
     statuses = run_points(resolved, out, 1, jobs, echo)
     table = pd.DataFrame([summary_row(p, out / p.key, s) for p, s in zip(resolved, statuses)])

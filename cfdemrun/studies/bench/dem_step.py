@@ -22,14 +22,15 @@ import pandas as pd
 
 from cfdemrun.errors import SceneError
 from cfdemrun.families.granular.scene import load_preset
+from cfdemrun.scenefile import apply_sets
 
 from ..sweep import RUN, resolve, run_points
+from ..validate import checks
 from ..validate.checks import _pyplot, _save
 from ..validate.loose_dense import runout_at
 
 QUIET_OUTPUTS = {"profiles_T": [0.0, 4.0], "velocity_T": [2.0], "forces_T": [2.0], "vtk": False, "plots": False}
-SMALL_COLUMN = {"geometry": {"column_length": 0.03, "column_height": 0.015, "tank_length": 0.09},
-                "numerics": {"settle_time": 0.12}}
+SMALL_COLUMN = apply_sets({}, checks.SMALL_COLUMN)  # validate's small column as a sweep base's fields
 # Each scene as a sweep's base (a preset and what differs from it), to rest.
 SCENES = {
     "collapse": {"preset": "collapse", **SMALL_COLUMN, "outputs": QUIET_OUTPUTS, "end_T": "auto"},

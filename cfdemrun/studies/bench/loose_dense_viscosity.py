@@ -16,11 +16,10 @@ from pathlib import Path
 
 import pandas as pd
 
-from cfdemrun.errors import SceneError
 from cfdemrun.families.granular.scene import load_preset
 from cfdemrun.scenefile import apply_sets
 
-from ..sweep import RUN, resolve, run_points
+from ..sweep import RUN, refuse_bad, resolve, run_points
 from ..validate.checks import NO_PICTURES, SMALL_SUBMERGED, _pyplot, _save
 from ..validate.loose_dense import END_T, PACKINGS, floor_excess, floor_table, runout_at
 
@@ -40,9 +39,7 @@ def bench_loose_dense_viscosity(out: Path, jobs: int = 2, echo=print) -> pd.Data
               | ({"fluid.coupling_interval": interval} if interval else {})
               for mu, interval in VISCOSITIES.items() for packing in PACKINGS.values() for seed in SEEDS]
     points = resolve(base, params, 1)
-    refused = [f"{p.label()}: {problem}" for p in points for problem in p.problems]
-    if refused:
-        raise SceneError(refused)
+    refuse_bad(points)
     out.mkdir(parents=True, exist_ok=True)
     statuses = run_points(points, out, 1, jobs, echo)
     kind_of = {packing: kind for kind, packing in PACKINGS.items()}

@@ -14,11 +14,10 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from cfdemrun.errors import SceneError
 from cfdemrun.families.granular.scene import load_preset
 from cfdemrun.post import reference
 
-from ..sweep import RUN, resolve, run_points, summary_row
+from ..sweep import RUN, refuse_bad, resolve, run_points, summary_row
 
 DEPTHS = (0.015, 0.025, 0.035, 0.05)  # m: water depth h0 (the column 0.1 m high, 5 cm long)
 LIGHT = 1500.0  # kg/m3: the density point, at the second depth (the glass beads' 2500 elsewhere)
@@ -34,9 +33,7 @@ def bench_waves(out: Path, nranks: int = 2, echo=print) -> tuple[pd.DataFrame, d
                                                               "vtk": False}}
     wet = resolve(base, POINTS, nranks)
     dry = resolve(base | DRY, [{}], nranks)
-    bad = [f"{p.label()}: {x}" for p in wet + dry for x in p.problems]
-    if bad:
-        raise SceneError(bad)
+    refuse_bad(wet + dry)
     out.mkdir(parents=True, exist_ok=True)
     statuses = run_points(wet + dry, out, nranks, 1, echo)
     rows = []
