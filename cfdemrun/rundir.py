@@ -18,6 +18,11 @@ from cfdemrun.errors import RunError, SceneError
 from cfdemrun.scenefile import changed_fields
 
 STATUS = "status.json"
+# Room held on the run's disk for its last word: a disk filled by another program while an engine
+# writes may leave too little for status.json to say "failed" (stop 54's CI: it still said
+# "releasing"). Freed just before that write; a few pages are all status.json needs.
+ROOM = ".claim.room"
+ROOM_BYTES = 64 << 10
 
 
 @dataclass
@@ -44,7 +49,7 @@ def running(out: Path, size: disk.OutputSize):
     out = Path(out).resolve()
     refuse_if_held(out)  # the holder named before any other check on a directory it is writing
     disk.preflight(out, size)
-    with claim(out), disk.reserving(out, size.reserve):
+    with claim(out), _room_for_the_last_status(out), disk.reserving(out, size.reserve):
         try:
             yield
         except KeyboardInterrupt as exc:
@@ -64,10 +69,24 @@ def running(out: Path, size: disk.OutputSize):
             raise RunError(line) from None
 
 
-def _mark(out: Path, **fields) -> None:
-    """How the run ended, in status.json; its stage flags stay for --resume. A full disk may
-    refuse even this: then the status stays as the last stage wrote it."""
+@contextmanager
+def _room_for_the_last_status(out: Path):
+    room = out / ROOM
     try:
+        room.write_bytes(bytes(ROOM_BYTES))
+    except OSError:  # a disk full already: the preflight said so, or another program was faster
+        room.unlink(missing_ok=True)
+    try:
+        yield
+    finally:
+        room.unlink(missing_ok=True)
+
+
+def _mark(out: Path, **fields) -> None:
+    """How the run ended, in status.json; its stage flags stay for --resume. The room held for it
+    is freed first; a disk full even so leaves the status as the last stage wrote it."""
+    try:
+        (out / ROOM).unlink(missing_ok=True)
         save_status(out, load_status(out) | fields)
     except (OSError, ValueError):
         pass
@@ -76,7 +95,7 @@ def _mark(out: Path, **fields) -> None:
 def clear(out: Path) -> None:
     """Delete what out holds, except the claim this run holds on it (cfdemrun.claim)."""
     for entry in out.iterdir():
-        if entry.name == CLAIM:
+        if entry.name in (CLAIM, ROOM):
             continue
         if entry.is_dir() and not entry.is_symlink():
             shutil.rmtree(entry)
@@ -85,7 +104,7 @@ def clear(out: Path) -> None:
 
 
 def _holds_files(out: Path) -> bool:
-    return out.exists() and any(entry.name != CLAIM for entry in out.iterdir())
+    return out.exists() and any(entry.name not in (CLAIM, ROOM) for entry in out.iterdir())
 
 
 def differing_fields(scene, scene_file: Path) -> list[str]:

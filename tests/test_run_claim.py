@@ -18,10 +18,10 @@ import yaml
 from click.testing import CliRunner
 
 from cfdemrun import claim as claims
-from cfdemrun import disk
+from cfdemrun import disk, rundir
 from cfdemrun.cli import main
 from cfdemrun.engines.process import run_engine, stop_on_sigterm
-from cfdemrun.errors import SceneError, Terminated
+from cfdemrun.errors import RunError, SceneError, Terminated
 from cfdemrun.families.granular import stages
 from cfdemrun.families.granular.scene import build_scene, load_preset
 from cfdemrun.scenefile import apply_sets
@@ -497,3 +497,18 @@ def test_a_disk_that_fills_during_a_run_stops_it_in_one_line_and_resume_finishes
         assert list(out.glob("log.release.until_*")), "the release went on from its restart"
         assert json.loads((out / "summary.json").read_text())["particles"]["conserved"]
         assert engines_under(tmp_path) == []
+
+
+def test_a_run_stopped_by_a_disk_filled_to_the_last_byte_still_says_failed_in_its_status(tmp_path):
+    # the race of the test above made certain: another program takes every byte before the run's
+    # last word, which goes into the room the run held for it
+    as_root_with_a_tmpfs()
+    with tmpfs(tmp_path / "disk", "4m") as mnt:
+        out = mnt / "run"
+        with pytest.raises(RunError, match="no space left"):
+            with rundir.running(out, disk.OutputSize(1 << 10, 1 << 10)):
+                rundir.save_status(out, {"state": "releasing"})
+                fill(mnt, leave=0)
+                (out / "restart.bin").write_bytes(bytes(1 << 16))
+        assert json.loads((out / "status.json").read_text())["state"] == "failed"
+        assert not (out / rundir.ROOM).exists()
