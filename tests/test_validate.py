@@ -52,3 +52,34 @@ def test_a_failed_check_is_shown_first_and_red_and_fails_the_command(tmp_path, m
     assert html.count("color:red") == 2 and "known: issue 99" in html
     monkeypatch.setattr(v, "REGISTRY", [v.Case("fake", "only a known failure", lambda out, quick: [fake(out, quick)[2]])])
     assert CliRunner().invoke(main, ["validate", "--out", str(tmp_path / "k")]).exit_code == 0  # reported, not failed
+
+
+def test_one_case_run_again_replaces_its_rows_and_keeps_the_others_with_the_run_that_made_them(tmp_path, monkeypatch):
+    measured = {"a": 1.0, "b": 1.0}
+
+    def case(name):
+        return lambda out, quick: [v.Check(name, "x", measured[name], 1.0, 0.9, 1.1, "-", "a formula")]
+
+    monkeypatch.setattr(v, "REGISTRY", [v.Case("a", "first", case("a")), v.Case("b", "second", case("b")),
+                                        v.Case("c", "costly", case("a"), quick=False)])
+    monkeypatch.setattr(v, "run_stamp", lambda quick: "--quick, day 1, commit one, here")
+    assert CliRunner().invoke(main, ["validate", "--out", str(tmp_path)]).exit_code == 0
+    measured.update(a=5.0, b=2.0)  # a would fail now: it is not run again, b is
+    monkeypatch.setattr(v, "run_stamp", lambda quick: "--quick, day 2, commit two, here")
+    res = CliRunner().invoke(main, ["validate", "--out", str(tmp_path), "--case", "b"])
+    assert res.exit_code == 1, res.output  # b's own failure, not a's
+    table = pd.read_csv(tmp_path / "results.csv").set_index("case")
+    assert table.loc["a", "measured"] == 1.0 and table.loc["a", "run"].startswith("--quick, day 1")
+    assert table.loc["b", "measured"] == 2.0 and table.loc["b", "run"].startswith("--quick, day 2")
+    report = (tmp_path / "report.md").read_text()
+    assert "- --quick, day 1, commit one, here: a" in report and "- --quick, day 2, commit two, here: b" in report
+    assert "run by --full only: c" in report
+
+
+def test_an_unknown_case_or_a_full_only_one_in_quick_is_refused_in_one_line_each(tmp_path):
+    res = CliRunner().invoke(main, ["validate", "--out", str(tmp_path), "--case", "nonesuch", "--case", "dry_slide"])
+    assert res.exit_code == 2
+    lines = res.output.strip().splitlines()
+    assert len(lines) == 2 and "unknown case 'nonesuch'; the cases: dem_contact, " in lines[0]
+    assert "dry_slide is run by --full only" in lines[1]
+    assert not (tmp_path / "results.csv").exists()

@@ -17,17 +17,20 @@ from .common import _fail, _interrupted, _or_fail, _refuse_if_held, batch_option
               help="small sizes, a few minutes on 2 cores (CI), or the real sizes")
 @click.option("--out", type=click.Path(file_okay=False, path_type=Path), default=Path("validation"), show_default=True,
               help="directory of the report (report.md, report.html, results.csv, figures)")
-def validate(quick, out):
+@click.option("--case", "cases", multiple=True, metavar="NAME",
+              help="only this case (repeatable): its rows replace its earlier ones in --out's report, the other "
+                   "cases' rows are kept, each with the run that made it")
+def validate(quick, out, cases):
     """Every validation case against its reference and tolerance band; exit 1 if a check fails."""
     _or_fail(_refuse_if_held, out)
     from cfdemrun.studies.validate import validate as run_validation
 
-    table = _or_fail(run_validation, out, quick, echo=click.echo)
+    table = _or_fail(run_validation, out, quick, echo=click.echo, cases=cases)
     click.echo(f"report: {out / 'report.md'}, {out / 'report.html'}, {out / 'results.csv'}")
     for r in table.itertuples():
         click.echo(f"  {'PASS' if r.passed else 'FAIL'}  {r.case}: {r.quantity} {r.measured:.4g} "
                    f"(band {r.low:.4g} - {r.high:.4g} {r.unit})" + (f" known: {r.known_failure}" if r.known_failure else ""))
-    failed = table[~table["passed"] & (table["known_failure"] == "")]
+    failed = table[~table["passed"] & (table["known_failure"] == "") & (table["case"].isin(cases) | (not cases))]
     sys.exit(1 if len(failed) else 0)
 
 

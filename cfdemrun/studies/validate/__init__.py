@@ -17,6 +17,7 @@ import numpy as np
 import pandas as pd
 
 from cfdemrun.claim import claim
+from cfdemrun.errors import SceneError
 
 from .bead_settling import bead_settling
 from .checks import CHECKOUT, Case, Check
@@ -30,7 +31,7 @@ from .heap_at_rest import heap_at_rest
 from .hindered_settling import hindered_settling
 from .impulse_wave import impulse_wave
 from .loose_dense import loose_dense
-from .report import _write_reports
+from .report import _write_reports, earlier_rows, run_stamp
 from .static_bed import static_bed
 from .still_water import still_water
 from .submerged_collapse import submerged_collapse
@@ -77,20 +78,38 @@ REGISTRY = [
 
 
 # ---- the report -----------------------------------------------------------------------------------
-def validate(out: Path, quick: bool = True, echo=print) -> pd.DataFrame:
+def validate(out: Path, quick: bool = True, echo=print, cases: tuple[str, ...] = ()) -> pd.DataFrame:
     """Every case into out (one directory each), held for the whole report: a second validate
-    into the same out is refused (each case's runs hold their own directories as well)."""
+    into the same out is refused (each case's runs hold their own directories as well).
+
+    cases: only these, by name; their rows replace theirs in out's results.csv and the other
+    cases' rows are kept, each row with the run that made it (a full report in pieces, where
+    one sitting is too long, or one case again after a change)."""
     out = Path(out)
+    chosen = _chosen(cases, quick)
     with claim(out):
-        return _validate(out, quick, echo)
+        return _validate(out, quick, echo, chosen, merge=bool(cases))
 
 
-def _validate(out: Path, quick: bool, echo) -> pd.DataFrame:
+def _chosen(names: tuple[str, ...], quick: bool) -> list[Case]:
+    if not names:
+        return [case for case in REGISTRY if case.quick or not quick]
+    by_name = {case.name: case for case in REGISTRY}
+    problems = [f"--case: unknown case {name!r}; the cases: {', '.join(by_name)}" for name in names
+                if name not in by_name]
+    problems += [f"--case: {name} is run by --full only" for name in names
+                 if name in by_name and quick and not by_name[name].quick]
+    if problems:
+        raise SceneError(problems)
+    return [case for case in REGISTRY if case.name in names]
+
+
+def _validate(out: Path, quick: bool, echo, chosen: list[Case], merge: bool) -> pd.DataFrame:
     checks: list[Check] = []
-    skipped = [case for case in REGISTRY if quick and not case.quick]
     for case in REGISTRY:
-        if case in skipped:
-            echo(f"  {case.name}: --full only")
+        if case not in chosen:
+            if quick and not case.quick:
+                echo(f"  {case.name}: --full only")
             continue
         t0 = time.monotonic()
         echo(f"  {case.name}: {case.what}")
@@ -100,10 +119,13 @@ def _validate(out: Path, quick: bool, echo) -> pd.DataFrame:
         checks += found
         echo(f"  {case.name}: {sum(c.passed for c in found)} of {len(found)} checks pass "
              f"({time.monotonic() - t0:.0f} s)")
-    table = pd.DataFrame([asdict(c) | {"passed": c.passed} for c in checks])
+    table = pd.DataFrame([asdict(c) | {"passed": c.passed, "run": run_stamp(quick)} for c in checks])
+    if merge:
+        others = {case.name for case in REGISTRY if case not in chosen}
+        table = pd.concat([earlier_rows(out, others), table], ignore_index=True)
     # failures first: known ones, then the rest
     table["order"] = np.where(~table["passed"], np.where(table["known_failure"] != "", 0, 1), 2)
     table = table.sort_values(["order", "case"], kind="stable").drop(columns="order")
     table.to_csv(out / "results.csv", index=False)
-    _write_reports(out, table, quick, skipped)
+    _write_reports(out, table, [case for case in REGISTRY if case.name not in set(table["case"])])
     return table

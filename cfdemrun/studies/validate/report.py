@@ -5,6 +5,7 @@ from __future__ import annotations
 import html
 import os
 import platform
+import re
 import subprocess
 import time
 from pathlib import Path
@@ -30,12 +31,43 @@ def _fmt(x: float) -> str:
     return "nan" if x != x else f"{x:.4g}"
 
 
-def _write_reports(out: Path, table: pd.DataFrame, quick: bool, skipped: list[Case]) -> None:
-    mode = "--quick" if quick else "--full"
-    head = (f"cfdemrun validate {mode}: {int(table['passed'].sum())} of {len(table)} checks pass; "
-            f"{time.strftime('%Y-%m-%d %H:%M')}, commit {_commit()}, {_machine()}")
-    if skipped:
-        head += "; run by --full only: " + ", ".join(case.name for case in skipped)
+def run_stamp(quick: bool) -> str:
+    """What made a row: the mode, when, the commit, the machine."""
+    return (f"{'--quick' if quick else '--full'}, {time.strftime('%Y-%m-%d %H:%M')}, commit {_commit()}, "
+            f"{_machine()}")
+
+
+def earlier_rows(out: Path, cases: set[str]) -> pd.DataFrame:
+    """The rows of these cases in out's results.csv, each with the run that made it; a table
+    written before rows carried it has its run in report.md's first line."""
+    path = out / "results.csv"
+    if not path.exists():
+        return pd.DataFrame()
+    texts = ("unit", "source", "figure", "known_failure")
+    table = pd.read_csv(path, dtype=dict.fromkeys(texts, str))
+    table[list(texts)] = table[list(texts)].fillna("")
+    if "run" not in table:
+        report = out / "report.md"
+        head = re.search(r"cfdemrun validate (--\w+): .*?checks pass; ([^;\n]+)",
+                         report.read_text() if report.exists() else "")
+        table["run"] = f"{head[1]}, {head[2]}" if head else "unknown"
+    return table[table["case"].isin(cases)]
+
+
+def _write_reports(out: Path, table: pd.DataFrame, missing: list[Case]) -> None:
+    """missing: the registry's cases without a row (run by --full only, or not yet run into out)."""
+    passing = f"{int(table['passed'].sum())} of {len(table)} checks pass"
+    runs = list(dict.fromkeys(table["run"]))
+    if len(runs) == 1:
+        mode, when = runs[0].split(", ", 1)
+        head = f"cfdemrun validate {mode}: {passing}; {when}"
+    else:  # assembled from runs of some cases each (validate --case)
+        head = f"cfdemrun validate: {passing}; the cases as last run:\n" + "".join(
+            f"\n- {run}: " + ", ".join(dict.fromkeys(table.loc[table["run"] == run, "case"])) for run in runs)
+    if missing and all(run.startswith("--quick") for run in runs):
+        head += "\n\nrun by --full only: " + ", ".join(case.name for case in missing)
+    elif missing:
+        head += "\n\nnot run into this report yet: " + ", ".join(case.name for case in missing)
     cases = [f"{c}: {'PASS' if g['passed'].all() else 'FAIL'} ({int(g['passed'].sum())}/{len(g)})"
              for c, g in table.groupby("case", sort=False)]
     head += "\n\n" + " | ".join(cases)
@@ -58,6 +90,6 @@ def _write_reports(out: Path, table: pd.DataFrame, quick: bool, skipped: list[Ca
                    for f in figures)
     (out / "report.html").write_text(
         f"<!doctype html><html><head><meta charset='utf-8'><title>cfdemrun validation</title></head><body>"
-        f"<h1>Validation</h1><p>{html.escape(head).replace(chr(10) * 2, '</p><p>')}</p><table border='1' cellpadding='4'>"
+        f"<h1>Validation</h1><p>{html.escape(head).replace(chr(10) * 2, '</p><p>').replace(chr(10), '<br>')}</p><table border='1' cellpadding='4'>"
         f"<tr><th></th><th>case</th><th>quantity</th><th>measured</th><th>reference</th><th>band</th><th>unit</th></tr>"
         f"{cells}</table>{imgs}</body></html>\n")
