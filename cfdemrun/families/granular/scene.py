@@ -42,9 +42,10 @@ class Material(Strict):
     # rest; epsd: an elastic-plastic spring and dashpot (Ai et al. 2011 recommend this type), the spring
     # limited by the same coefficient; epsd2: Iwashita & Oda's spring, its stiffness from the tangential
     # one, with no dashpot: a small column held 1 s behind its gate still crept at 2-3e-4 m/s in it,
-    # against 1e-5 in cdt (validate --full, heap_at_rest)
+    # against 1e-5 in cdt (validate --full, heap_at_rest). epsd by default (issue 40): it shows no trend in
+    # the DEM step, where cdt under water lost 9.5 % of the final runout on halving it (bench dem_step)
     rolling_model: Literal["cdt", "epsd", "epsd2"] = Field(
-        "cdt", description="rolling resistance model (LIGGGHTS rolling_friction cdt, epsd or epsd2)")
+        "epsd", description="rolling resistance model (LIGGGHTS rolling_friction cdt, epsd or epsd2)")
     rolling_damping: float = Field(
         0.3, ge=0, le=1, description="epsd only: the rolling dashpot's damping, a ratio to its critical value")
 

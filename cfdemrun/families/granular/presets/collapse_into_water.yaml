@@ -15,6 +15,7 @@ material:
   diameter: 0.002
   youngs_modulus: 8.0e6    # the impact overlap of a grain falling the column's height within 5 % of d (4.9 %)
   rolling_friction: 0.45   # the dry collapse's calibration (deposit angle = repose angle of glass beads)
+  rolling_model: epsd       # the dry presets' model (collapse.yaml says why)
 numerics:
   settle_friction: 0.05    # settled dense, as the submerged collapse (solid fraction 0.63 here, 2 mm beads)
 fluid:

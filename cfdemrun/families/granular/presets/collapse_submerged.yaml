@@ -13,6 +13,7 @@ material:
   friction_gate: 0.4
   # the dry preset's calibration (deposit angle = repose angle of glass beads), same beads
   rolling_friction: 0.45
+  rolling_model: epsd       # the dry presets' model (collapse.yaml says why)
 numerics:
   # the thesis's bulk density 1536 kg/m3 is a solid fraction of 0.61: settled with friction
   # 0.05 (relaxed at the material's), against 0.58 with the material's friction

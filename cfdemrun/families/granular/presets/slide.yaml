@@ -16,7 +16,10 @@ outputs:
   velocity_T: [1, 2, 3]
   forces_T: [1, 3]
 material:
-  # Rolling resistance (cdt): chosen so that the deposit's flank angle matches the repose angle
-  # of glass beads, 22-25 deg (shared/refdata/glass_bead_material_references.csv); without it
-  # spheres roll on and the collapse runs out ~3 times too far (see docs/physics.md).
+  # Rolling resistance: the coefficient chosen so that the deposit's flank angle matches the repose
+  # angle of glass beads, 22-25 deg (shared/refdata/glass_bead_material_references.csv); without it
+  # spheres roll on and the collapse runs out ~3 times too far. epsd, the spring and dashpot, since
+  # Dec 24 (issue 40): cdt's constant torque chatters at rest by an amount that grows with the DEM
+  # step, and under water its front crept on for longer the coarser the step (docs/physics.md).
   rolling_friction: 0.45
+  rolling_model: epsd

@@ -13,6 +13,7 @@ material:
   friction_wall: 0.1       # the submerged slide's (the thesis's fit)
   friction_gate: 0.4
   rolling_friction: 0.45
+  rolling_model: epsd       # the dry presets' model (collapse.yaml says why)
 numerics:
   settle_friction: 0.05
 fluid:

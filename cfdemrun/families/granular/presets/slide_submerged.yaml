@@ -13,6 +13,7 @@ material:
   friction_wall: 0.1
   friction_gate: 0.4
   rolling_friction: 0.45
+  rolling_model: epsd       # the dry presets' model (collapse.yaml says why)
 numerics:
   # the thesis's bulk density 1536 kg/m3 (solid fraction 0.61), as the submerged collapse: settled
   # with friction 0.05 (relaxed at the material's); the pore water's feedback that made this dense
