@@ -14,6 +14,9 @@ also runs serially with thinner neighbour skins (the one setting of its own that
 up and changes no physics: lists are rebuilt as soon as a grain has moved half the skin), and
 the settled steps run on every other engine of this machine (Debian's, `make engine`'s builds).
 
+The dry release also runs in the other rolling resistance model (row "release, rolling cdt" beside the
+presets' epsd): the model's own cost, the same beads and steps.
+
 A rate is the sum of LIGGGHTS' own "Loop time" lines of the log (the coupled run's DEM is
 stepped between couplings, each stretch prints one). Results: dem_speed.csv, .json.
 """
@@ -42,6 +45,7 @@ COUPLED_T = 1.0
 PLAIN_STEPS = 3000
 PLAIN_SKINS = (0.15, 0.1)  # neighbour skin / diameter beside the preset's numerics.skin_fraction
 RANKS = (1, 2)
+OTHER_ROLLING_MODEL = {"epsd": "cdt", "cdt": "epsd", "epsd2": "epsd"}
 LOOP = re.compile(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
 
 
@@ -123,6 +127,10 @@ def _in_run_rows(name: str, scene, plan, run: Path, log: Path, n: int) -> list[d
     return rows + list(refs.values())
 
 
+def _with(scene, *sets: str):
+    return build_scene(apply_sets(scene.model_dump(mode="json"), list(sets)))
+
+
 def bench_dem_speed(out: Path, echo=print, sets: tuple[str, ...] = ()) -> tuple[pd.DataFrame, dict]:
     """sets: extra --set lines on both presets (a smaller column for a quick look)."""
     out.mkdir(parents=True, exist_ok=True)
@@ -146,6 +154,12 @@ def bench_dem_speed(out: Path, echo=print, sets: tuple[str, ...] = ()) -> tuple[
         plan = make_plan(scene, n)
         rows += _in_run_rows("release", scene, plan, run, run / "log.release", n)
         grid = _release_grid(plan)
+        # the same release in the other rolling resistance model: what the presets' choice costs (issue 40)
+        other = OTHER_ROLLING_MODEL[scene.material.rolling_model]
+        echo(f"  the same release in rolling resistance {other} on {n} rank(s)")
+        other_run = out / f"collapse_{other}_np{n}"
+        granular.run(_with(scene, f"material.rolling_model={other}"), other_run, np=n, force=True, progress=False)
+        rows.append({"run": f"release, rolling {other}", "grid": grid} | loop_rate(other_run / "log.release"))
         echo(f"  LIGGGHTS alone, {PLAIN_STEPS} steps on the settled column, {n} rank(s)")
         plain_in = _plain_script(scene, plan, run)
         rows.append({"run": "plain", "grid": grid} | _run_plain(plain_in, n))

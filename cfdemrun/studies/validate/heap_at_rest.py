@@ -23,6 +23,8 @@ ROLLING_MODELS = ("cdt", "epsd", "epsd2")
 # The speed here is the rms of the grains' translational speeds (from the kinetic energy), which is
 # at least their mean speed; growing: the last 0.2 s's mean over the first 0.2 s's after settling
 AT_REST_M_S = 1e-4
+NO_DASHPOT = ("epsd2 is Iwashita & Oda's spring without a dashpot (LIGGGHTS disables its viscous torque): a second "
+              "after settling the column still moves at about 2e-4 m/s; no preset uses it")
 WINDOW_S = 0.2
 GROWTH = 1.5
 
@@ -46,7 +48,7 @@ def heap_at_rest(out: Path, quick: bool) -> list[Check]:
         checks += [
             Check("heap_at_rest", f"grains' rms speed over the hold's last {WINDOW_S:g} s ({model})", late, 0.0, 0.0,
                   AT_REST_M_S, "m/s", "a heap at rest: mean grain speed at most 1e-4 m/s (issue 40); the rms "
-                  "bounds the mean", figure),
+                  "bounds the mean", figure, known_failure=NO_DASHPOT if model == "epsd2" else ""),
             Check("heap_at_rest", f"the same / its first {WINDOW_S:g} s after settling ({model})", late / early, 1.0,
                   0.0, GROWTH, "-", "not growing while held", figure),
         ]

@@ -20,9 +20,13 @@ def _machine() -> str:
 
 
 def _commit() -> str:
+    """The checkout's commit, "-dirty" where its tracked files differ from it."""
+    def git(*args: str) -> str:
+        return subprocess.run(["git", *args], cwd=CHECKOUT, capture_output=True, text=True, check=True).stdout.strip()
+
     try:
-        return subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=CHECKOUT, capture_output=True,
-                              text=True, check=True).stdout.strip()
+        return git("rev-parse", "--short", "HEAD") + ("-dirty" if git("status", "--porcelain", "--untracked-files=no")
+                                                      else "")
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
 
@@ -57,7 +61,7 @@ def earlier_rows(out: Path, cases: set[str]) -> pd.DataFrame:
 def _write_reports(out: Path, table: pd.DataFrame, missing: list[Case]) -> None:
     """missing: the registry's cases without a row (run by --full only, or not yet run into out)."""
     passing = f"{int(table['passed'].sum())} of {len(table)} checks pass"
-    runs = list(dict.fromkeys(table["run"]))
+    runs = sorted(set(table["run"]), key=lambda run: run.split(", ")[1:2])  # by date
     if len(runs) == 1:
         mode, when = runs[0].split(", ", 1)
         head = f"cfdemrun validate {mode}: {passing}; {when}"

@@ -12,9 +12,9 @@ from .checks import (RUNOUT_LAMBDA, SMALL_COLUMN, SMALL_SUBMERGED, Check, _pyplo
 # Bougouin & Lacaze 2018: in the free-fall and inertial regimes an immersed column runs out as far as a
 # dry one, lambda 2.7 +/- 0.3 for both: their ratio within 0.3 / 2.7 for each, sqrt(2) x 0.11.
 SUBMERGED_TO_DRY_RUNOUT = (1 - 0.157, 1 + 0.157)
-WALL_FRICTION = ("the submerged preset's wall friction is 0.1 (the thesis's fit: water lowers it), the dry one's 0.4: "
-                 "the submerged base slides; with 0.1 the dry column runs out 2.0 (ratio 0.46), so the ratio measures "
-                 "the wall friction more than the water")
+# Each preset's frictions: wall 0.1 under water (the thesis's fit: water lowers it), 0.4 dry. In cdt,
+# the rolling resistance before Dec 24, the submerged front crept on along that floor to 1.34 times the
+# dry runout (a known failure then); in epsd 1.09 (seed 5731), 0.96 +- 0.12 over three seeds (bench dem_step).
 
 
 def submerged_collapse(out: Path, quick: bool) -> list[Check]:
@@ -36,8 +36,7 @@ def submerged_collapse(out: Path, quick: bool) -> list[Check]:
               figure),
         Check("submerged_collapse", "final runout, submerged / dry (each its preset's frictions)",
               wet["final_runout"] / dry["final_runout"], 1.0, *SUBMERGED_TO_DRY_RUNOUT, "-",
-              "Bougouin & Lacaze 2018: lambda 2.7 +/- 0.3, dry and inertial alike", figure,
-              known_failure=WALL_FRICTION),
+              "Bougouin & Lacaze 2018: lambda 2.7 +/- 0.3, dry and inertial alike", figure),
         Check("submerged_collapse", "time of rest, submerged", rest["submerged"], rest["dry"], rest["dry"],
               scenes["submerged"].rest.max_T, "T", "later than the dry column's (the thesis: decelerating from T ~ 8 against "
               "3 dry), before the cap", figure),

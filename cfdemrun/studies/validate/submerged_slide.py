@@ -13,8 +13,6 @@ SMALL_SLIDE = ["geometry.column_length=0.03", "geometry.slope_toe=0.1", "geometr
                "numerics.settle_time=0.12", "outputs.profiles_T=[2]", "outputs.velocity_T=[2]", "outputs.forces_T=[2]"]
 SMALL_SUBMERGED_SLIDE = SMALL_SLIDE + ["fluid.water_depth=0.15", "fluid.tank_height=0.18"]
 SUBMERGED_FRICTIONS = ["material.friction_wall=0.1", "material.friction_gate=0.4"]
-SLIDE_WALL_FRICTION = ("the submerged preset's wall friction is 0.1 (the thesis's fit), the dry one's 0.4: at the same "
-                       "frictions the submerged slide runs out shorter, as measured (the next check)")
 PILVAR = "Pilvar et al. 2019: submerged slides run out shorter"
 
 
@@ -35,9 +33,10 @@ def submerged_slide(out: Path, quick: bool) -> list[Check]:
     # refdata granular_fluid_regime_numbers.csv, "submerged slide 45deg" (water at 20 C; the scene
     # has 1000 kg/m3 and 1e-3 Pa s): St 4.53, r 1.58, the inertial regime
     checks = [
+        # each preset's frictions (wall 0.1 under water, 0.4 dry): 1.05 in cdt, the rolling resistance
+        # before Dec 24 (a known failure then), 0.83 in epsd
         Check("submerged_slide", "final runout, submerged / dry (each its preset's frictions)",
-              wet["final_runout"] / runs["dry"]["final_runout"], 1.0, 0.0, 1.0, "-", PILVAR, figure,
-              known_failure=SLIDE_WALL_FRICTION),
+              wet["final_runout"] / runs["dry"]["final_runout"], 1.0, 0.0, 1.0, "-", PILVAR, figure),
         Check("submerged_slide", "final runout, submerged / dry (both wall 0.1, gate 0.4"
               + ("; the dry one stopped by the end wall: at most this)" if at_wall else ")"),
               wet["final_runout"] / runs["dry_wall_0.1"]["final_runout"], 1.0, 0.0, 1.0, "-", PILVAR, figure),
