@@ -19,13 +19,17 @@ def _machine() -> str:
     return f"{platform.node()}, {platform.processor() or platform.machine()}, {os.cpu_count()} cores"
 
 
+RUNS = ("cfdemrun", "case_templates", "solvers")
+
+
 def _commit() -> str:
-    """The checkout's commit, "-dirty" where its tracked files differ from it."""
+    """The checkout's commit, "-dirty" where what runs (the package, the templates, the solver) differs
+    from it; the docs do not count."""
     def git(*args: str) -> str:
         return subprocess.run(["git", *args], cwd=CHECKOUT, capture_output=True, text=True, check=True).stdout.strip()
 
     try:
-        return git("rev-parse", "--short", "HEAD") + ("-dirty" if git("status", "--porcelain", "--untracked-files=no")
+        return git("rev-parse", "--short", "HEAD") + ("-dirty" if git("status", "--porcelain", "--untracked-files=no", *RUNS)
                                                       else "")
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
