@@ -119,7 +119,8 @@ def _validate(out: Path, quick: bool, echo, chosen: list[Case], merge: bool) -> 
         checks += found
         echo(f"  {case.name}: {sum(c.passed for c in found)} of {len(found)} checks pass "
              f"({time.monotonic() - t0:.0f} s)")
-    table = pd.DataFrame([asdict(c) | {"passed": c.passed, "run": run_stamp(quick)} for c in checks])
+    stamp = run_stamp(quick)
+    table = pd.DataFrame([asdict(c) | {"passed": c.passed, "run": stamp} for c in checks])
     if merge:
         others = {case.name for case in REGISTRY if case not in chosen}
         table = pd.concat([earlier_rows(out, others), table], ignore_index=True)
