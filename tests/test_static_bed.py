@@ -20,9 +20,11 @@ pytestmark = [needs_liggghts, pytest.mark.engine,
 # that the cell form's velocity carries a net flow through the closed bed (docs/physics.md, how
 # still the cell form holds a bed): its pore pressure grows to 4.5 Pa by T = 8, the Darcy pressure
 # of that flow (2.7e-4 m/s over the bed's height: mu u h0 / k ~ 7 Pa). The closed box is still
-# settling at T = 2 (8.4 Pa), hydrostatic to 0.003 Pa at T = 8.
+# settling at T = 2 (8.4 Pa), hydrostatic to 0.003 Pa at T = 8. Serially the bed settled in epsd (the
+# presets' rolling resistance since Dec 24) holds a steady 0.22-0.36 Pa from T = 2 to 8, 0.16 % of
+# its buoyant weight (220 Pa); in cdt it stayed under 0.1 Pa.
 @pytest.mark.parametrize("label,sets,nranks,pore_pa", [
-    ("2.5 mm cells", [], 1, 0.1),
+    ("2.5 mm cells", [], 1, 0.5),
     ("2 ranks", [], 2, 10.0),
 ])
 def test_packed_bed_under_still_water_stays_at_rest(tmp_path, label, sets, nranks, pore_pa):

@@ -144,7 +144,7 @@ def bench(scene, of, full_size, out, tolerance, jobs):
     dem_speed: the DEM of the dry release and of the submerged collapse, while the gate rises and
     after, in particle-steps per second per core beside LIGGGHTS alone on the same beads doing the
     same, 1 and 2 ranks (LIGGGHTS alone also on the settled column, at thinner neighbour skins and
-    on every other engine of the machine);
+    on every other engine of the machine), and the dry release in the other rolling resistance model;
     dem_limit: the default submerged collapse to rest on 2 ranks, its wall time per stage against a
     run that did nothing but the DEM at the engine's own rate;
     coupled_cost: every preset that runs cfdemSolverVOF to a short end, the solver's time over its DEM
