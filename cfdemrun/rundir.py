@@ -23,6 +23,7 @@ STATUS = "status.json"
 # "releasing"). Freed just before that write; a few pages are all status.json needs.
 ROOM = ".claim.room"
 ROOM_BYTES = 64 << 10
+OWN = (CLAIM, ROOM)  # the run's bookkeeping: not what a directory holds, never cleared
 
 
 @dataclass
@@ -95,7 +96,7 @@ def _mark(out: Path, **fields) -> None:
 def clear(out: Path) -> None:
     """Delete what out holds, except the claim this run holds on it (cfdemrun.claim)."""
     for entry in out.iterdir():
-        if entry.name in (CLAIM, ROOM):
+        if entry.name in OWN:
             continue
         if entry.is_dir() and not entry.is_symlink():
             shutil.rmtree(entry)
@@ -104,7 +105,7 @@ def clear(out: Path) -> None:
 
 
 def _holds_files(out: Path) -> bool:
-    return out.exists() and any(entry.name not in (CLAIM, ROOM) for entry in out.iterdir())
+    return out.exists() and any(entry.name not in OWN for entry in out.iterdir())
 
 
 def differing_fields(scene, scene_file: Path) -> list[str]:
