@@ -42,11 +42,13 @@ demo: setup
 
 # The import layers (pyproject.toml [tool.importlinter]) first: an upward import fails the suite.
 # The Slurm tests start their own one-node cluster from Debian's slurm-wlm (installed here).
-# The 25 slowest tests are listed at the end: the suite must keep within 25 minutes on 2 cores.
+# Two workers, a test module to each, share the two cores (tests/conftest.py: a test marked cores(2)
+# has them both). The 25 slowest tests are listed at the end: the suite must keep within 25 minutes
+# on 2 cores.
 test: setup
 	@bash scripts/local_slurm.sh install
 	@$(VENV)/bin/lint-imports
-	@$(VENV)/bin/python -m pytest -q -ra --durations=25
+	@$(VENV)/bin/python -m pytest -q -ra --durations=25 -n 2 --dist loadscope
 
 bench: setup
 	@$(VENV)/bin/cfdemrun bench collapse

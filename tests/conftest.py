@@ -4,12 +4,16 @@ clear them, and the error of every engine run under them in the failure report i
 pytest keeps only its last three sessions' temporary directories, so the run that failed in a
 long suite is gone after three short reruns; the copy under build/failed-tests/ (or
 $CFDEMRUN_FAILED_TESTS) stays until it is deleted.
+
+And how the two workers of `make test` (pytest -n 2) share the machine's cores (below).
 """
+import fcntl
 import json
 import os
 import shutil
 import stat
 import time
+from contextlib import ExitStack, contextmanager
 from pathlib import Path
 
 import pytest
@@ -92,3 +96,53 @@ def pytest_runtest_makereport(item, call):
 def pytest_terminal_summary(terminalreporter):
     if _kept:
         terminalreporter.write_line(f"run directories of the failed tests: {KEPT}")
+
+
+# ---- the cores, shared between the workers -------------------------------------------------------
+# `make test` runs two workers (pytest-xdist, a module to a worker) on the machine's two cores. A test
+# holds one of CORES slot files while it runs, its module's shared runs included; a test marked
+# cores(2) (two ranks, a Slurm cluster, a bound in wall-clock seconds) holds both, so that no engine
+# ever shares a core with another test's. A worker that wants both takes the gate first, and a
+# worker that wants one passes the gate before it looks for a free slot: the two-core test is not
+# starved by a stream of one-core tests.
+CORES = 2
+
+
+def _cores_needed(item) -> int:
+    mark = item.get_closest_marker("cores")
+    return CORES if mark and mark.args[0] >= CORES else 1
+
+
+@contextmanager
+def _hold_cores(room: Path, n: int):
+    room.mkdir(exist_ok=True)
+    with ExitStack() as held:
+        def lock(name: str, wait: bool) -> bool:
+            f = held.enter_context(open(room / name, "w"))
+            try:
+                fcntl.flock(f, fcntl.LOCK_EX | (0 if wait else fcntl.LOCK_NB))
+                return True
+            except BlockingIOError:
+                f.close()
+                return False
+
+        with open(room / "gate", "w") as gate:
+            fcntl.flock(gate, fcntl.LOCK_EX)
+            if n == CORES:
+                for k in range(CORES):
+                    lock(f"core{k}", wait=True)
+            else:  # any one that is free
+                while not any(lock(f"core{k}", wait=False) for k in range(CORES)):
+                    time.sleep(0.1)
+        yield
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_protocol(item, nextitem):
+    if not hasattr(item.config, "workerinput"):  # one process: the machine is its own
+        yield
+        return
+    # the workers' temporary directories lie side by side in the session's
+    room = item.config._tmp_path_factory.getbasetemp().parent / "cores"
+    with _hold_cores(room, _cores_needed(item)):
+        yield

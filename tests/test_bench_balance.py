@@ -31,6 +31,7 @@ def test_grids_have_every_factorisation_with_cells_no_thinner_than_the_cutoff():
     assert set(grids(4, (0, 0, 0), (1, 0.1, 1), 0.06)) == {(4, 1, 1), (1, 1, 4), (2, 1, 2)}
 
 
+@pytest.mark.cores(2)
 def test_no_scheme_beats_the_best_grid_of_each_moment_nor_its_ranks_and_the_segments_are_tabled(tmp_path):
     from cfdemrun.studies.bench.balance import bench_balance
     from tests.small_scenes import SMALL_SLIDE

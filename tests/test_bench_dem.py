@@ -2,6 +2,8 @@
 the same beads."""
 import json
 
+import pytest
+
 from cfdemrun.families.granular import stages as granular
 from cfdemrun.families.granular.plan import make_plan
 from cfdemrun.families.granular.scene import build_scene, load_preset
@@ -30,6 +32,7 @@ def test_the_in_run_dem_is_cut_where_the_gate_stops_and_each_part_has_the_engine
     assert low <= whole["of_engine"] <= high
 
 
+@pytest.mark.cores(2)
 def test_the_dem_limit_counts_every_particle_step_and_holds_the_dem_inside_the_wall_time(tmp_path):
     sets = [s for s in SMALL_SUBMERGED_COLLAPSE if not s.startswith(("end_T", "outputs"))] + [
         "end_T=1", "outputs.profiles_T=[0,1]", "outputs.velocity_T=[1]", "outputs.forces_T=[]"]

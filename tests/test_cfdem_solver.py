@@ -61,6 +61,7 @@ def test_serial_terminal_velocity_within_1_percent(serial):
     assert serial["entry_time_s"] == pytest.approx(serial["entry_time_analytic_s"], abs=2e-3)
 
 
+@pytest.mark.cores(2)
 def test_two_ranks_agree_with_serial(serial, parallel):
     v1 = serial["terminal_velocity_measured_m_s"]
     v2 = parallel["terminal_velocity_measured_m_s"]
@@ -76,12 +77,14 @@ def test_timing_breakdown_covers_every_phase(serial):
     assert t["total_s"] > 0
 
 
+@pytest.mark.cores(2)
 def test_each_phase_is_timed_on_every_rank(parallel):
     # the most and the mean over the ranks: apart, the master's shares would hide the others' work
     t = parallel["timing_over_ranks"]
     assert t["ranks"] == 2 and t["DEM"]["most_s"] >= t["DEM"]["mean_s"] > 0 and t["wait"]["most_s"] == 0
 
 
+@pytest.mark.cores(2)
 def test_every_rank_reports_its_peak_memory(serial, parallel):
     # A rank holds its own particles and its stencils' halo; the solver's last lines say
     # what that cost (the bead case: OpenFOAM, LIGGGHTS and one particle, ~100 MB a rank)

@@ -172,6 +172,7 @@ def coarse_run(tmp_path_factory):
 
 @pytest.mark.engine
 @needs_openfoam
+@pytest.mark.cores(2)
 def test_water_volume_is_conserved(coarse_run):
     scene, plan, result = coarse_run
     vol = result.tables["volume"]
@@ -182,6 +183,7 @@ def test_water_volume_is_conserved(coarse_run):
 
 @pytest.mark.engine
 @needs_openfoam
+@pytest.mark.cores(2)
 def test_surge_front_advances_and_arrives_in_time(coarse_run):
     scene, plan, result = coarse_run
     front = result.tables["front"]
@@ -199,6 +201,7 @@ def test_surge_front_advances_and_arrives_in_time(coarse_run):
 
 @pytest.mark.engine
 @needs_openfoam
+@pytest.mark.cores(2)
 def test_impact_pressure_is_of_order_rho_g_H(coarse_run):
     scene, plan, result = coarse_run
     s1 = result.summary["pressure"]["S1"]
@@ -210,6 +213,7 @@ def test_impact_pressure_is_of_order_rho_g_H(coarse_run):
 
 @pytest.mark.engine
 @needs_openfoam
+@pytest.mark.cores(2)
 def test_outputs_written(coarse_run):
     scene, plan, result = coarse_run
     for name in ("pressure", "water_levels", "front", "volume", "profiles"):
@@ -263,6 +267,7 @@ def test_mesh_study_reuses_finished_runs_and_tabulates(tmp_path):
 
 @pytest.mark.engine
 @needs_openfoam
+@pytest.mark.cores(2)
 def test_fluid_only_scene_starts_no_dem(coarse_run):
     """Only OpenFOAM's tools ran: no LIGGGHTS input, log or dump in the case."""
     _, _, result = coarse_run

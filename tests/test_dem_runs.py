@@ -38,24 +38,28 @@ def test_a_reported_restart_drops_only_the_older_ones(tmp_path):
     assert sorted(p.stem for p in (tmp_path / "restart").iterdir()) == ["release_2268", "settle"]
 
 
+@pytest.mark.cores(2)
 def test_particle_count_conserved(collapse_run):
     p = collapse_run.summary["particles"]
     assert p["conserved"] and p["initial"] > 1000
     assert (collapse_run.runout["particles"] == p["initial"]).all()
 
 
+@pytest.mark.cores(2)
 def test_initial_column_settled_to_target(collapse_run):
     s = collapse_run.summary
     assert s["initial_height_m"] == pytest.approx(s["h0_m"], rel=0.03)
     assert 0.55 <= s["initial_packing_fraction"] <= 0.64
 
 
+@pytest.mark.cores(2)
 def test_deposit_at_rest_and_final_height_is_h0(collapse_run):
     s = collapse_run.summary
     assert s["final_mean_speed_m_s"] < s["static_speed_m_s"]
     assert s["final_height_ratio"] == pytest.approx(1.0, abs=0.05)  # Lube 2005: H_inf = h0 for a < 1.15
 
 
+@pytest.mark.cores(2)
 def test_runout_monotone_and_of_published_size(collapse_run):
     r = collapse_run.runout
     assert r["runout"].iloc[0] == pytest.approx(0.0, abs=0.05)
@@ -70,6 +74,7 @@ def test_runout_monotone_and_of_published_size(collapse_run):
     assert lo < collapse_run.summary["final_runout"] < hi
 
 
+@pytest.mark.cores(2)
 def test_outputs_written(collapse_run):
     out = collapse_run.path
     for name in ("summary.json", "runout.csv", "runout.png", "profiles.csv", "profiles.png",
@@ -84,12 +89,14 @@ def test_outputs_written(collapse_run):
     assert layers[0] > layers[-1]
 
 
+@pytest.mark.cores(2)
 def test_dry_scene_starts_no_openfoam(collapse_run):
     logs = sorted(p.name for p in collapse_run.path.glob("log.*"))
     assert logs == ["log.release", "log.settle"]
     assert not (collapse_run.path / "system").exists()
 
 
+@pytest.mark.cores(2)
 def test_a_slide_on_four_ranks_follows_its_mass_with_the_grid_and_its_front_travels_down_the_incline(tmp_path):
     """Cut in 4 along x, the settled incline's elements once had to skip a rank when the box grew
     to the release's ("Mesh elements have been lost"); the release re-chooses its grid at each

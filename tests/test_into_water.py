@@ -129,6 +129,7 @@ def wave_runs(tmp_path_factory):
 
 
 @engine
+@pytest.mark.cores(2)
 def test_a_column_into_water_raises_a_wave_that_travels_at_the_shallow_water_speed(wave_runs):
     s = wave_runs["wet"].summary
     w = s["waves"]
@@ -144,6 +145,7 @@ def test_a_column_into_water_raises_a_wave_that_travels_at_the_shallow_water_spe
 
 
 @engine
+@pytest.mark.cores(2)
 def test_grains_run_out_shorter_into_water_and_nothing_is_lost(wave_runs):
     wet, dry = wave_runs["wet"].summary, wave_runs["dry"].summary
     assert wet["final_runout"] < dry["final_runout"]
@@ -153,6 +155,7 @@ def test_grains_run_out_shorter_into_water_and_nothing_is_lost(wave_runs):
 
 
 @engine
+@pytest.mark.cores(2)
 def test_the_two_ranks_hold_equal_shares_of_the_fluid_cells(wave_runs):
     """The DEM's slabs meet in the column (96 of the 2,424 cells on the first rank): the tank's far
     end goes to the first rank, a piece of its own, which no grain's copy is sent to."""
@@ -170,6 +173,7 @@ def test_the_two_ranks_hold_equal_shares_of_the_fluid_cells(wave_runs):
 
 
 @engine
+@pytest.mark.cores(2)
 def test_the_cost_row_splits_the_solvers_time_into_the_dem_the_coupling_and_the_fluid(wave_runs):
     from cfdemrun.studies.bench.coupled_cost import cost_row
 

@@ -54,6 +54,7 @@ def test_a_dry_release_is_regridded_from_four_ranks_and_a_coupled_one_never():
 
 @needs_liggghts
 @pytest.mark.engine
+@pytest.mark.cores(2)
 def test_a_release_run_in_segments_on_one_grid_is_the_release_run_whole_to_the_bit(tmp_path, monkeypatch):
     """Each segment is a fresh LIGGGHTS from the last restart; the rest check's window goes on
     across it (the small collapse's opens at T ~ 5.4 and closes at 6.4, past the restart at 6)."""

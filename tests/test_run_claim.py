@@ -28,6 +28,9 @@ from cfdemrun.scenefile import apply_sets
 
 from small_scenes import TINY, as_sets, engines_under, needs_liggghts, start_interruptible, wait_until
 
+# signals, kills and bounds in wall-clock seconds: the machine to itself
+pytestmark = pytest.mark.cores(2)
+
 TINY_SETS = [a for s in as_sets(TINY) for a in ("--set", s)]
 # The tiny collapse to T = 16, a restart every T = 1, to stop in the middle: on idle cores its release
 # takes 0.38 s per T, and LIGGGHTS, sent SIGTERM, runs on for 2.0 s to its next output step. A killed

@@ -17,6 +17,9 @@ from cfdemrun.studies.sweep import RUN, load_sweep, resolve
 
 from small_scenes import TINY, as_sets, needs_liggghts, wait_until
 
+# a one-node cluster of the machine's cores, jobs against its time limits: the machine to itself
+pytestmark = pytest.mark.cores(2)
+
 SCRIPT = Path(__file__).resolve().parents[1] / "scripts" / "local_slurm.sh"
 TINY_SETS = as_sets(TINY)
 

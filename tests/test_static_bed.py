@@ -25,7 +25,7 @@ pytestmark = [needs_liggghts, pytest.mark.engine,
 # its buoyant weight (220 Pa); in cdt it stayed under 0.1 Pa.
 @pytest.mark.parametrize("label,sets,nranks,pore_pa", [
     ("2.5 mm cells", [], 1, 0.5),
-    ("2 ranks", [], 2, 10.0),
+    pytest.param("2 ranks", [], 2, 10.0, marks=pytest.mark.cores(2)),
 ])
 def test_packed_bed_under_still_water_stays_at_rest(tmp_path, label, sets, nranks, pore_pa):
     result = api.run(static_bed_scene(*sets), tmp_path / "run", np=nranks, progress=False)

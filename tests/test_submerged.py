@@ -16,7 +16,7 @@ from cfdemrun.scenefile import apply_sets
 from small_scenes import (SMALL_COLLAPSE, SMALL_SUBMERGED_COLLAPSE, SMALL_SUBMERGED_SLIDE, engines_under,
                           needs_liggghts, start_interruptible, wait_until)
 
-pytestmark = [needs_liggghts, pytest.mark.engine,
+pytestmark = [needs_liggghts, pytest.mark.engine, pytest.mark.cores(2),
               pytest.mark.skipif(not solver_path().exists(), reason="cfdemSolverVOF not built (make setup)")]
 
 

@@ -10,12 +10,52 @@ from cfdemrun.studies import validate as v
 from small_scenes import needs_liggghts
 
 
+QUICK = [case.name for case in v.REGISTRY if case.quick]
+# The quick cases that run on two ranks: the others (hindered settling's three suspensions the most
+# costly, 2 of the 4.5 min) run on one, beside the suite's other worker.
+TWO_RANKS = ["dry_collapse", "submerged_conservation", "impulse_wave"]
+needs_engines = [needs_liggghts, pytest.mark.engine, pytest.mark.skipif(
+    not solver_path().exists(), reason="build/bin/cfdemSolverVOF missing (scripts/build_solver.sh)")]
+
+
+@pytest.fixture(scope="module")
+def quick_out(tmp_path_factory):
+    return tmp_path_factory.mktemp("quick")
+
+
+def _validate_quick(out, cases) -> tuple[list[str], str]:
+    """validate --quick on these cases, merged into the report of the others."""
+    res = CliRunner().invoke(main, ["validate", "--quick", "--out", str(out), *[a for c in cases for a in ("--case", c)]])
+    assert res.exit_code == 0, res.output
+    return cases, res.output
+
+
+@pytest.fixture(scope="module")
+def one_rank_cases(quick_out):
+    return _validate_quick(quick_out, [c for c in QUICK if c not in TWO_RANKS])
+
+
+@pytest.fixture(scope="module")
+def two_rank_cases(quick_out):
+    return _validate_quick(quick_out, TWO_RANKS)
+
+
+@pytest.mark.parametrize("cases", [
+    pytest.param("one_rank_cases", marks=needs_engines),
+    pytest.param("two_rank_cases", marks=[*needs_engines, pytest.mark.cores(2)]),
+])
+def test_the_quick_cases_pass(cases, request):
+    names, output = request.getfixturevalue(cases)
+    for name in names:
+        assert f"  {name}: " in output and "checks pass" in output.split(f"  {name}: ")[-1].splitlines()[0], output
+
+
+@pytest.mark.cores(2)
 @needs_liggghts
 @pytest.mark.engine
 @pytest.mark.skipif(not solver_path().exists(), reason="build/bin/cfdemSolverVOF missing (scripts/build_solver.sh)")
-def test_quick_validation_passes_every_case_and_writes_the_report(tmp_path):
-    res = CliRunner().invoke(main, ["validate", "--quick", "--out", str(tmp_path)])
-    assert res.exit_code == 0, res.output
+def test_quick_validation_passes_every_case_and_writes_the_report(quick_out, one_rank_cases, two_rank_cases):
+    tmp_path = quick_out
     table = pd.read_csv(tmp_path / "results.csv")
     assert set(table["case"]) == {case.name for case in v.REGISTRY if case.quick} and table["passed"].all()
     # a suspension settles hindered: slower the denser, with Richardson-Zaki's exponent
