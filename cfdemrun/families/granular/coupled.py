@@ -107,6 +107,8 @@ def context(scene: Scene, plan: Plan) -> dict:
         "smoothing_radius": fluid_plan.BIG_PARTICLE_RADIUS_CELLS * f.cell,
         "drag_model": fl.drag,
         "face_drag": fl.face_drag,
+        "pressure_solver": fl.pressure_solver,
+        "pressure_tolerance": fl.pressure_tolerance,
         "void_fraction_min": fl.void_fraction_min,
         "smoothing_length": f.averaging["smoothing_length_m"],
         "smoothing_method": f.averaging["smoothing"],

@@ -197,6 +197,12 @@ class Fluid(Strict):
                     "None: the longer of twice the pore water's relaxation time rho k / (mu eps) of the packed "
                     "bed (Carman-Kozeny) and 10 contact times (fluid_plan), 0: off (a packed bed under still water "
                     "then jitters at mm/s)")
+    pressure_solver: Literal["GAMG", "PCG"] = Field(
+        "GAMG", description="p_rgh solver, to the same tolerances: GAMG (multigrid, DIC smoother) or PCG with DIC")
+    pressure_tolerance: float = Field(
+        1e-8, gt=0, le=1e-3,
+        description="absolute residual of the last p_rgh solve of each CFD step (p_rghFinal); the others stop at "
+                    "1 % of their initial residual")
     gate_in_fluid: bool = Field(True, description="the gate is an impermeable plate lifted through the fluid too "
                                                   "(false: the thesis's set-up, gate in the DEM only)")
     turbulence: Literal["laminar", "kEpsilon"] = "laminar"
