@@ -88,14 +88,19 @@ def pytest_runtest_makereport(item, call):
         return
     errors = [line for d in dirs for line in run_errors(d)]
     dest = _keep(item, dirs)
-    _kept.append(dest)
+    report.user_properties.append(("kept", str(dest)))
     text = "\n".join(errors or ["no run under this test's directories ended in an error"])
     report.sections.append(("engine runs", f"{text}\nthe test's directories are kept in {dest}"))
 
 
+def pytest_runtest_logreport(report):
+    """Also where the report came from a worker (make test's pytest -n 2), whose KEPT may differ."""
+    _kept.extend(Path(v).parent for k, v in report.user_properties if k == "kept")
+
+
 def pytest_terminal_summary(terminalreporter):
-    if _kept:
-        terminalreporter.write_line(f"run directories of the failed tests: {KEPT}")
+    for kept in sorted(set(_kept)):
+        terminalreporter.write_line(f"run directories of the failed tests: {kept}")
 
 
 # ---- the cores, shared between the workers -------------------------------------------------------
