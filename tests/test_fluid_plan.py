@@ -379,3 +379,18 @@ def test_darcy_drainage_speed_is_the_flux_the_grains_buoyant_weight_drives_throu
     u = physics.darcy_drainage_speed(0.0008, 0.6, 2500.0, 1000.0, 0.02)
     assert u == pytest.approx(k * 0.6 * 1500 * 9.81 / 0.02, rel=1e-12) == pytest.approx(2.79e-4, rel=1e-2)
     assert physics.darcy_drainage_speed(0.0008, 0.6, 2500.0, 1000.0, 0.2) == pytest.approx(u / 10)
+
+
+@pytest.mark.parametrize("sets, lines", [
+    ([], ["solver          GAMG;", "smoother        DIC;", "tolerance       1e-08;"]),
+    (["fluid.pressure_solver=PCG", "fluid.pressure_tolerance=1e-6"],
+     ["solver          PCG;", "preconditioner  DIC;", "tolerance       1e-06;"]),
+])
+def test_the_pressure_is_solved_as_the_scene_asks(tmp_path, sets, lines):
+    from cfdemrun.families.granular.coupled import render_case
+
+    scene = submerged("collapse", *sets)
+    solution = (render_case(scene, make_plan(scene, 2), tmp_path) / "system" / "fvSolution").read_text()
+    p_rgh = solution.split("p_rgh")[1].split("}")[0]
+    assert all(line in p_rgh for line in lines), p_rgh
+    assert "p_rghFinal\n    {\n        $p_rgh;\n        relTol          0;" in solution  # the last solve to the tolerance

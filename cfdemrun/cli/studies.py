@@ -123,7 +123,7 @@ def stress(scene, nranks, out, jobs):
 @main.command()
 @click.argument("scene", type=click.Choice(["collapse", "dambreak", "error_budget", "static_bed", "dem_speed",
                                             "dem_limit", "coupled_cost", "balance", "scaling", "waves",
-                                            "loose_dense_viscosity", "dem_step"]))
+                                            "loose_dense_viscosity", "dem_step", "pressure_solver"]))
 @click.argument("of", required=False, type=click.Choice(["collapse_submerged", "slide_submerged"]))
 @click.option("--full-size", is_flag=True,
               help="error_budget: the preset itself, its seeds only, each to T = 10 (2 ranks, one at a time)")
@@ -149,6 +149,8 @@ def bench(scene, of, full_size, out, tolerance, jobs):
     run that did nothing but the DEM at the engine's own rate;
     coupled_cost: every preset that runs cfdemSolverVOF to a short end, the solver's time over its DEM
     phase and the fluid's and the coupling's shares;
+    pressure_solver: the granular coupled presets to the same ends, once for each p_rgh solver (GAMG,
+    PCG) and last-solve tolerance (1e-8, 1e-6): the solver's time and the headline numbers;
     balance: the dry slide to rest on 2 ranks, then every T its grains binned onto the processor grids
     of 2-64 ranks: the plan's fixed grid and the best one for that moment, their speed-up bounds;
     scaling: the coupled step's wall time by phase for 3 particle counts (2.5e3 to 1.1e5) on 1 and
@@ -235,6 +237,15 @@ def bench(scene, of, full_size, out, tolerance, jobs):
         table, _ = _or_fail(bench_coupled_cost, out, echo=click.echo)
         click.echo(f"results: {out / 'coupled_cost.csv'}, {out / 'coupled_cost.json'}")
         click.echo(table.to_string(index=False, float_format="%.3g"))
+        return
+    if scene == "pressure_solver":
+        from cfdemrun.studies.bench.pressure_solver import bench_pressure_solver
+
+        table, _ = _or_fail(bench_pressure_solver, out, echo=click.echo)
+        click.echo(f"results: {out / 'pressure_solver.csv'}, {out / 'pressure_solver.json'}")
+        columns = ["preset", "pressure_solver", "pressure_tolerance", "solver_s", "solver_time_ratio", "p_pct",
+                   "runout_at_end", "A_over_h0", "water_volume_departure"]
+        click.echo(table[columns].to_string(index=False, float_format="%.3g"))
         return
     if scene == "balance":
         from cfdemrun.studies.bench.balance import bench_balance
