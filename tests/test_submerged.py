@@ -16,7 +16,7 @@ from cfdemrun.scenefile import apply_sets
 from small_scenes import (SMALL_COLLAPSE, SMALL_SUBMERGED_COLLAPSE, SMALL_SUBMERGED_SLIDE, engines_under,
                           needs_liggghts, start_interruptible, wait_until)
 
-pytestmark = [needs_liggghts, pytest.mark.engine, pytest.mark.cores(2),
+pytestmark = [needs_liggghts, pytest.mark.engine,
               pytest.mark.skipif(not solver_path().exists(), reason="cfdemSolverVOF not built (make setup)")]
 
 
@@ -24,35 +24,37 @@ def submerged(*sets):
     return build_scene(apply_sets(load_preset("collapse_submerged"), SMALL_SUBMERGED_COLLAPSE + list(sets)))
 
 
+# The small submerged collapse, serially and on 2 ranks, and the same column dry: each a module's fixture
+# made by the first test that asks for it (make test's workers: a test on one rank holds one core).
 @pytest.fixture(scope="module")
-def runs(tmp_path_factory):
-    base = tmp_path_factory.mktemp("submerged")
-    scene = submerged()
+def base(tmp_path_factory):
+    return tmp_path_factory.mktemp("submerged")
+
+
+@pytest.fixture(scope="module")
+def serial(base):
+    return api.run(submerged(), base / "np1", np=1, progress=False)
+
+
+@pytest.fixture(scope="module")
+def parallel(base):
+    return api.run(submerged(), base / "np2", np=2, progress=False)
+
+
+@pytest.fixture(scope="module")
+def dry(base):
     # Same beads, same friction, dry: the reference the submerged run must be slower than
-    dry = build_scene(apply_sets(load_preset("collapse_submerged"), SMALL_COLLAPSE + ["end_T=8"]) | {"fluid": None})
-    return {
-        "serial": api.run(scene, base / "np1", np=1, progress=False),
-        "parallel": api.run(scene, base / "np2", np=2, progress=False),
-        "dry": api.run(dry, base / "dry", np=2, progress=False),
-    }
+    scene = build_scene(apply_sets(load_preset("collapse_submerged"), SMALL_COLLAPSE + ["end_T=8"]) | {"fluid": None})
+    return api.run(scene, base / "dry", np=2, progress=False)
 
 
-def test_no_particle_lost_and_water_volume_conserved(runs):
-    for key in ("serial", "parallel"):
-        s = runs[key].summary
-        assert s["particles"]["conserved"] and s["particles"]["initial"] > 1000, key
-        volume = s["fluid"]["water_volume"]
-        assert abs(volume["relative_change"]) < 1e-6, (key, volume)
-        assert volume["max_relative_departure"] < 1e-6, (key, volume)
-
-
-def test_smoothed_void_fraction_holds_the_grains_volume(runs):
+def test_smoothed_void_fraction_holds_the_grains_volume(serial):
     """The void fraction after the smoothing still accounts for every grain's volume."""
     from cfdemrun.io.foam import read_internal_scalar, time_dirs
     from cfdemrun.physics import sphere_volume
     from cfdemrun.engines.openfoam import cell_centres
 
-    res = runs["serial"]
+    res = serial
     scene = res.path / "scene.yaml"
     assert "averaging_length: 4.5" in scene.read_text()
     case = res.path / "cfd"
@@ -67,7 +69,7 @@ def test_smoothed_void_fraction_holds_the_grains_volume(runs):
         assert eps.min() > 0.3  # smoothed: no cell near the floor of 0.2
 
 
-def test_the_smoothing_is_timed_as_its_own_phase_and_takes_the_steps_its_length_needs(runs):
+def test_the_smoothing_is_timed_as_its_own_phase_and_takes_the_steps_its_length_needs(serial):
     """Four fields a CFD step (eps, Ksl, the two solved components of Ksl Us) and one for the
     grains' void fraction at the start, each by the explicit steps its length needs on the cells:
     the fewest n that keep a cell's share to its neighbours, 4 L^2 / (n dx^2) on a 2-D mesh, within
@@ -76,7 +78,7 @@ def test_the_smoothing_is_timed_as_its_own_phase_and_takes_the_steps_its_length_
     import math
     import re
 
-    res = runs["serial"]
+    res = serial
     timing = res.summary["fluid"]["solver_timing"]
     assert timing["smoothing_s"] > 0 and timing["smoothing_pct"] < 50
     log = (res.path / "log.release").read_text()
@@ -91,18 +93,29 @@ def test_the_smoothing_is_timed_as_its_own_phase_and_takes_the_steps_its_length_
     assert int(each) == math.ceil(4 * L**2 / dx**2 / 0.8) == 5
 
 
-def test_a_grains_stencil_is_kept_while_its_points_keep_their_cells(runs):
+def test_a_grains_stencil_is_kept_while_its_points_keep_their_cells(serial):
     """Most grains of a packed column barely move in a step, those at the floor and the slab's sides
     too, whose sub-volume points lie outside the mesh: 40 stencils are kept for each rebuilt (a
     margin of 0 outside the mesh once rebuilt one in three on the default submerged collapse)."""
     import re
 
-    log = (runs["serial"].path / "log.release").read_text()
+    log = (serial.path / "log.release").read_text()
     kept, rebuilt = map(int, re.findall(r"^Coupling: stencils kept (\d+), rebuilt (\d+)$", log, re.M)[-1])
     assert kept > 10 * rebuilt > 0
 
 
-def test_serial_and_two_ranks_agree(runs):
+@pytest.mark.cores(2)
+def test_no_particle_lost_and_water_volume_conserved(serial, parallel):
+    for key, res in (("serial", serial), ("parallel", parallel)):
+        s = res.summary
+        assert s["particles"]["conserved"] and s["particles"]["initial"] > 1000, key
+        volume = s["fluid"]["water_volume"]
+        assert abs(volume["relative_change"]) < 1e-6, (key, volume)
+        assert volume["max_relative_departure"] < 1e-6, (key, volume)
+
+
+@pytest.mark.cores(2)
+def test_serial_and_two_ranks_agree(serial, parallel):
     # The DEM is chaotic: grains take other paths on other decompositions, so the runout
     # distance L (front from the back wall) is compared, within 3 % (one grain is 1.4 % of L
     # here, 2.7 % of (L - l0) / l0), and the whole runout curve within 5 % of its final value.
@@ -110,14 +123,15 @@ def test_serial_and_two_ranks_agree(runs):
     # same physics from the same two settled columns (global and rank-local exchange, simple
     # and slab-aligned CFD decomposition, 1 and 2 ranks) ended between 0.0466 and 0.0477 m
     # (runout 0.553-0.590); this pair's curves differ by 3.8 % of the final runout (RMS).
-    a, b = runs["serial"].runout, runs["parallel"].runout
+    a, b = serial.runout, parallel.runout
     assert b["front_x"].iloc[-1] == pytest.approx(a["front_x"].iloc[-1], rel=0.03)
     b_on_a = np.interp(a["T"], b["T"], b["runout"])
     assert np.sqrt(np.mean((b_on_a - a["runout"]) ** 2)) < 0.05 * a["runout"].iloc[-1]
 
 
-def test_submerged_collapse_is_slower_and_shorter_than_dry(runs):
-    wet, dry = runs["parallel"], runs["dry"]
+@pytest.mark.cores(2)
+def test_submerged_collapse_is_slower_and_shorter_than_dry(parallel, dry):
+    wet = parallel
 
     def peak_front_speed(result):
         """Largest runout gained per unit of T, over windows of one T."""
@@ -133,8 +147,9 @@ def test_submerged_collapse_is_slower_and_shorter_than_dry(runs):
     assert wet.summary["final_height_ratio"] > 0.93  # the top stays: h0 within 5 %, one grain is 5 % here
 
 
-def test_regime_numbers_and_fluid_outputs(runs):
-    res = runs["parallel"]
+@pytest.mark.cores(2)
+def test_regime_numbers_and_fluid_outputs(parallel):
+    res = parallel
     s = res.summary
     assert s["engines"] == ["dem", "cfd"]
     assert s["regime"]["fluid"] == "water" and s["regime"]["regime"] == "inertial"
@@ -151,9 +166,9 @@ def test_regime_numbers_and_fluid_outputs(runs):
     assert json.loads((out / "plan.json").read_text())["fluid"]["gate"] is not None
 
 
-def test_pore_pressure_under_and_inside_the_column_is_written_with_its_extremes(runs):
-    for key in ("serial", "parallel"):
-        res = runs[key]
+@pytest.mark.cores(2)
+def test_pore_pressure_under_and_inside_the_column_is_written_with_its_extremes(serial, parallel):
+    for key, res in (("serial", serial), ("parallel", parallel)):
         table = pd.read_csv(res.path / "pore_pressure.csv")
         names = ["floor_0.25l0", "floor_0.5l0", "floor_0.75l0", "inside_0.5l0_0.5h0"]
         assert list(table.columns) == ["t", "T", *names], key
@@ -197,7 +212,7 @@ def test_a_dense_column_in_a_viscous_liquid_feels_a_negative_pore_pressure_not_n
     assert floor.mean().mean() < -0.05 * scale, floor.describe()
 
 
-def test_a_killed_coupled_run_leaves_no_engine_and_resumes_from_its_last_restart(tmp_path, runs):
+def test_a_killed_coupled_run_leaves_no_engine_and_resumes_from_its_last_restart(tmp_path, serial):
     """SIGKILL of cfdemrun's whole process group: the solver (in a session of its own) is told its
     parent died and ends; --resume goes on from the newest restart to the uninterrupted run's
     result, to the bit (a restart holds the fluid force of the steps after it)."""
@@ -229,9 +244,10 @@ def test_a_killed_coupled_run_leaves_no_engine_and_resumes_from_its_last_restart
     assert list(out.glob("log.release.until_*")), "the release was resumed, not restarted"
     assert "# resumed from" in (out / "cfd" / "in.liggghts").read_text()
     # runout continues where it stopped, as the whole run's did
-    pd.testing.assert_frame_equal(pd.read_csv(out / "runout.csv"), pd.read_csv(runs["serial"].path / "runout.csv"))
+    pd.testing.assert_frame_equal(pd.read_csv(out / "runout.csv"), pd.read_csv(serial.path / "runout.csv"))
 
 
+@pytest.mark.cores(2)
 def test_submerged_slide_with_k_epsilon_writes_its_end_off_the_write_interval(tmp_path):
     # T = 2.5 with fluid fields every unit of T: the end is written all the same, with the DEM's
     scene = build_scene(apply_sets(load_preset("slide_submerged"),
@@ -256,6 +272,7 @@ def test_submerged_slide_with_k_epsilon_writes_its_end_off_the_write_interval(tm
     assert s["fluid"]["cells"] < 120 * 32
 
 
+@pytest.mark.cores(2)
 def test_diverging_coupled_run_is_stopped_within_one_coupling_interval(tmp_path, monkeypatch):
     """A real blow-up: the packed bed coupled every 40 DEM steps without smoothing and without
     the void fraction filter, in the cell form, which the stress map saw diverge at T ~ 1 and the
@@ -286,12 +303,13 @@ def test_diverging_coupled_run_is_stopped_within_one_coupling_interval(tmp_path,
 
 
 
-def test_particles_open_in_pyvista_as_a_time_series_beside_the_fluid(runs, tmp_path):
+@pytest.mark.cores(2)
+def test_particles_open_in_pyvista_as_a_time_series_beside_the_fluid(parallel, tmp_path):
     """particles.pvd lists every snapshot with its time (seconds after the gate opens, as the
     fluid case's), the grains carry radius, velocity, force and type, and `cfdemrun picture`
     draws them over the water."""
     pv = pytest.importorskip("pyvista")
-    res = runs["parallel"]
+    res = parallel
     plan = json.loads((res.path / "plan.json").read_text())
     reader = pv.get_reader(res.path / "particles.pvd")
     snapshots = sorted((res.path / "vtk").glob("particles_T*.vtp"))

@@ -1,4 +1,6 @@
 """cfdemrun validate: every case against its reference and band, one report, failures first."""
+import re
+
 import pandas as pd
 import pytest
 from click.testing import CliRunner
@@ -46,8 +48,8 @@ def two_rank_cases(quick_out):
 ])
 def test_the_quick_cases_pass(cases, request):
     names, output = request.getfixturevalue(cases)
-    for name in names:
-        assert f"  {name}: " in output and "checks pass" in output.split(f"  {name}: ")[-1].splitlines()[0], output
+    for name in names:  # each case's own line: "  NAME: N of N checks pass (T s)"
+        assert re.search(rf"^  {name}: (\d+) of \1 checks pass", output, re.M), output
 
 
 @pytest.mark.cores(2)
