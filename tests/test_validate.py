@@ -27,7 +27,8 @@ def quick_out(tmp_path_factory):
 
 def _validate_quick(out, cases) -> tuple[list[str], str]:
     """validate --quick on these cases, merged into the report of the others."""
-    res = CliRunner().invoke(main, ["validate", "--quick", "--out", str(out), *[a for c in cases for a in ("--case", c)]])
+    cases_args = [a for c in cases for a in ("--case", c)]
+    res = CliRunner().invoke(main, ["validate", "--quick", "--out", str(out), *cases_args])
     assert res.exit_code == 0, res.output
     return cases, res.output
 

@@ -149,8 +149,8 @@ def bench(scene, of, full_size, out, tolerance, jobs):
     run that did nothing but the DEM at the engine's own rate;
     coupled_cost: every preset that runs cfdemSolverVOF to a short end, the solver's time over its DEM
     phase and the fluid's and the coupling's shares;
-    pressure_solver: the granular coupled presets to the same ends, once for each p_rgh solver (GAMG,
-    PCG) and last-solve tolerance (1e-8, 1e-6): the solver's time and the headline numbers;
+    pressure_solver: the collapse into water and the two slides to the same ends, once for each p_rgh
+    solver (GAMG, PCG) and last-solve tolerance (1e-8, 1e-6): the solver's time and the headline numbers;
     balance: the dry slide to rest on 2 ranks, then every T its grains binned onto the processor grids
     of 2-64 ranks: the plan's fixed grid and the best one for that moment, their speed-up bounds;
     scaling: the coupled step's wall time by phase for 3 particle counts (2.5e3 to 1.1e5) on 1 and
