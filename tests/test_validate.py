@@ -20,6 +20,12 @@ needs_engines = [needs_liggghts, pytest.mark.engine, pytest.mark.skipif(
     not solver_path().exists(), reason="build/bin/cfdemSolverVOF missing (scripts/build_solver.sh)")]
 
 
+def with_engines(test):
+    for mark in needs_engines:
+        test = mark(test)
+    return test
+
+
 @pytest.fixture(scope="module")
 def quick_out(tmp_path_factory):
     return tmp_path_factory.mktemp("quick")
@@ -54,12 +60,9 @@ def test_the_quick_cases_pass(cases, request):
 
 
 @pytest.mark.cores(2)
-@needs_liggghts
-@pytest.mark.engine
-@pytest.mark.skipif(not solver_path().exists(), reason="build/bin/cfdemSolverVOF missing (scripts/build_solver.sh)")
+@with_engines
 def test_quick_validation_passes_every_case_and_writes_the_report(quick_out, one_rank_cases, two_rank_cases):
-    tmp_path = quick_out
-    table = pd.read_csv(tmp_path / "results.csv")
+    table = pd.read_csv(quick_out / "results.csv")
     assert set(table["case"]) == {case.name for case in v.REGISTRY if case.quick} and table["passed"].all()
     # a suspension settles hindered: slower the denser, with Richardson-Zaki's exponent
     hindered = table[table["case"] == "hindered_settling"]
@@ -70,14 +73,14 @@ def test_quick_validation_passes_every_case_and_writes_the_report(quick_out, one
     # the DEM contact law against Hertz: restitution as set, contact time as the theory's
     contact = table[table["case"] == "dem_contact"].set_index("quantity")
     assert contact.loc["restitution", "measured"] == pytest.approx(0.9, rel=0.03)
-    report = (tmp_path / "report.md").read_text()
+    report = (quick_out / "report.md").read_text()
     assert f"{len(table)} of {len(table)} checks pass" in report and "commit" in report
     assert ("run by --full only: dry_slide, heap_at_rest, fluidisation, dambreak_lobovsky, submerged_collapse, submerged_slide" in report
             and "hindered_settling: PASS (4/4)" in report)
     assert "still_water: PASS (3/3)" in report
     for figure in table["figure"].dropna():
-        assert (tmp_path / figure).exists(), figure
-    assert "<table" in (tmp_path / "report.html").read_text()
+        assert (quick_out / figure).exists(), figure
+    assert "<table" in (quick_out / "report.html").read_text()
 
 
 def test_a_failed_check_is_shown_first_and_red_and_fails_the_command(tmp_path, monkeypatch):
