@@ -382,9 +382,9 @@ def test_darcy_drainage_speed_is_the_flux_the_grains_buoyant_weight_drives_throu
 
 
 @pytest.mark.parametrize("sets, lines", [
-    ([], ["solver          GAMG;", "smoother        DIC;", "tolerance       1e-06;"]),
-    (["fluid.pressure_solver=PCG", "fluid.pressure_tolerance=1e-8"],
-     ["solver          PCG;", "preconditioner  DIC;", "tolerance       1e-08;"]),
+    ([], ["solver          GAMG;", "smoother        DIC;", "tolerance       1e-08;"]),
+    (["fluid.pressure_solver=PCG", "fluid.pressure_tolerance=1e-6"],
+     ["solver          PCG;", "preconditioner  DIC;", "tolerance       1e-06;"]),
 ])
 def test_the_pressure_is_solved_as_the_scene_asks(tmp_path, sets, lines):
     from cfdemrun.families.granular.coupled import render_case

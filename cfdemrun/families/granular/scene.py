@@ -199,11 +199,13 @@ class Fluid(Strict):
                     "then jitters at mm/s)")
     pressure_solver: Literal["GAMG", "PCG"] = Field(
         "GAMG", description="p_rgh solver, to the same tolerances: GAMG (multigrid, DIC smoother) or PCG with DIC")
-    # 1e-6, not 1e-8 (Dec 24, `bench pressure_solver`): the slides' solvers 1.4-1.6 times faster, the collapse
-    # into water's pressure phase 0.58 of its time; four seeds each way gave the same A/h0 (paired -0.001 +-
-    # 0.010) and runouts within their scatter (docs/physics.md, the pressure solve); the dam break's default too
+    # 1e-8 still (Dec 24, `bench pressure_solver`, docs/physics.md, the pressure solve): 1e-6 makes the slides'
+    # solvers 1.4-1.6 times faster and kept the collapse into water's A/h0 and the small slide's runout within
+    # their seeds' scatter, but the small submerged collapse then ran out 3.2 % further on 2 ranks than
+    # serially, past the suite's 3 % (its curve 6.9 % RMS, past 5 %), and the packed bed held under still
+    # water on 2 ranks moved at 1.2e-4 m/s, past issue 11's 1e-4: not the default until that is measured
     pressure_tolerance: float = Field(
-        1e-6, gt=0, le=1e-3,
+        1e-8, gt=0, le=1e-3,
         description="absolute residual of the last p_rgh solve of each CFD step (p_rghFinal); the others stop at "
                     "1 % of their initial residual")
     gate_in_fluid: bool = Field(True, description="the gate is an impermeable plate lifted through the fluid too "
