@@ -381,18 +381,18 @@ def test_darcy_drainage_speed_is_the_flux_the_grains_buoyant_weight_drives_throu
     assert physics.darcy_drainage_speed(0.0008, 0.6, 2500.0, 1000.0, 0.2) == pytest.approx(u / 10)
 
 
-@pytest.mark.parametrize("sets, lines", [
-    ([], ["solver          GAMG;", "smoother        DIC;", "tolerance       1e-08;"]),
+@pytest.mark.parametrize("sets, lines, named", [
+    ([], ["solver          GAMG;", "smoother        DIC;", "tolerance       1e-08;"], "pressure GAMG to 1e-08"),
     (["fluid.pressure_solver=PCG", "fluid.pressure_tolerance=1e-6"],
-     ["solver          PCG;", "preconditioner  DIC;", "tolerance       1e-06;"]),
+     ["solver          PCG;", "preconditioner  DIC;", "tolerance       1e-06;"], "pressure PCG to 1e-06"),
 ])
-def test_the_pressure_is_solved_as_the_scene_asks(tmp_path, sets, lines):
+def test_the_pressure_is_solved_as_the_scene_asks(tmp_path, sets, lines, named):
     from cfdemrun.families.granular.coupled import render_case
 
     scene = submerged("collapse", *sets)
-    solution = (render_case(scene, make_plan(scene, 2), tmp_path) / "system" / "fvSolution").read_text()
+    plan = make_plan(scene, 2)
+    solution = (render_case(scene, plan, tmp_path) / "system" / "fvSolution").read_text()
     p_rgh = solution.split("p_rgh")[1].split("}")[0]
     assert all(line in p_rgh for line in lines), p_rgh
-    solver, tolerance = lines[0].split()[1].rstrip(";"), lines[2].split()[1].rstrip(";")
-    assert f"pressure {solver} to {float(tolerance):g}" in dict(make_plan(scene, 2).rows())["models"]  # --dry-run
+    assert named in dict(plan.rows())["models"]  # --dry-run
     assert "p_rghFinal\n    {\n        $p_rgh;\n        relTol          0;" in solution  # the last solve to the tolerance
