@@ -18,13 +18,17 @@ if TYPE_CHECKING:
     from .scene import Scene
 
 # (sliding friction while settling, interior solid fraction measured), densest first. Measured on
-# the small column of the tests (3 x 1.5 cm, 2.2-2.5 k glass beads of 0.8 mm, rolling friction
-# 0.45, wall friction 0.1, settled dry for 0.12 s and relaxed at the material's friction 0.4, seed
-# 5731, 1 rank; interior 2 d in, sampled as below). Beyond a friction of 0.6 the fill hardly
-# loosens further (0.5707 at 0.6, 0.5695 at 1.0): that is the loosest this preparation gives.
-CALIBRATION = ((0.0, 0.6519), (0.05, 0.6335), (0.1, 0.6202), (0.2, 0.6049), (0.3, 0.5918),
-               (0.4, 0.5820), (0.6, 0.5707), (1.0, 0.5695))
-CALIBRATED_ON = "the presets' 0.8 mm glass beads, rolling friction 0.45"
+# the small column of the tests (3 x 1.5 cm, 2.2-2.5 k glass beads of 0.8 mm, rolling resistance
+# epsd 0.45, wall friction 0.1, settled dry for 0.12 s and relaxed at the material's friction 0.4;
+# interior 2 d in, sampled as below), the mean of four insertion seeds (5731, 1234, 4242, 98765;
+# their sd 0.001-0.006, 0.002-0.003 on most rows; Dec 25). Beyond a friction of 0.6 the fill hardly
+# loosens further (0.567 at 0.6, 0.560 at 1.0): that is the loosest this preparation gives, and a
+# rolling resistance of 0.6-3 while settling at friction 1 gave no looser (0.552-0.562, one seed).
+# The first calibration, in the rolling model cdt, read the same within 0.004 up to a friction of
+# 0.6 and 0.5695 at 1.0.
+CALIBRATION = ((0.0, 0.6551), (0.05, 0.6336), (0.1, 0.6212), (0.2, 0.6014), (0.3, 0.5895),
+               (0.4, 0.5783), (0.6, 0.5671), (1.0, 0.5604))
+CALIBRATED_ON = "the presets' 0.8 mm glass beads, rolling resistance epsd 0.45"
 DENSEST = CALIBRATION[0][1]
 LOOSEST = CALIBRATION[-1][1]
 INSET_DIAMETERS = 2.0
