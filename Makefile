@@ -60,6 +60,7 @@ bench: setup
 	@$(VENV)/bin/cfdemrun bench dem_limit
 	@$(VENV)/bin/cfdemrun bench coupled_cost
 	@$(VENV)/bin/cfdemrun bench pressure_solver
+	@$(VENV)/bin/cfdemrun bench pressure_tolerance
 	@$(VENV)/bin/cfdemrun bench balance
 	@$(VENV)/bin/cfdemrun bench scaling
 	@$(VENV)/bin/cfdemrun bench waves

@@ -123,7 +123,8 @@ def stress(scene, nranks, out, jobs):
 @main.command()
 @click.argument("scene", type=click.Choice(["collapse", "dambreak", "error_budget", "static_bed", "dem_speed",
                                             "dem_limit", "coupled_cost", "balance", "scaling", "waves",
-                                            "loose_dense_viscosity", "dem_step", "pressure_solver"]))
+                                            "loose_dense_viscosity", "dem_step", "pressure_solver",
+                                            "pressure_tolerance"]))
 @click.argument("of", required=False, type=click.Choice(["collapse_submerged", "slide_submerged"]))
 @click.option("--full-size", is_flag=True,
               help="error_budget: the preset itself, its seeds only, each to T = 10 (2 ranks, one at a time)")
@@ -151,6 +152,9 @@ def bench(scene, of, full_size, out, tolerance, jobs):
     phase and the fluid's and the coupling's shares;
     pressure_solver: the collapse into water and the two slides to the same ends, once for each p_rgh
     solver (GAMG, PCG) and last-solve tolerance (1e-8, 1e-6): the solver's time and the headline numbers;
+    pressure_tolerance: the last solve to 1e-8, 1e-7 and 1e-6 against the suite's checks a looser one
+    failed: the packed bed held under water on 2 ranks, the small submerged collapse on 1 against 2 ranks
+    at 3 seeds;
     balance: the dry slide to rest on 2 ranks, then every T its grains binned onto the processor grids
     of 2-64 ranks: the plan's fixed grid and the best one for that moment, their speed-up bounds;
     scaling: the coupled step's wall time by phase for 3 particle counts (2.5e3 to 1.1e5) on 1 and
@@ -246,6 +250,14 @@ def bench(scene, of, full_size, out, tolerance, jobs):
         columns = ["preset", "pressure_solver", "pressure_tolerance", "solver_s", "solver_time_ratio", "p_pct",
                    "runout_at_end", "A_over_h0", "water_volume_departure"]
         click.echo(table[columns].to_string(index=False, float_format="%.3g"))
+        return
+    if scene == "pressure_tolerance":
+        from cfdemrun.studies.bench.pressure_tolerance import bench_pressure_tolerance
+
+        pairs, beds, _ = _or_fail(bench_pressure_tolerance, out, echo=click.echo)
+        click.echo(f"results: {out / 'pressure_tolerance.csv'}, {out / 'static_bed.csv'}, {out / 'pressure_tolerance.json'}")
+        click.echo(beds.to_string(index=False, float_format="%.3g"))
+        click.echo(pairs.to_string(index=False, float_format="%.3g"))
         return
     if scene == "balance":
         from cfdemrun.studies.bench.balance import bench_balance
