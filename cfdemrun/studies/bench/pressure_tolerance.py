@@ -66,11 +66,16 @@ def bench_pressure_tolerance(out: Path, echo=print) -> tuple[pd.DataFrame, pd.Da
 
 
 def _pair(serial: Path, parallel: Path) -> dict:
-    """The suite's two measures of a serial and a 2-rank release, and each one's final runout and time."""
+    """The suite's two measures of a serial and a 2-rank release, and each one's solver time."""
     a, b = (pd.read_csv(run / "runout.csv") for run in (serial, parallel))
+    return pair_measures(a, b) | {"serial_solver_s": cost_row("collapse_submerged", serial)["solver_s"],
+                                  "parallel_solver_s": cost_row("collapse_submerged", parallel)["solver_s"]}
+
+
+def pair_measures(a: pd.DataFrame, b: pd.DataFrame) -> dict:
+    """Of runout tables a (serial) and b (2 ranks): the last front's relative difference, the RMS of b's
+    runout curve (interpolated onto a's times) less a's over a's final runout, and both final runouts."""
     b_on_a = np.interp(a["T"], b["T"], b["runout"])
     return {"front_difference": float(b["front_x"].iloc[-1] / a["front_x"].iloc[-1] - 1),
             "curve_rms": float(np.sqrt(np.mean((b_on_a - a["runout"]) ** 2)) / a["runout"].iloc[-1]),
-            "serial_final_runout": float(a["runout"].iloc[-1]), "parallel_final_runout": float(b["runout"].iloc[-1]),
-            "serial_solver_s": cost_row("collapse_submerged", serial)["solver_s"],
-            "parallel_solver_s": cost_row("collapse_submerged", parallel)["solver_s"]}
+            "serial_final_runout": float(a["runout"].iloc[-1]), "parallel_final_runout": float(b["runout"].iloc[-1])}
