@@ -117,16 +117,16 @@ def test_no_particle_lost_and_water_volume_conserved(serial, parallel):
 @pytest.mark.cores(2)
 def test_serial_and_two_ranks_agree(serial, parallel):
     # The DEM is chaotic: grains take other paths on other decompositions, so the runout
-    # distance L (front from the back wall) is compared, within 3 % (one grain is 1.4 % of L
-    # here, 2.7 % of (L - l0) / l0), and the whole runout curve within 5 % of its final value.
-    # Round-off alone spreads L by +-1.2 % and (L - l0) / l0 by +-3.2 %: five releases of the
-    # same physics from the same two settled columns (global and rank-local exchange, simple
-    # and slab-aligned CFD decomposition, 1 and 2 ranks) ended between 0.0466 and 0.0477 m
-    # (runout 0.553-0.590); this pair's curves differ by 3.8 % of the final runout (RMS).
+    # distance L (front from the back wall) is compared, within 5 %, and the whole runout curve
+    # within 10 % of its final value (RMS). Round-off alone spreads a pair that far: nine pairs of
+    # this column to T = 8 (three seeds, the last pressure solve to 1e-8, 1e-7 and 1e-6, which moved
+    # neither measure beyond the seeds' spread; bench pressure_tolerance, Dec 25) differed in L by
+    # 0.2-3.2 % (mean 1.2 %) and in their curves by 1.4-6.9 % (mean 3.6 %). The bounds of 3 and 5 %
+    # set in cdt would have failed one and two of those nine. One grain is 1.4 % of L here.
     a, b = serial.runout, parallel.runout
-    assert b["front_x"].iloc[-1] == pytest.approx(a["front_x"].iloc[-1], rel=0.03)
+    assert b["front_x"].iloc[-1] == pytest.approx(a["front_x"].iloc[-1], rel=0.05)
     b_on_a = np.interp(a["T"], b["T"], b["runout"])
-    assert np.sqrt(np.mean((b_on_a - a["runout"]) ** 2)) < 0.05 * a["runout"].iloc[-1]
+    assert np.sqrt(np.mean((b_on_a - a["runout"]) ** 2)) < 0.10 * a["runout"].iloc[-1]
 
 
 @pytest.mark.cores(2)

@@ -151,7 +151,7 @@ def bench(scene, of, full_size, out, tolerance, jobs):
     coupled_cost: every preset that runs cfdemSolverVOF to a short end, the solver's time over its DEM
     phase and the fluid's and the coupling's shares;
     pressure_solver: the collapse into water and the two slides to the same ends, once for each p_rgh
-    solver (GAMG, PCG) and last-solve tolerance (1e-8, 1e-6): the solver's time and the headline numbers;
+    solver (GAMG, PCG) and last-solve tolerance (1e-8, 1e-7, 1e-6): the solver's time and the headline numbers;
     pressure_tolerance: the last solve to 1e-8, 1e-7 and 1e-6 against the suite's checks a looser one
     failed: the packed bed held under water on 2 ranks, the small submerged collapse on 1 against 2 ranks
     at 3 seeds;

@@ -199,11 +199,10 @@ class Fluid(Strict):
                     "then jitters at mm/s)")
     pressure_solver: Literal["GAMG", "PCG"] = Field(
         "GAMG", description="p_rgh solver, to the same tolerances: GAMG (multigrid, DIC smoother) or PCG with DIC")
-    # 1e-8 still (Dec 24, `bench pressure_solver`, docs/physics.md, the pressure solve): 1e-6 makes the slides'
-    # solvers 1.4-1.6 times faster and kept the collapse into water's A/h0 and the small slide's runout within
-    # their seeds' scatter, but the small submerged collapse then ran out 3.2 % further on 2 ranks than
-    # serially, past the suite's 3 % (its curve 6.9 % RMS, past 5 %), and the packed bed held under still
-    # water on 2 ranks moved at 1.2e-4 m/s, past issue 11's 1e-4: not the default until that is measured
+    # 1e-8 by default (docs/physics.md, the pressure solve): the packed bed held under still water on 2 ranks
+    # moves at a mean 8.5e-5 / 9.1e-5 / 1.2e-4 m/s at 1e-8 / 1e-7 / 1e-6 (bench pressure_tolerance, Dec 25;
+    # issue 11's bound 1e-4), and where the pressure is 2 % of the run (the submerged collapse) nothing is
+    # gained. The slides, whose pressure is half their time, solve to 1e-7 (their presets).
     pressure_tolerance: float = Field(
         1e-8, gt=0, le=1e-3,
         description="absolute residual of the last p_rgh solve of each CFD step (p_rghFinal); the others stop at "

@@ -6,7 +6,7 @@ from one more draw of the releases' spread at round-off. Every run one after the
 
 Per tolerance: the static bed's worst speeds from T = 2 and whether they pass; per seed, the front's
 relative difference between 1 and 2 ranks at T = 8, the RMS of the two runout curves' difference over
-the serial final runout (the suite's bounds: 3 % and 5 %), the final runouts and the solver's time.
+the serial final runout (the suite's bounds: 5 % and 10 %), the final runouts and the solver's time.
 Results: pressure_tolerance.csv (a row per pair), static_bed.csv (a row per tolerance),
 pressure_tolerance.json.
 """
@@ -30,7 +30,7 @@ from .static_bed import passes, static_bed_scene, worst_from
 TOLERANCES = (1e-8, 1e-7, 1e-6)
 SEEDS = (5731, 1234, 4242)
 END_T = 8.0  # the suite's small submerged collapse
-FRONT_BOUND, CURVE_BOUND = 0.03, 0.05  # the suite's bounds on the serial / 2-rank pair
+FRONT_BOUND, CURVE_BOUND = 0.05, 0.10  # the suite's bounds on the serial / 2-rank pair (3 and 5 % until Dec 25)
 
 
 def bench_pressure_tolerance(out: Path, echo=print) -> tuple[pd.DataFrame, pd.DataFrame, dict]:

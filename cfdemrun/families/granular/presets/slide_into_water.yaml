@@ -20,6 +20,10 @@ fluid:
   water_depth: 0.1         # meets the incline at x = 0.1 m, 4 cm below the mass
   tank_height: 0.24
   cell: 0.0025
+  # the pressure is half of this slide's time: its last solve to 1e-7 (the default 1e-8) takes the
+  # solver 0.73 (submerged) / 0.81 (into water) of the time to T = 0.5 (bench pressure_solver's
+  # GAMG rows, Dec 25; docs/physics.md, the pressure solve); the packed bed stays within issue 11's bound
+  pressure_tolerance: 1.0e-7
   averaging_length: 4.5
   coupling_interval: 10
   gauges_x: [0.35, 0.45, 0.55]

@@ -25,6 +25,10 @@ fluid:
   averaging_length: 4.5      # grain diameters, the kernel's standard deviation: on 2.5 mm cells the former
                             # one-cell smoothing; without any the packed bed is fluidised by cell-scale noise
   cell: 0.0025
+  # the pressure is half of this slide's time: its last solve to 1e-7 (the default 1e-8) takes the
+  # solver 0.73 (submerged) / 0.81 (into water) of the time to T = 0.5 (bench pressure_solver's
+  # GAMG rows, Dec 25; docs/physics.md, the pressure solve); the packed bed stays within issue 11's bound
+  pressure_tolerance: 1.0e-7
   coupling_interval: 10    # an exchange every 1e-4 s
   exchanges_per_cfd_step: auto  # 2 here: a CFD step of 2e-4 s, Courant 0.16 at sqrt(2 g h)
 end_T: auto                # until the mass is at rest (rest), at most T = rest.max_T
