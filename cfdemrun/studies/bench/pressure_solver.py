@@ -19,8 +19,9 @@ from .coupled_cost import GRANULAR_END_T, QUIET, RANKS, cost_row
 PRESET_SETTING = (Fluid.model_fields["pressure_solver"].default, Fluid.model_fields["pressure_tolerance"].default)
 # Not the submerged collapse: its pressure is 2.0 s of its solver's 129 s to T = 2 (1.6 %, Dec 24).
 PRESETS = ("collapse_into_water", "slide_submerged", "slide_into_water")
-SETTINGS = (PRESET_SETTING, ("GAMG", 1e-7), *[(solver, tolerance) for solver in ("GAMG", "PCG") for tolerance in (1e-8, 1e-6)
-                                               if (solver, tolerance) != PRESET_SETTING])
+SETTINGS = (PRESET_SETTING, ("GAMG", 1e-7),
+            *[(solver, tolerance) for solver in ("GAMG", "PCG") for tolerance in (1e-8, 1e-6)
+              if (solver, tolerance) != PRESET_SETTING])
 
 
 def bench_pressure_solver(out: Path, echo=print) -> tuple[pd.DataFrame, dict]:

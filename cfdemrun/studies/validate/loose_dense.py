@@ -19,8 +19,8 @@ CASE = "loose_dense"
 # The small column at the two ends of what its preparation reaches (docs/physics.md, the packing:
 # 0.560-0.655 in the interior by the settling friction): Rondon's columns were 0.55 and 0.60; the
 # contrast fits, the loose end lies just short of theirs. Until Dec 25 the loose column asked for
-# 0.58 (settled at friction 0.4); at 0.56 (friction 1) the floor under it read -8 Pa over T = 0-3
-# (seed 5731) against -14 Pa at 0.58 (five seeds): less negative, not positive.
+# 0.58 (settled at friction 0.4); at 0.56 (friction 1) the floor under it reads -7.0 Pa over T = 0-3
+# against -14.1 Pa at 0.58 (the five seeds' means): less negative, not positive.
 PACKINGS = {"loose": LOOSEST, "dense": 0.63}
 # 20 mPa s: Stokes number 0.5 with these 0.8 mm beads, the viscous regime of Rondon's experiments
 # (Courrech du Pont et al. 2003's diagram). A CFD step of 5e-5 s (pore pressure coupling number 0.04):
@@ -36,8 +36,9 @@ SEEDS = (5731, 1234, 4242, 98765, 777)
 PORE_WINDOW_T = (0.0, 3.0)  # the first part of the collapse, where Rondon read the sign
 PLOT_SMOOTHING_T = 0.5      # the figure's running mean: the contacts' jitter is +-20 Pa step to step
 RONDON = "Rondon et al. 2011 (refdata impulse_wave_laboratory_statements.csv): the loose column runs about twice as far"
-# Measured (docs/physics.md): the loose column's floor reads -33 Pa over T = 0-1 and about zero after: 0.58
-# (and 0.56) is near the critical state, not the contracting loose state of Rondon's 0.55, out of this preparation's reach.
+# Measured (docs/physics.md): the failing wedge of the loosest column dilates (its solid fraction falls by
+# 0.001-0.004 from T = 0 to 2, the dense column's by 0.003-0.004): it lies at or above the critical state,
+# not in the contracting loose state of Rondon's 0.55, which this preparation does not reach.
 NOT_LOOSE_ENOUGH = ("the loosest packing the settling reaches with these beads is 0.560 in the interior, near the critical "
                     "state; Rondon's loose columns (0.55) contract and run on a positive pore pressure, this one does "
                     "not (docs/physics.md, the packing)")
