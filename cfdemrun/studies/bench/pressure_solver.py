@@ -16,12 +16,12 @@ from cfdemrun.scenefile import apply_sets
 
 from .coupled_cost import GRANULAR_END_T, QUIET, RANKS, cost_row
 
-PRESET_SETTING = (Fluid.model_fields["pressure_solver"].default, Fluid.model_fields["pressure_tolerance"].default)
+DEFAULT_SETTING = (Fluid.model_fields["pressure_solver"].default, Fluid.model_fields["pressure_tolerance"].default)
 # Not the submerged collapse: its pressure is 2.0 s of its solver's 129 s to T = 2 (1.6 %, Dec 24).
 PRESETS = ("collapse_into_water", "slide_submerged", "slide_into_water")
-SETTINGS = (PRESET_SETTING, ("GAMG", 1e-7),
+SETTINGS = (DEFAULT_SETTING, ("GAMG", 1e-7),
             *[(solver, tolerance) for solver in ("GAMG", "PCG") for tolerance in (1e-8, 1e-6)
-              if (solver, tolerance) != PRESET_SETTING])
+              if (solver, tolerance) != DEFAULT_SETTING])
 
 
 def bench_pressure_solver(out: Path, echo=print) -> tuple[pd.DataFrame, dict]:
@@ -38,10 +38,10 @@ def bench_pressure_solver(out: Path, echo=print) -> tuple[pd.DataFrame, dict]:
             granular.run(scene, out / name, np=RANKS, force=True, progress=False)
             rows.append(cost_row(preset, out / name) | {"pressure_solver": solver, "pressure_tolerance": tolerance})
     table = pd.DataFrame(rows)
-    base = table.groupby("preset")["solver_s"].transform("first")  # the preset's own setting ran first
+    base = table.groupby("preset")["solver_s"].transform("first")  # the field's default ran first
     table["solver_time_ratio"] = table["solver_s"] / base
     table.to_csv(out / "pressure_solver.csv", index=False)
-    info = {"ranks": RANKS, "end_T": {p: GRANULAR_END_T[p] for p in PRESETS}, "preset_setting": PRESET_SETTING,
+    info = {"ranks": RANKS, "end_T": {p: GRANULAR_END_T[p] for p in PRESETS}, "default_setting": DEFAULT_SETTING,
             "rows": table.to_dict("records")}
     (out / "pressure_solver.json").write_text(json.dumps(info, indent=2, default=str))
     return table, info
