@@ -222,3 +222,15 @@ def test_a_run_launches_the_dem_engine_in_use_and_names_it_when_it_is_missing(tm
     res = invoke("collapse", *sets, "--out", str(tmp_path / "r"),
                  env={"CFDEMRUN_LIGGGHTS": str(tmp_path / "no-such-liggghts")})
     assert res.exit_code != 0 and "no-such-liggghts" in res.output, res.output
+
+
+@pytest.mark.parametrize("regime", ["inertial", "viscous"])
+def test_the_rest_line_says_how_fast_the_front_still_went_and_warns_where_the_check_lets_a_creep_pass(regime):
+    from cfdemrun.cli.scenes import rest_line
+    rest = {"at_rest": True, "time_of_rest_T": 0.0, "detected_T": 1.0, "front_creep_d_per_T": 0.28,
+            "stopped_at_rest": False, "cap_reached": False}
+    line = rest_line({"rest": rest, "end_T": 8.0, "regime": {"regime": regime}})
+    assert line.startswith("at rest from T = 0.0, the front moving 0.28 d per T then")
+    assert ("viscous regime" in line) == (regime == "viscous")
+    moving = rest_line({"rest": rest | {"at_rest": False, "cap_reached": True}, "end_T": 30.0})
+    assert moving == "not at rest at T = 30.0 (the cap rest.max_T)"

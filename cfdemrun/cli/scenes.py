@@ -28,6 +28,23 @@ def _wet_preset(kind: str, submerged: bool, into_water: bool) -> dict:
     return _preset(f"{kind}_submerged" if submerged else f"{kind}_into_water" if into_water else kind)
 
 
+def rest_line(s: dict) -> str:
+    """The rest check's verdict, with how fast the front still went over its quiet window. In the
+    viscous regime the check (scaled on sqrt(g h0)) passes while a column creeps: the small dense
+    column at 20 mPa s met it from T = 0.0 with its front moving 0.28 d per T (Dec 25),
+    which a bare "at rest" hides."""
+    rest = s["rest"]
+    if not rest["at_rest"]:
+        return f"not at rest at T = {s['end_T']:.1f}" + (" (the cap rest.max_T)" if rest["cap_reached"] else "")
+    line = (f"at rest from T = {rest['time_of_rest_T']:.1f}"
+            + (f" (stopped at T = {rest['detected_T']:.1f})" if rest["stopped_at_rest"] else "")
+            + f", the front moving {rest['front_creep_d_per_T']:.2f} d per T then")
+    if s.get("regime", {}).get("regime") == "viscous":
+        line += (" (viscous regime: the rest check is scaled on sqrt(g h0) and passes while a column creeps; "
+                 "runout.csv shows whether it still moves)")
+    return line
+
+
 def _execute(data: dict, opts: RunOptions):
     result = _plan_and_run(lambda: apply_sets(data, list(opts.sets)), "granular", opts)
     if result is None:
@@ -37,12 +54,7 @@ def _execute(data: dict, opts: RunOptions):
     click.echo("  summary.json, runout.csv/.png, profiles.csv/.png, velocity_T*.png, forces_T*.png, vtk/")
     click.echo(f"  final runout {s['final_runout']:.3f}, final height / h0 {s['final_height_ratio']:.3f}, "
                f"{s['particles']['final']} particles, wall time {sum(s['timings_s'].values()):.0f} s")
-    rest = s["rest"]
-    if rest["at_rest"]:
-        click.echo(f"  at rest from T = {rest['time_of_rest_T']:.1f}"
-                   + (f" (stopped at T = {rest['detected_T']:.1f})" if rest["stopped_at_rest"] else ""))
-    else:
-        click.echo(f"  not at rest at T = {s['end_T']:.1f}" + (" (the cap rest.max_T)" if rest["cap_reached"] else ""))
+    click.echo(f"  {rest_line(s)}")
     if "fluid" in s:
         click.echo("  fluid: water_surface.csv/surfaces.png, fluid_velocity.csv/fluid_velocity_T*.png, cfd/ "
                    f"(OpenFOAM case); water volume change {s['fluid']['water_volume'].get('relative_change', 0):.1e}, "

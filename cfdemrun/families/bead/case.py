@@ -29,6 +29,8 @@ def context(scene: BeadScene, plan: BeadPlan) -> dict:
         "dt_dem": scene.dt_dem,
         "write_interval": scene.write_interval,
         "n_correctors": scene.n_correctors,
+        "pressure_solver": scene.pressure_solver,
+        "pressure_tolerance": scene.pressure_tolerance,
         "nranks": plan.np,
         "cfd_grid": plan.cfd_grid,
         "dem_grid": plan.dem_grid,

@@ -75,6 +75,16 @@ class BeadScene(Strict):
     restitution: float = Field(gt=0, le=1.0)
     friction: float = Field(0.4, ge=0, le=10.0)
     n_correctors: int = Field(2, ge=1, le=10)
+    # PCG to 1e-9: on these small meshes the solve's cost hardly depends on either (Dec 25: the suite's
+    # fluidised bed 84 s of pressure with PCG 1e-9, 79 s with 1e-7, 136 s with GAMG 1e-9, 63 s with GAMG
+    # 1e-6; hindered settling and still water within a few seconds of each other), so nothing is bought
+    # with a looser solve
+    pressure_solver: Literal["GAMG", "PCG"] = Field(
+        "PCG", description="p_rgh solver, to the same tolerances: GAMG (multigrid, DIC smoother) or PCG with DIC")
+    pressure_tolerance: float = Field(
+        1e-9, gt=0, le=1e-3,
+        description="absolute residual of the last p_rgh solve of each CFD step (p_rghFinal); the others stop at "
+                    "1 % of their initial residual")
 
     @property
     def dt_cfd(self) -> float:
