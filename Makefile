@@ -43,12 +43,13 @@ demo: setup
 # The import layers (pyproject.toml [tool.importlinter]) first: an upward import fails the suite.
 # The Slurm tests start their own one-node cluster from Debian's slurm-wlm (installed here).
 # Two workers, a test module to each, share the two cores (tests/conftest.py: a test marked cores(2)
-# has them both). The 25 slowest tests are listed at the end: the suite must keep within 25 minutes
-# on 2 cores.
+# has them both), and take the modules in conftest's order, the long one-core ones first (hence
+# --no-loadscope-reorder). The 25 slowest tests are listed at the end: the suite must keep within
+# 25 minutes on 2 cores.
 test: setup
 	@bash scripts/local_slurm.sh install
 	@$(VENV)/bin/lint-imports
-	@$(VENV)/bin/python -m pytest -q -ra --durations=25 -n 2 --dist loadscope
+	@$(VENV)/bin/python -m pytest -q -ra --durations=25 -n 2 --dist loadscope --no-loadscope-reorder
 
 bench: setup
 	@$(VENV)/bin/cfdemrun bench collapse

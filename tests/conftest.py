@@ -5,7 +5,8 @@ pytest keeps only its last three sessions' temporary directories, so the run tha
 long suite is gone after three short reruns; the copy under build/failed-tests/ (or
 $CFDEMRUN_FAILED_TESTS) stays until it is deleted.
 
-And how the two workers of `make test` (pytest -n 2) share the machine's cores (below).
+And how the two workers of `make test` (pytest -n 2) share the machine's cores, and in which order
+they take the modules (below).
 """
 import fcntl
 import json
@@ -151,3 +152,38 @@ def pytest_runtest_protocol(item, nextitem):
     room = item.config._tmp_path_factory.getbasetemp().parent / "cores"
     with _hold_cores(room, _cores_needed(item)):
         yield
+
+
+# ---- the order the workers take the modules -------------------------------------------------------
+# pytest-xdist's loadscope hands a worker a whole module at a time, by default the modules with the
+# most tests first: the few long modules with few tests then come last, and one worker runs them while
+# the other waits. And a test that holds both cores stops the other worker, so what the two workers can
+# share is the one-core work. So the two long one-core modules go first, side by side (the quick
+# validation's one-rank cases, 182 s; the fluidised bed, 181 s), then the others longest first, the rest
+# as collected; `make test` passes --no-loadscope-reorder so that this order is the one used. Simulated
+# with each test's time from a suite on the 2-core machine (Dec 25), each scaled by a random factor
+# (sd 25 %) 60 times: 1309 s against 1452 s in xdist's order, the bound (both cores' tests alone, the
+# one-core ones two at a time) 1181 s. The figure beside each module: its seconds in that suite.
+SLOWEST_FIRST = [
+    "test_validate.py",          # 254, its one-rank cases first
+    "test_fluidised_bed.py",     # 181
+    "test_submerged.py",         # 236
+    "test_slurm.py",             # 184, both cores
+    "test_run_claim.py",         # 181
+    "test_static_bed.py",        # 99
+    "test_dem_runs.py",          # 83
+    "test_cfdem_solver.py",      # 70
+    "test_regrid.py",            # 54, both cores
+    "test_into_water.py",        # 44, both cores
+    "test_cfdem_suspension.py",  # 40
+    "test_sweep.py",             # 37
+    "test_bench_dem.py",         # 29
+    "test_bench_balance.py",     # 23, both cores
+    "test_packaging.py",         # 21
+    "test_packing.py",           # 14
+]
+
+
+def pytest_collection_modifyitems(config, items):
+    rank = {name: i for i, name in enumerate(SLOWEST_FIRST)}
+    items.sort(key=lambda item: rank.get(item.path.name, len(rank)))  # stable: a module's tests as collected
