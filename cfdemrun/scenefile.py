@@ -26,6 +26,19 @@ def name_field(default: str):
     return Field(default, min_length=1, max_length=80, pattern=r"^[A-Za-z0-9_.-]+$")
 
 
+def pressure_solver_field(default: str):
+    """The coupled scenes' p_rgh solver (its type is Literal["GAMG", "PCG"])."""
+    return Field(default, description="p_rgh solver, to the same tolerances: GAMG (multigrid, DIC smoother) or "
+                                      "PCG with DIC")
+
+
+def pressure_tolerance_field(default: float):
+    """The coupled scenes' p_rgh tolerance."""
+    return Field(default, gt=0, le=1e-3,
+                 description="absolute residual of the last p_rgh solve of each CFD step (p_rghFinal); the others "
+                             "stop at 1 % of their initial residual")
+
+
 _NAMES_ITS_FIELD = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z0-9_]+)*: ")
 
 

@@ -14,7 +14,8 @@ from pydantic import Field, ValidationError, model_validator
 
 from cfdemrun import physics
 from cfdemrun.errors import SceneError
-from cfdemrun.scenefile import Strict, deep_merge, format_validation_error
+from cfdemrun.scenefile import (Strict, deep_merge, format_validation_error, pressure_solver_field,
+                                pressure_tolerance_field)
 
 # A bed settled from a suspension of these beads: the 22 d fluidised column's interior packed at
 # eps 0.44 (docs/physics.md, the face form's packed bed)
@@ -79,12 +80,8 @@ class BeadScene(Strict):
     # fluidised bed 84 s of pressure with PCG 1e-9, 79 s with 1e-7, 136 s with GAMG 1e-9, 63 s with GAMG
     # 1e-6; hindered settling and still water within a few seconds of each other), so nothing is bought
     # with a looser solve
-    pressure_solver: Literal["GAMG", "PCG"] = Field(
-        "PCG", description="p_rgh solver, to the same tolerances: GAMG (multigrid, DIC smoother) or PCG with DIC")
-    pressure_tolerance: float = Field(
-        1e-9, gt=0, le=1e-3,
-        description="absolute residual of the last p_rgh solve of each CFD step (p_rghFinal); the others stop at "
-                    "1 % of their initial residual")
+    pressure_solver: Literal["GAMG", "PCG"] = pressure_solver_field("PCG")
+    pressure_tolerance: float = pressure_tolerance_field(1e-9)
 
     @property
     def dt_cfd(self) -> float:

@@ -13,7 +13,8 @@ import yaml
 from pydantic import Field, ValidationError, field_validator, model_validator
 
 from cfdemrun.errors import SceneError
-from cfdemrun.scenefile import Strict, coerce_numbers, format_validation_error, name_field
+from cfdemrun.scenefile import (Strict, coerce_numbers, format_validation_error, name_field, pressure_solver_field,
+                                pressure_tolerance_field)
 
 Pos = dict(gt=0)
 
@@ -197,16 +198,12 @@ class Fluid(Strict):
                     "None: the longer of twice the pore water's relaxation time rho k / (mu eps) of the packed "
                     "bed (Carman-Kozeny) and 10 contact times (fluid_plan), 0: off (a packed bed under still water "
                     "then jitters at mm/s)")
-    pressure_solver: Literal["GAMG", "PCG"] = Field(
-        "GAMG", description="p_rgh solver, to the same tolerances: GAMG (multigrid, DIC smoother) or PCG with DIC")
+    pressure_solver: Literal["GAMG", "PCG"] = pressure_solver_field("GAMG")
     # 1e-8 by default (docs/physics.md, the pressure solve): the packed bed held under still water on 2 ranks
     # moves at a mean 8.5e-5 / 9.1e-5 / 1.2e-4 m/s at 1e-8 / 1e-7 / 1e-6 (bench pressure_tolerance, Dec 25;
     # issue 11's bound 1e-4), and where the pressure is 2 % of the run (the submerged collapse) nothing is
     # gained. The slides, whose pressure is half their time, solve to 1e-7 (their presets).
-    pressure_tolerance: float = Field(
-        1e-8, gt=0, le=1e-3,
-        description="absolute residual of the last p_rgh solve of each CFD step (p_rghFinal); the others stop at "
-                    "1 % of their initial residual")
+    pressure_tolerance: float = pressure_tolerance_field(1e-8)
     gate_in_fluid: bool = Field(True, description="the gate is an impermeable plate lifted through the fluid too "
                                                   "(false: the thesis's set-up, gate in the DEM only)")
     turbulence: Literal["laminar", "kEpsilon"] = "laminar"
