@@ -39,13 +39,14 @@ def test_a_requested_packing_settles_at_the_calibrated_friction_and_the_plan_nam
     assert dict(make_plan(collapse(), 1).rows())["packing"] == "settled at the material's frictions"
 
 
-@pytest.mark.parametrize("target", [0.55, 0.66])
+# 0.56: the loosest is 0.5604, so the range is printed to the digit that refuses it
+@pytest.mark.parametrize("target", [0.55, 0.56, 0.66])
 def test_a_packing_beyond_the_preparations_reach_is_refused_naming_the_range(target):
     with pytest.raises(SceneError) as err:
         make_plan(collapse(f"numerics.packing={target}"), 1)
     assert err.value.problems == [
-        f"numerics.packing: {target:g} is beyond what settling reaches with these beads: {packing.LOOSEST:.3f} to "
-        f"{packing.DENSEST:.3f} in the interior (sliding friction 1 to 0 while settling)"]
+        f"numerics.packing: {target:g} is beyond what settling reaches with these beads: {packing.LOOSEST:.4f} to "
+        f"{packing.DENSEST:.4f} in the interior (sliding friction 1 to 0 while settling)"]
 
 
 def test_the_interior_fraction_of_a_simple_cubic_lattice_is_pi_over_6():

@@ -90,6 +90,6 @@ def problems(scene: Scene) -> list[str]:
                      "(--set numerics.settle_friction=null)")
     if num.packing is not None and not LOOSEST <= num.packing <= DENSEST:
         found.append(f"numerics.packing: {num.packing:g} is beyond what settling reaches with these beads: "
-                     f"{LOOSEST:.3f} to {DENSEST:.3f} in the interior (sliding friction {CALIBRATION[-1][0]:g} "
+                     f"{LOOSEST:.4f} to {DENSEST:.4f} in the interior (sliding friction {CALIBRATION[-1][0]:g} "
                      f"to {CALIBRATION[0][0]:g} while settling)")
     return found

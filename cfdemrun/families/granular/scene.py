@@ -92,7 +92,7 @@ class Numerics(Strict):
     packing: float | None = Field(
         None, gt=0.3, lt=0.74,
         description="solid fraction the mass is to settle to, in its interior (2 d inside its walls, floor and "
-        "top); reached by the sliding friction while settling that packing.CALIBRATION gives (0.560-0.655 with "
+        "top); reached by the sliding friction while settling that packing.CALIBRATION gives (0.5604-0.6551 with "
         "the presets' beads); None: as settle_friction leaves it")
     settle_friction: float | None = Field(
         None, ge=0, le=1.0,
