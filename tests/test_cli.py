@@ -234,3 +234,22 @@ def test_the_rest_line_says_how_fast_the_front_still_went_and_warns_where_the_ch
     assert ("viscous regime" in line) == (regime == "viscous")
     moving = rest_line({"rest": rest | {"at_rest": False, "cap_reached": True}, "end_T": 30.0})
     assert moving == "not at rest at T = 30.0 (the cap rest.max_T)"
+
+
+def test_a_slide_into_water_prints_the_impulse_product_laws_or_why_they_were_not_evaluated():
+    # the shapes of families/granular/waves.impulse_product (the small slide into water at 50 mPa s,
+    # Dec 25): the CLI read "impact" at the top of the record, and every slide that hit the water
+    # ended in a KeyError after its run
+    from cfdemrun.cli.scenes import wave_lines
+    waves = {"froude_front": 0.93, "A_over_h0": 0.34, "headline_gauge_x_m": 0.101, "wave_kind": "solitary",
+             "A_over_h0_piston_bore": 1.08, "arrival_speed_m_s": 0.481}
+    hit = {"slide_at_impact": {"impact": True, "t_s": 0.077},
+           "law": {"P": 0.8652, "crest": 0.3958, "location": 5.12, "wave_type": "cnoidal or solitary", "outside": []},
+           "largest_gauge_crest": {"crest_over_h": 0.344, "at_x_over_h": 4.42, "over_law": 0.868}}
+    lines = wave_lines(waves | {"impulse_product": hit})
+    assert lines[1] == ("impulse product (Heller 2007): P 0.87, a_M/h 0.40 at x_M/h 5.1, cnoidal or solitary; "
+                        "the gauges' largest crest 0.34 at x/h 4.4")
+    missed = {"impact": None, "why": "the front never reached the water at x = 0.035 m"}
+    assert wave_lines(waves | {"impulse_product": missed})[1] == ("impulse product: not evaluated, the front never "
+                                                                 "reached the water at x = 0.035 m")
+    assert len(wave_lines(waves)) == 1  # a collapse into water: no slide, no law

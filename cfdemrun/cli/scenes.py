@@ -45,6 +45,25 @@ def rest_line(s: dict) -> str:
     return line
 
 
+def wave_lines(w: dict) -> list[str]:
+    """The leading wave, and the impulse product laws on the slide's state at impact where a slide
+    entered the water (families/granular/waves.py: its record holds the law, else why not)."""
+    lines = [f"waves: waves.csv/waves.png; front Froude number Fr_f {w['froude_front']:.2f}, leading wave "
+             f"A/h0 {w['A_over_h0']:.2f} at x = {w['headline_gauge_x_m'] or math.nan:.3g} m ({w['wave_kind']}; the "
+             f"piston's bore {w['A_over_h0_piston_bore']:.2f}), arrival speed {w['arrival_speed_m_s']:.3g} m/s"]
+    ip = w.get("impulse_product")
+    if ip and "law" in ip:
+        law, seen = ip["law"], ip["largest_gauge_crest"]
+        lines.append(f"impulse product (Heller 2007): P {law['P']:.2f}, a_M/h {law['crest']:.2f} at x_M/h "
+                     f"{law['location']:.1f}, {law['wave_type']}"
+                     + (f"; the gauges' largest crest {seen['crest_over_h']:.2f} at x/h {seen['at_x_over_h']:.1f}"
+                        if seen else "")
+                     + (f"; outside the laws' range: {', '.join(law['outside'])}" if law["outside"] else ""))
+    elif ip:
+        lines.append(f"impulse product: not evaluated, {ip['why']}")
+    return lines
+
+
 def _execute(data: dict, opts: RunOptions):
     result = _plan_and_run(lambda: apply_sets(data, list(opts.sets)), "granular", opts)
     if result is None:
@@ -65,20 +84,8 @@ def _execute(data: dict, opts: RunOptions):
                        f"(to {mesh['fine_until_m']:.3g} m): the fluid saw them through larger cells there; "
                        "rerun without fluid.far_cell")
     if "waves" in s:
-        w = s["waves"]
-        click.echo(f"  waves: waves.csv/waves.png; front Froude number Fr_f {w['froude_front']:.2f}, leading wave "
-                   f"A/h0 {w['A_over_h0']:.2f} at x = {w['headline_gauge_x_m'] or math.nan:.3g} m ({w['wave_kind']}; the piston's "
-                   f"bore {w['A_over_h0_piston_bore']:.2f}), arrival speed {w['arrival_speed_m_s']:.3g} m/s")
-        ip = w.get("impulse_product")
-        if ip and ip.get("impact"):
-            law, seen = ip["law"], ip["largest_gauge_crest"]
-            click.echo(f"  impulse product (Heller 2007): P {law['P']:.2f}, a_M/h {law['crest']:.2f} at x_M/h "
-                       f"{law['location']:.1f}, {law['wave_type']}"
-                       + (f"; the gauges' largest crest {seen['crest_over_h']:.2f} at x/h {seen['at_x_over_h']:.1f}"
-                          if seen else "")
-                       + (f"; outside the laws' range: {', '.join(law['outside'])}" if law["outside"] else ""))
-        elif ip:
-            click.echo(f"  impulse product: not evaluated, {ip['why']}")
+        for line in wave_lines(s["waves"]):
+            click.echo(f"  {line}")
 
 
 @main.command()
