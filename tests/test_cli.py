@@ -253,3 +253,16 @@ def test_a_slide_into_water_prints_the_impulse_product_laws_or_why_they_were_not
     assert wave_lines(waves | {"impulse_product": missed})[1] == ("impulse product: not evaluated, the front never "
                                                                  "reached the water at x = 0.035 m")
     assert len(wave_lines(waves)) == 1  # a collapse into water: no slide, no law
+
+
+def test_a_run_whose_tank_lost_water_through_its_open_top_is_warned_of():
+    # the small submerged slide at 50 mPa s in its 8 cm tank (Dec 25): -2.9e-4, where 11 cm kept 3e-14
+    from cfdemrun.cli.scenes import fluid_lines
+    run = {"regime": {"St": 0.09, "r": 1.58, "regime": "viscous"},
+           "fluid": {"water_volume": {"relative_change": -2.8e-4, "max_relative_departure": 2.8e-4},
+                     "mesh": {"grains_stayed_on_fine_cells": True}}}
+    lost = fluid_lines(run)
+    assert len(lost) == 2 and lost[1].startswith("warning: the tank's water changed by up to 2.8e-04")
+    assert "fluid.tank_height" in lost[1]
+    run["fluid"]["water_volume"] = {"relative_change": 5.1e-14, "max_relative_departure": 5.1e-14}
+    assert len(fluid_lines(run)) == 1

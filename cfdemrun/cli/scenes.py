@@ -28,6 +28,10 @@ def _wet_preset(kind: str, submerged: bool, into_water: bool) -> dict:
     return _preset(f"{kind}_submerged" if submerged else f"{kind}_into_water" if into_water else kind)
 
 
+# The largest relative change of the water volume a coupled run keeps within: round-off reads 1e-14
+WATER_KEPT = 1e-9
+
+
 def rest_line(s: dict) -> str:
     """The rest check's verdict, with how fast the front still went over its quiet window. In the
     viscous regime the check (scaled on sqrt(g h0)) passes while a column creeps: the small dense
@@ -43,6 +47,27 @@ def rest_line(s: dict) -> str:
         line += (" (viscous regime: the rest check is scaled on sqrt(g h0) and passes while a column creeps; "
                  "runout.csv shows whether it still moves)")
     return line
+
+
+def fluid_lines(s: dict) -> list[str]:
+    """The fluid's files and numbers, and a warning where the water or the grains left what the plan
+    kept them in."""
+    lines = ["fluid: water_surface.csv/surfaces.png, fluid_velocity.csv/fluid_velocity_T*.png, cfd/ (OpenFOAM "
+             f"case); water volume change {s['fluid']['water_volume'].get('relative_change', 0):.1e}, "
+             f"St {s['regime']['St']:.2f}, r {s['regime']['r']:.2f} ({s['regime']['regime']})"]
+    change = s["fluid"]["water_volume"].get("max_relative_departure", 0)
+    if change > WATER_KEPT:
+        # walls all round but the atmosphere at the top, and the phase solve conserves to round-off
+        # (1e-14 in every preset): what changes it is water leaving through the top
+        lines.append(f"warning: the tank's water changed by up to {change:.1e} of its volume: water left through "
+                     "the open top (at 50 mPa s the gate lifted a film up the small slide's 1 cm of air; "
+                     "docs/physics.md, the viscous regime); give it more air with fluid.tank_height")
+    mesh = s["fluid"]["mesh"]
+    if not mesh["grains_stayed_on_fine_cells"]:
+        lines.append(f"warning: grains reached x = {mesh['grains_furthest_m']:.3g} m, beyond the fine cells "
+                     f"(to {mesh['fine_until_m']:.3g} m): the fluid saw them through larger cells there; "
+                     "rerun without fluid.far_cell")
+    return lines
 
 
 def wave_lines(w: dict) -> list[str]:
@@ -75,14 +100,8 @@ def _execute(data: dict, opts: RunOptions):
                f"{s['particles']['final']} particles, wall time {sum(s['timings_s'].values()):.0f} s")
     click.echo(f"  {rest_line(s)}")
     if "fluid" in s:
-        click.echo("  fluid: water_surface.csv/surfaces.png, fluid_velocity.csv/fluid_velocity_T*.png, cfd/ "
-                   f"(OpenFOAM case); water volume change {s['fluid']['water_volume'].get('relative_change', 0):.1e}, "
-                   f"St {s['regime']['St']:.2f}, r {s['regime']['r']:.2f} ({s['regime']['regime']})")
-        mesh = s["fluid"]["mesh"]
-        if not mesh["grains_stayed_on_fine_cells"]:
-            click.echo(f"  warning: grains reached x = {mesh['grains_furthest_m']:.3g} m, beyond the fine cells "
-                       f"(to {mesh['fine_until_m']:.3g} m): the fluid saw them through larger cells there; "
-                       "rerun without fluid.far_cell")
+        for line in fluid_lines(s):
+            click.echo(f"  {line}")
     if "waves" in s:
         for line in wave_lines(s["waves"]):
             click.echo(f"  {line}")
