@@ -34,9 +34,9 @@ WATER_KEPT = 1e-9
 
 def rest_line(s: dict) -> str:
     """The rest check's verdict, with how fast the front still went over its quiet window. In the
-    viscous regime the check (scaled on sqrt(g h0)) passes while a column creeps: the small dense
-    column at 20 mPa s met it from T = 0.0 with its front moving 0.28 d per T (Dec 25),
-    which a bare "at rest" hides."""
+    viscous regime the check (scaled on sqrt(g h0)) passes while a column creeps, which a bare
+    "at rest" hides (the small slide into water at 10 mPa s, Dec 25: at rest from T = 6.9, its front
+    still moving 0.22 d per T)."""
     rest = s["rest"]
     if not rest["at_rest"]:
         return f"not at rest at T = {s['end_T']:.1f}" + (" (the cap rest.max_T)" if rest["cap_reached"] else "")
