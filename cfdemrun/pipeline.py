@@ -40,7 +40,7 @@ FAMILIES = {
     "granular": Family(
         "granular", {name: (lambda n=name: granular_preset(n)) for name in
                      ("collapse", "collapse_submerged", "collapse_into_water", "slide", "slide_submerged",
-                      "slide_into_water")},
+                      "slide_into_water", "slide_impulse")},
         granular_scene, granular_plan, granular_stages.run,
         ("final_runout", "final_height_ratio", "deposit_angle_deg", "waves.froude_front", "waves.A_over_h0")),
     "dambreak": Family(

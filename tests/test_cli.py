@@ -266,3 +266,11 @@ def test_a_run_whose_tank_lost_water_through_its_open_top_is_warned_of():
     assert "fluid.tank_height" in lost[1]
     run["fluid"]["water_volume"] = {"relative_change": 5.1e-14, "max_relative_departure": 5.1e-14}
     assert len(fluid_lines(run)) == 1
+
+
+def test_the_impulse_slide_is_the_into_water_slide_inside_the_laws_range_and_needs_into_water(tmp_path):
+    res = invoke("slide", "--into-water", "--impulse", "--dry-run", "--out", str(tmp_path / "r"))
+    assert res.exit_code == 0, res.output
+    assert "plan of slide_impulse" in res.output and "25 mm deep" in res.output
+    res = invoke("slide", "--impulse", "--dry-run", "--out", str(tmp_path / "r"))
+    assert res.exit_code == 2 and "--impulse: " in res.output and not (tmp_path / "r").exists()

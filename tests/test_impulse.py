@@ -108,3 +108,77 @@ def test_no_impact_is_said_so_when_the_front_never_reaches_the_water():
     state = slide_at_impact(times, np.full(3, block["x"].max() + 0.0005), lambda i: block, 0.001, 2500.0, 45.0,
                             0.2, 0.2, x_water=0.19)
     assert state["impact"] is None and "never reached" in state["why"]
+
+
+def test_a_solitary_wave_passing_a_gauge_carries_the_energy_of_its_theory():
+    import math
+
+    import numpy as np
+
+    from cfdemrun.post.impulse import wave_train_energy
+
+    h, a, b, rho, g = 0.025, 0.006, 0.0024, 1000.0, 9.81
+    c = math.sqrt(g * (h + a))
+    k = math.sqrt(3 * a / (4 * h ** 3))  # eta = a sech^2(k (x - c t)), at a gauge at x = 0
+    t = np.linspace(-1.0, 1.0, 20001)
+    eta = a / np.cosh(k * c * t) ** 2
+    # Boussinesq's solitary wave: 8 / (3 sqrt 3) rho g b h^(3/2) a^(3/2), its kinetic and potential energy equal
+    assert wave_train_energy(t, eta, c, rho, b) == pytest.approx(8 / (3 * math.sqrt(3)) * rho * g * b
+                                                                 * (h * a) ** 1.5, rel=1e-6)
+
+
+def test_the_leading_wave_s_height_runs_from_its_crest_to_the_trough_behind_it():
+    import numpy as np
+
+    from cfdemrun.families.granular.waves import leading_wave
+
+    t = np.linspace(0, 3, 3001)
+    # still water, a crest of 6 mm about t = 1, a trough of 2 mm about t = 2, then a second crest
+    eta = 0.006 * np.exp(-((t - 1) / 0.2) ** 2) - 0.002 * np.exp(-((t - 2) / 0.2) ** 2) \
+        + 0.004 * np.exp(-((t - 2.8) / 0.1) ** 2)
+    eta[t < 0.3] = 0.0
+    wave = leading_wave(t, eta, 0.025, window_s=3.0)
+    assert wave["amplitude_m"] == pytest.approx(0.006, rel=1e-4)
+    assert wave["trough_m"] == pytest.approx(0.002, rel=1e-3)
+    assert wave["height_m"] == pytest.approx(0.008, rel=1e-3)
+
+
+def test_the_bench_s_slides_are_accepted_with_gauges_from_2_to_15_depths_past_the_still_water_line():
+    from cfdemrun.families.granular.scene import load_preset
+    from cfdemrun.studies.bench.impulse_slides import GAUGES_X_OVER_H, SLIDES, point
+    from cfdemrun.studies.sweep import resolve
+
+    points = resolve(load_preset("slide_impulse"), [point(*s) for s in SLIDES], 1)
+    assert [p.problems for p in points] == [[]] * len(SLIDES)
+    for p, (length, toe, depth, *_) in zip(points, SLIDES):
+        gauges = p.scene.fluid.gauges_x
+        assert [round((x - (toe - depth)) / depth, 6) for x in gauges] == list(GAUGES_X_OVER_H)
+        assert p.scene.geometry.tank_length > gauges[-1] + 2 * depth
+    # the preset is the bench's third point, as its file says
+    preset = load_preset("slide_impulse")
+    assert point(*SLIDES[2]) == point(*SLIDES[2]) | {k: v for k, v in [
+        ("geometry.tank_length", preset["geometry"]["tank_length"]), ("fluid.tank_height", preset["fluid"]["tank_height"]),
+        ("fluid.gauges_x", preset["fluid"]["gauges_x"]), ("end_T", preset["end_T"])]}
+
+
+def test_the_impact_is_taken_as_the_centroid_reaches_the_still_water_level_the_front_s_arrival_kept_beside():
+    import math
+
+    import numpy as np
+
+    from cfdemrun.families.granular.impact import slide_at_impact
+
+    d, speed, dt = 0.001, 1.5, 0.002
+    times = np.arange(10) * dt
+    dumps = [_block_on_incline(speed * t) for t in times]
+    fronts = np.array([f["x"].max() + d / 2 for f in dumps])
+    x_water = 0.5 * (fronts[2] + fronts[3])  # the front reaches the still-water line in the fourth dump
+    centroid_z = np.array([f["z"].mean() for f in dumps])
+    z_water = 0.5 * (centroid_z[6] + centroid_z[7])  # the centroid comes down to its level in the eighth
+    state = slide_at_impact(times, fronts, dumps.__getitem__, d, 2500.0, 45.0, 0.2, 0.2, x_water, z_water=z_water)
+    assert state["t_s"] == pytest.approx(times[7]) and state["centroid_z_m"] <= z_water
+    assert state["velocity_m_s"] == pytest.approx(speed, rel=1e-9)
+    assert state["velocity_z_m_s"] == pytest.approx(-speed * math.sin(math.radians(45)), rel=1e-9)
+    assert state["front_arrival"]["t_s"] == pytest.approx(times[3])
+    missed = slide_at_impact(times, fronts, dumps.__getitem__, d, 2500.0, 45.0, 0.2, 0.2, x_water, z_water=0.0)
+    assert missed["impact"] is None and "centroid never came down" in missed["why"]

@@ -120,11 +120,17 @@ def collapse(submerged, into_water, opts):
 @main.command()
 @submerged_option
 @into_water_option
+@click.option("--impulse", is_flag=True,
+              help="with --into-water: a small slide that enters inside the impulse product laws' range "
+                   "(preset slide_impulse: P about 0.6, gauges to 15 depths)")
 @common_options
-def slide(submerged, into_water, opts):
+def slide(submerged, into_water, impulse, opts):
     """Granular slide down a 45 degree incline: dry (2.4.2, DEM only), --submerged (4.4.3, CFD-DEM) or
-    --into-water (Pilvar et al.'s transitional slide: the still-water line below the mass)."""
-    _execute(_wet_preset("slide", submerged, into_water), opts)
+    --into-water (Pilvar et al.'s transitional slide: the still-water line below the mass; with --impulse
+    a small slide inside the impulse product laws' range)."""
+    if impulse and not into_water:
+        _fail(SceneError(["--impulse: a slide into water's preset, give it with --into-water"]))
+    _execute(_preset("slide_impulse") if impulse else _wet_preset("slide", submerged, into_water), opts)
 
 
 @main.command("run")
@@ -133,7 +139,7 @@ def slide(submerged, into_water, opts):
 def run_file(scene_file, opts):
     """Run a scene of any family from a YAML file: a full scene, or 'preset: NAME' plus overrides
     (presets: collapse, collapse_submerged, collapse_into_water, slide, slide_submerged,
-    slide_into_water, dambreak, settle, suspension);
+    slide_into_water, slide_impulse, dambreak, settle, suspension, fluidise);
     'family: granular | dambreak | bead' where a full scene needs it."""
     try:
         if not opts.dry_run:

@@ -122,7 +122,7 @@ def stress(scene, nranks, out, jobs):
 
 @main.command()
 @click.argument("scene", type=click.Choice(["collapse", "dambreak", "error_budget", "static_bed", "dem_speed",
-                                            "dem_limit", "coupled_cost", "balance", "scaling", "waves",
+                                            "dem_limit", "coupled_cost", "balance", "scaling", "waves", "impulse_slides",
                                             "loose_dense_viscosity", "dem_step", "pressure_solver",
                                             "pressure_tolerance"]))
 @click.argument("of", required=False, type=click.Choice(["collapse_submerged", "slide_submerged"]))
@@ -161,6 +161,9 @@ def bench(scene, of, full_size, out, tolerance, jobs):
     2 ranks;
     waves: the column collapsing into water over 4 water depths (spanning the front Froude number) and
     lighter grains, the leading wave's A/h0 against the piston law, and the column dry (2 ranks);
+    impulse_slides: slides into water over depth, mass and drop (P 0.3-2, in the laws' range) and one in
+    2 mm beads, the largest crest and height at gauges to 15 depths against Heller & Hager's laws (1 rank,
+    2 at a time);
     loose_dense_viscosity: validate's loose and dense columns at 1, 10, 20 and 50 mPa s, 2 seeds each
     (1 rank, 2 at a time), the loose / dense runout ratio and the pore pressures against the regime;
     dem_step: the small dry collapse, dry slide and submerged collapse to rest in the cdt and epsd rolling
@@ -189,6 +192,19 @@ def bench(scene, of, full_size, out, tolerance, jobs):
         cols = ["fluid.water_depth", "material.density", "dry", "froude_front", "A_over_h0", "A_over_h0_piston_bore",
                 "final_runout", "wall_time_s"]
         click.echo(table[cols].to_string(index=False))
+        click.echo(json.dumps(info, indent=1))
+        return
+    if scene == "impulse_slides":
+        from cfdemrun.studies.bench.impulse_slides import bench_impulse_slides
+
+        table, info = _or_fail(bench_impulse_slides, out, jobs or 2, echo=click.echo)
+        click.echo(f"results: {out / 'impulse_slides.csv'}, {out / 'impulse_slides.png'}, "
+                   f"{out / 'impulse_slides.json'}")
+        cols = [c for c in ("fluid.water_depth", "geometry.column_length", "geometry.slope_toe", "material.diameter",
+                            "F", "S", "M", "P", "crest_over_h", "law_crest", "crest_over_law", "height_over_law",
+                            "crest_at_x_over_h", "law_location", "law_wave_type", "wave_energy_share",
+                            "wall_time_s") if c in table]
+        click.echo(table[cols].to_string(index=False, float_format="%.3g"))
         click.echo(json.dumps(info, indent=1))
         return
     if scene == "scaling":

@@ -75,3 +75,21 @@ def slide_impulse_wave(velocity: float, thickness: float, mass: float, width: fl
         raise ValueError(f"depth = {depth:g} m, width = {width:g} m: both must be positive")
     return impulse_wave(F=velocity / math.sqrt(G * depth), S=thickness / depth,
                         M=mass / (water_density * width * depth ** 2), alpha_deg=alpha_deg)
+
+
+def wave_train_energy(t, eta, speed: float, water_density: float, width: float) -> float:
+    """The energy [J] of the waves that pass a gauge over the times t [s] of its record eta [m] above
+    still water: rho g b c times the integral of eta^2 over time, the long-wave flux with its kinetic
+    and potential parts equal, c the waves' speed [m/s] and b the channel's width [m]. On a solitary
+    wave at its own speed this is its whole energy to first order in a / h, 8 / (3 sqrt 3) rho g b
+    h^(3/2) a^(3/2) (tests/test_impulse.py)."""
+    import numpy as np
+
+    t, eta = np.asarray(t, float), np.asarray(eta, float)
+    return float(water_density * G * width * speed * np.trapezoid(eta ** 2, t))
+
+
+def crest_decay(P: float, X: float) -> float:
+    """a(x) / h at X = x / h from the impact, 10 <= X <= 59: (3/5) (P X^(-1/3))^(4/5) (Heller 2007 Eq. 5.20;
+    the refdata file calls it the weaker reference, one quoting source placing the exponent otherwise)."""
+    return 3 / 5 * (P * X ** (-1 / 3)) ** 0.8

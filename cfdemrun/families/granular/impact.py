@@ -1,13 +1,16 @@
 """A slide's state where it enters the water, as the impulse product method takes it (post/impulse.py):
 the grains' centroid velocity, the slide's thickness normal to the incline and its mass, at the first
-front dump in which the front of the connected mass (the runout table's, so that a grain flying
-ahead does not set the impact) has reached the still-water line.
+front dump in which the grains' centroid has come down to the still-water level.
 
-Heller (2007) measured the centroid velocity and the thickness at impact; the exact instant and where
-along the slide the thickness was read could not be checked here (only the laws were read), so ours
-are stated: the impact is the front's arrival at the water, the velocity the centroid's central
-difference over the dumps on either side, the thickness the largest over the slide, each bin of
-BIN_DIAMETERS along the incline taking its highest grain's top.
+The instant is VAW 254's (Eq. 3.5 in shared/refdata/impulse_wave_laws.csv): its estimate of v_s takes
+the centroid's drop to the still-water line, so v_s is the centroid's velocity as the centroid itself
+reaches the water. The state at the front's arrival (the first dump in which the front of the connected
+mass, the runout table's, has reached the still-water line) is kept beside it: a slide released just
+above the water is still accelerating then, and its centroid entered 20-30 % faster (the bench
+impulse_slides, Dec 25). The velocity is the centroid's central difference over the dumps on either
+side, the thickness the largest over the slide, each bin of BIN_DIAMETERS along the incline taking its
+highest grain's top. Heller (2007) measured v_s and s at impact; where along the slide he read the
+thickness could not be checked here (only the laws were read).
 """
 from __future__ import annotations
 
@@ -22,21 +25,52 @@ BIN_DIAMETERS = 2.0
 
 
 def slide_at_impact(times: np.ndarray, fronts: np.ndarray, frame: Callable[[int], dict], diameter: float,
-                    density: float, slope_deg: float, slide_top: float, toe: float, x_water: float) -> dict:
+                    density: float, slope_deg: float, slide_top: float, toe: float, x_water: float,
+                    z_water: float | None = None) -> dict:
     """times [s] of the front dumps in time order and the mass's front [m] in each; frame(i) the
-    grains (id, x, z arrays) of dump i, read only for the impact and the dumps on either side; the
-    incline runs from (0, slide_top) down to (toe, 0) at slope_deg; x_water where the still-water
-    line meets it. Returns the impact's time, the centroid velocity (its size v_s and components),
-    the thickness s, the mass m_s, or {"impact": None, "why": ...} when the dumps do not hold an
-    impact with a dump on either side."""
+    grains (id, x, z arrays) of dump i, read only from the front's arrival on; the incline runs from
+    (0, slide_top) down to (toe, 0) at slope_deg; x_water where the still-water line meets it, z_water
+    the still-water level [m] (None: the impact is the front's arrival). Returns the impact's time,
+    the centroid velocity (its size v_s and components), the thickness s, the mass m_s, and at the
+    centroid's impact the same at the front's arrival (front_arrival); or {"impact": None, "why": ...}
+    when the dumps do not hold an impact with a dump on either side."""
     reached = np.nonzero(np.asarray(fronts) >= x_water)[0]
     if not reached.size:
         return {"impact": None, "why": f"the front never reached the water at x = {x_water:.4g} m"}
-    i = int(reached[0])
-    if i == 0 or i == len(times) - 1:
-        return {"impact": None, "why": "the front reached the water in the first or the last dump: no dump on "
+    first = int(reached[0])
+    read = _Frames(frame)
+    i = first
+    if z_water is not None:
+        while i < len(times) and read(i)["z"].mean() > z_water:
+            i += 1
+        if i == len(times):
+            return {"impact": None, "why": f"the grains' centroid never came down to the water at z = {z_water:.4g} m"}
+    if i == 0 or i == len(times) - 1 or first == 0:
+        return {"impact": None, "why": "the slide reached the water in the first or the last dump: no dump on "
                                        "either side to take the velocity from"}
-    before, frame_i, after = frame(i - 1), frame(i), frame(i + 1)
+    state = _state(times, read, i, diameter, density, slope_deg, slide_top, toe) | {"front_x_m": float(fronts[i])}
+    if i != first:
+        state["front_arrival"] = _state(times, read, first, diameter, density, slope_deg, slide_top, toe) \
+            | {"front_x_m": float(fronts[first])}
+    return state
+
+
+class _Frames:
+    """frame(i), each read once."""
+
+    def __init__(self, frame: Callable[[int], dict]):
+        self.frame, self.cache = frame, {}
+
+    def __call__(self, i: int) -> dict:
+        if i not in self.cache:
+            self.cache[i] = self.frame(i)
+        return self.cache[i]
+
+
+def _state(times: np.ndarray, read: _Frames, i: int, diameter: float, density: float, slope_deg: float,
+           slide_top: float, toe: float) -> dict:
+    """The slide at dump i: the centroid velocity over the dumps on either side, thickness and mass."""
+    before, frame_i, after = read(i - 1), read(i), read(i + 1)
     common = np.intersect1d(before["id"], after["id"])
     c0, c1 = (np.array([f[k][np.isin(f["id"], common)].mean() for k in ("x", "z")]) for f in (before, after))
     vx, vz = (c1 - c0) / (times[i + 1] - times[i - 1])
@@ -48,7 +82,7 @@ def slide_at_impact(times: np.ndarray, fronts: np.ndarray, frame: Callable[[int]
     along = x[on] / math.cos(alpha)
     bins = np.floor(along / (BIN_DIAMETERS * diameter)).astype(int)
     thickness = max((top[bins == b].max() for b in np.unique(bins)), default=0.0)
-    return {"impact": True, "t_s": float(times[i]), "front_x_m": float(fronts[i]),
+    return {"impact": True, "t_s": float(times[i]), "centroid_z_m": float(z.mean()),
             "velocity_m_s": float(math.hypot(vx, vz)), "velocity_x_m_s": float(vx), "velocity_z_m_s": float(vz),
             "thickness_m": float(thickness),
             "mass_kg": float(len(frame_i["id"]) * density * sphere_volume(diameter)), "angle_deg": slope_deg}

@@ -56,9 +56,15 @@ def leading_wave(t: np.ndarray, eta: np.ndarray, h0: float, window_s: float) -> 
     i1 = int(below[0]) if below.size else int(inside[-1])
     crest = i0 + int(np.argmax(eta[i0:i1 + 1]))
     up = i0 - int(np.argmax(eta[i0::-1] <= 0)) if (eta[:i0 + 1] <= 0).any() else 0
-    return {"arrived": True, "arrival_s": float(t[i0]), "amplitude_m": float(eta[crest]),
+    wave = {"arrived": True, "arrival_s": float(t[i0]), "amplitude_m": float(eta[crest]),
             "crest_s": float(t[crest]),
             "crest_duration_s": float(t[i1] - t[up]) if below.size else math.nan}
+    if below.size:  # the trough behind the crest, to the next up-crossing: the wave height H = a + trough
+        after = inside[inside >= i1]
+        rises = after[eta[after] > 0]
+        trough = after[after < rises[0]] if rises.size else after
+        wave |= {"trough_m": float(-eta[trough].min()), "height_m": float(eta[crest] - eta[trough].min())}
+    return wave
 
 
 def front_speed(runout: pd.DataFrame, x_from: float, window_s: float) -> float:
@@ -133,25 +139,31 @@ def wave_summary(scene: Scene, plan: Plan, out: Path, runout: pd.DataFrame) -> t
 
 def impulse_product(scene: Scene, plan: Plan, out: Path, runout: pd.DataFrame, x_entry: float,
                     gauges: list[dict]) -> dict:
-    """The slide's state at impact (impact.py), the impulse product laws on it (post/impulse.py) and
-    the largest leading crest the gauges saw beside the law's a_M; the laws' x is from the impact.
-    The front is the runout table's, read from the same front dumps."""
+    """The slide's state at impact (impact.py: as its centroid comes down to the still-water level), the
+    impulse product laws on it (post/impulse.py) and on the state at the front's arrival, and the largest
+    leading crest the gauges saw beside the law's a_M; the laws' x is from the still-water line on the
+    incline. The front is the runout table's, read from the same front dumps."""
     g, m, h0 = scene.geometry, scene.material, scene.fluid.water_depth
     paths = frames(out / "front")
     front_at = dict(zip(np.round(runout["t"].to_numpy() / plan.timestep).astype(int), runout["front_x"]))
     steps = [frame_step(p) for p in paths]
     state = slide_at_impact(np.array(steps) * plan.timestep, np.array([front_at[s] for s in steps]),
                             lambda i: read_frame(paths[i])[1], m.diameter, m.density, g.slope_angle_deg,
-                            scene.slide_top, g.slope_toe, x_entry)
+                            scene.slide_top, g.slope_toe, x_entry, z_water=h0)
     if not state["impact"]:
         return state
-    law = slide_impulse_wave(state["velocity_m_s"], state["thickness_m"], state["mass_kg"], g.width,
-                             g.slope_angle_deg, h0, scene.fluid.water_density)
+
+    def law_on(at: dict):
+        return slide_impulse_wave(at["velocity_m_s"], at["thickness_m"], at["mass_kg"], g.width, g.slope_angle_deg,
+                                  h0, scene.fluid.water_density)
+
+    law = law_on(state)
     seen = [r for r in gauges if "amplitude_m" in r]
     crest = max(seen, key=lambda r: r["amplitude_m"]) if seen else None
     measured = {"crest_over_h": crest["amplitude_m"] / h0, "at_x_over_h": (crest["x_m"] - x_entry) / h0,
                 "over_law": crest["amplitude_m"] / h0 / law.crest} if crest else None
-    return {"slide_at_impact": state, "law": law.as_dict(), "largest_gauge_crest": measured,
+    front = {"law_at_front_arrival": law_on(state["front_arrival"]).as_dict()} if "front_arrival" in state else {}
+    return {"slide_at_impact": state, "law": law.as_dict(), **front, "largest_gauge_crest": measured,
             "gauges_span_x_over_h": [(r["x_m"] - x_entry) / h0 for r in (gauges[0], gauges[-1])] if gauges else None}
 
 

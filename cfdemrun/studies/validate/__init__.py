@@ -29,6 +29,7 @@ from .dry_slide import dry_slide
 from .fluidisation import ergun, fluidisation, wen_yu_umf
 from .heap_at_rest import heap_at_rest
 from .hindered_settling import hindered_settling
+from .impulse_slide import impulse_slide
 from .impulse_wave import impulse_wave
 from .loose_dense import loose_dense
 from .report import _write_reports, earlier_rows, run_stamp
@@ -74,6 +75,9 @@ REGISTRY = [
     Case("impulse_wave", "a dry column collapsing into water (cfdemSolverVOF): the leading wave's speed and A/h0 "
          "against shallow-water theory, water and grains kept; --full over 4 depths and lighter grains, against the "
          "column dry", impulse_wave),
+    Case("impulse_slide", "granular slides into water (cfdemSolverVOF) inside the impulse product laws' range: the "
+         "largest crest and wave height, where it stands and the wave type against Heller & Hager", impulse_slide,
+         quick=False),
 ]
 
 

@@ -1,0 +1,238 @@
+"""Granular slides into still water against the impulse product laws (Heller 2007, Heller & Hager 2010):
+the preset slide_impulse over water depth, slide mass and drop height, six points that span the
+impulse product parameter P by more than 3 inside the laws' range, and one of them in 2 mm beads (the
+grain size's effect). Per point: the slide's F, S, M and P at impact (families/granular/impact.py), the
+laws' crest a_M / h, height H_M / h, location x_M / h and wave type, the largest crest and height the
+gauges saw (x / h 2 to 15 from the still-water line) and where, and the share of the slide's kinetic
+energy at impact that passes that gauge in the wave train. Results: impulse_slides.csv, .json, .png.
+Two points at a time on 1 rank each (the wall times are of shared cores), each a sweep point (its own
+hash directory, resumable).
+"""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import yaml
+
+from cfdemrun.families.granular.plan import make_plan
+from cfdemrun.families.granular.scene import build_scene, load_preset
+from cfdemrun.families.granular.waves import impulse_product, water_edge
+from cfdemrun.physics import G
+from cfdemrun.post import impulse
+
+from ..sweep import RUN, refuse_bad, resolve, run_points, summary_row
+
+# Our band about the laws' a_M and H_M: the fit's own scatter could not be read from the sources
+BAND = 0.30
+# Gauges at these multiples of the depth beyond the still-water line: the near field of the laws (x_M = 5.5 P^0.5 h
+# lies at 3-8 h for P 0.3-2) and its decay
+GAUGES_X_OVER_H = (2, 3, 4.5, 6, 8, 10, 12.5, 15)
+# s: the slide's drop to the water, then 21 sqrt(h / g) for the leading crest to pass the gauge at 15 h
+IMPACT_S, PASS_SQRT_H_G = 0.1, 21.0
+LABEL_KEYS = ("geometry.column_length", "geometry.slope_toe", "fluid.water_depth", "material.diameter")
+
+# (triangle base = mass height L, incline toe = the top of the mass, still-water depth h, grain diameter, fluid
+# cell); the foot of the mass lies L + its drop above the floor. The third is the preset.
+SLIDES = (
+    (0.02, 0.055, 0.010, 0.0008, 0.0025),   # shallow: the largest P
+    (0.02, 0.060, 0.015, 0.0008, 0.0025),
+    (0.02, 0.070, 0.025, 0.0008, 0.0025),   # slide_impulse
+    (0.02, 0.080, 0.035, 0.0008, 0.0025),   # deep: the smallest P
+    (0.03, 0.080, 0.025, 0.0008, 0.0025),   # the preset's depth, 2.25 times the mass
+    (0.02, 0.090, 0.025, 0.0008, 0.0025),   # the preset's depth and mass, 2 cm more drop
+    (0.03, 0.080, 0.025, 0.002, 0.0025),    # the heavier slide in 2 mm beads: the grain size's effect
+    (0.02, 0.060, 0.015, 0.0008, 0.00125),  # the second in cells of half the size: the mesh's effect
+)
+# The preset without surface tension: the capillary part of the wave at this small scale (Weber number rho g h^2 /
+# sigma 88 at 2.5 cm of water, where Heller et al. 2008 found the scale effects negligible above 5,000)
+NO_CAPILLARY = (SLIDES[2], {"fluid.surface_tension": 0.0})
+
+
+def point(length: float, toe: float, depth: float, diameter: float, cell: float) -> dict:
+    """A slide's fields: its geometry, the tank (17 depths beyond the still-water line and 5 cm, 1 cm
+    of air over the mass), gauges at GAUGES_X_OVER_H depths and the end once the crest passed the last."""
+    entry = toe - depth  # the still-water line on the 45 degree incline
+    params = {"geometry.column_length": length, "geometry.slope_toe": toe, "fluid.water_depth": depth,
+              "geometry.tank_length": round(math.ceil((entry + 17 * depth + 0.05) / cell - 1e-9) * cell, 6),
+              "fluid.tank_height": round(toe + 0.01, 6),
+              "fluid.gauges_x": [round(entry + k * depth, 6) for k in GAUGES_X_OVER_H],
+              "end_T": float(math.ceil((IMPACT_S + PASS_SQRT_H_G * math.sqrt(depth / G)) / math.sqrt(length / G)))}
+    if cell != 0.0025:
+        params["fluid.cell"] = cell
+    if diameter != 0.0008:
+        # the slab 3 grains wide, the kernel as wide in metres as the 0.8 mm beads' 4.5 d, and the void fraction
+        # filter at the longest the preflight allows (0.2 T): the plan's own, twice the pore water's relaxation
+        # time in a packed bed of 2 mm beads (20 ms), would let the fluid see the grains too late on this small mass
+        params |= {"material.diameter": diameter, "geometry.width": 3 * diameter,
+                   "fluid.averaging_length": round(4.5 * 0.0008 / diameter, 6),
+                   "fluid.void_fraction_relaxation_time": math.floor(0.2 * math.sqrt(length / G) * 1e4) / 1e4}
+    return params
+
+
+def bench_impulse_slides(out: Path, jobs: int = 2, echo=print) -> tuple[pd.DataFrame, dict]:
+    base = load_preset("slide_impulse") | {"outputs": {**load_preset("slide_impulse")["outputs"], "vtk": False,
+                                                        "profiles_T": []}}
+    points = resolve(base, [point(*s) for s in SLIDES] + [point(*NO_CAPILLARY[0]) | NO_CAPILLARY[1]], 1)
+    refuse_bad(points)
+    out.mkdir(parents=True, exist_ok=True)
+    statuses = run_points(points, out, 1, jobs, echo)
+    rows = [summary_row(p, out / p.key, st) | _wave_row(out / p.key / RUN) for p, st in zip(points, statuses)]
+    table = pd.DataFrame(rows)
+    table.to_csv(out / "impulse_slides.csv", index=False)
+    info = _verdicts(table)
+    (out / "impulse_slides.json").write_text(json.dumps(info, indent=2))
+    impulse_plot(out / "impulse_slides.png", table)
+    return table, info
+
+
+def _wave_row(run: Path) -> dict:
+    """The law's inputs and outputs at impact and what the gauges measured, from one finished run."""
+    summary_file = run / "summary.json"
+    if not summary_file.exists():
+        return {}
+    s = json.loads(summary_file.read_text())
+    w = s.get("waves") or {}
+    ip = _impulse_product_again(run, w)
+    law, state = ip.get("law"), ip.get("slide_at_impact")
+    if not law or not state:
+        return {"impact": False}
+    h0 = w["water_depth_m"]
+    entry = w["gauges"][0]["x_m"] - w["gauges"][0]["distance_from_entry_m"]  # the still-water line
+    runout = pd.read_csv(run / "runout.csv")
+    seen = [g | {"X": (g["x_m"] - entry) / h0,
+                 # the grains' front had passed the gauge when its crest did: the level is over grains there
+                 "over_grains": bool(np.interp(g["crest_s"], runout["t"], runout["front_x"]) >= g["x_m"])}
+            for g in w["gauges"] if "amplitude_m" in g]
+    crest = max(seen, key=lambda g: g["amplitude_m"])
+    clear = [g for g in seen if not g["over_grains"]]
+    clear_crest = max(clear, key=lambda g: g["amplitude_m"]) if clear else None
+    heights = [g for g in seen if "height_m" in g]
+    height = max(heights, key=lambda g: g["height_m"]) if heights else None
+    far = [g["amplitude_m"] / h0 / impulse.crest_decay(law["P"], g["X"]) for g in seen if 10 <= g["X"] <= 59]
+    energy = _wave_energy(run, w, crest)
+    kinetic = 0.5 * state["mass_kg"] * state["velocity_m_s"] ** 2
+    front = ip.get("law_at_front_arrival") or law
+    return {"F": law["F"], "S": law["S"], "M": law["M"], "P": law["P"], "outside_range": "; ".join(law["outside"]),
+            "P_at_front_arrival": front["P"], "crest_over_law_at_front_arrival": crest["amplitude_m"] / h0 / front["crest"],
+            "impact_centroid_z_over_h": state["centroid_z_m"] / h0,
+            "law_crest": law["crest"], "law_height": law["height"], "law_location": law["location"],
+            "law_wave_type": law["wave_type"],
+            "crest_over_h": crest["amplitude_m"] / h0, "crest_at_x_over_h": crest["X"],
+            "crest_over_grains": crest["over_grains"],
+            "crest_over_law": crest["amplitude_m"] / h0 / law["crest"],
+            "clear_crest_over_law": clear_crest["amplitude_m"] / h0 / law["crest"] if clear_crest else math.nan,
+            "clear_crest_at_x_over_h": clear_crest["X"] if clear_crest else math.nan,
+            "height_over_h": height["height_m"] / h0 if height else math.nan,
+            "height_over_law": height["height_m"] / h0 / law["height"] if height else math.nan,
+            "crest_share_of_height": crest["amplitude_m"] / crest["height_m"] if "height_m" in crest else math.nan,
+            "decay_over_law": float(np.mean(far)) if far else math.nan,
+            "crests_over_h": " ".join(f"{g['X']:g}:{g['amplitude_m'] / h0:.3f}" for g in seen),
+            "slide_kinetic_energy_J": kinetic, "wave_energy_J": energy,
+            "wave_energy_share": energy / kinetic if kinetic > 0 else math.nan,
+            "froude_front": w.get("froude_front"),
+            "water_volume_max_departure": ((s.get("fluid") or {}).get("water_volume") or {}).get("max_relative_departure")}
+
+
+def _impulse_product_again(run: Path, w: dict) -> dict:
+    """The impulse product of a finished run from its dumps, so that every point is read with today's
+    definition of the impact (impact.py), whenever it ran."""
+    scene = build_scene(yaml.safe_load((run / "scene.yaml").read_text()))
+    plan = make_plan(scene, 1)
+    return impulse_product(scene, plan, run, pd.read_csv(run / "runout.csv"), water_edge(scene, plan), w["gauges"])
+
+
+def _wave_energy(run: Path, w: dict, crest: dict) -> float:
+    """The energy of the wave train passing the gauge of the largest crest [J], from the leading wave's
+    arrival to the time its reflection from the end wall can be back, at the crests' measured speed."""
+    levels = pd.read_csv(run / "waves.csv")
+    k = next(i for i, g in enumerate(w["gauges"]) if g["x_m"] == crest["x_m"])
+    scene = yaml.safe_load((run / "scene.yaml").read_text())
+    geometry, fluid = scene["geometry"], scene["fluid"]
+    speed = w.get("crest_speed_m_s")
+    if not isinstance(speed, (int, float)) or not math.isfinite(speed):
+        speed = math.sqrt(G * (w["water_depth_m"] + crest["amplitude_m"]))
+    t, eta = levels["t"].to_numpy(), levels[f"eta_{k}"].to_numpy()
+    inside = (t >= crest["arrival_s"]) & (t <= crest["arrival_s"] + 2 * (geometry["tank_length"] - crest["x_m"])
+                                          / math.sqrt(G * w["water_depth_m"]))
+    return impulse.wave_train_energy(t[inside], eta[inside], speed, fluid["water_density"], geometry["width"])
+
+
+VARIANTS = {"material.diameter": "2 mm beads", "fluid.cell": "cells of 1.25 mm", "fluid.surface_tension": "no surface tension"}
+SAME_SLIDE = ("geometry.column_length", "geometry.slope_toe", "fluid.water_depth")
+
+
+def main_points(table: pd.DataFrame) -> pd.Series:
+    """The slides in the preset's beads, cells and liquid (the others each change one of them at one slide)."""
+    plain = pd.Series(True, index=table.index)
+    for key in VARIANTS:
+        if key in table:
+            plain &= table[key].isna()
+    return plain
+
+
+def _verdicts(table: pd.DataFrame) -> dict:
+    done = table[(table["state"] == "done") & table["P"].notna()] if "P" in table else table.iloc[0:0]
+    plain = done[main_points(done)]
+    inside = plain[plain["outside_range"].fillna("") == ""]
+    variants = {}
+    for key, name in VARIANTS.items():
+        for _, r in done[done[key].notna()].iterrows() if key in done else ():
+            twin = plain[(plain[list(SAME_SLIDE)] == r[list(SAME_SLIDE)]).all(axis=1)]
+            if len(twin):
+                t = twin.iloc[0]
+                variants[name] = {c: [float(t[c]), float(r[c])] for c in
+                                  ("P", "crest_over_h", "crest_over_law", "height_over_law", "crest_at_x_over_h")}
+    return {
+        "points": int(len(plain)), "inside_range": int(len(inside)),
+        "P_span": float(inside["P"].max() / inside["P"].min()) if len(inside) > 1 else None,
+        "band": BAND,
+        "crest_within_band": bool((abs(inside["crest_over_law"] - 1) <= BAND).all()) if len(inside) else None,
+        "height_within_band": bool((abs(inside["height_over_law"] - 1) <= BAND).all()) if len(inside) else None,
+        "P": [float(v) for v in inside["P"]],
+        "crest_over_law": [float(v) for v in inside["crest_over_law"]],
+        "height_over_law": [float(v) for v in inside["height_over_law"]],
+        "crest_at_x_over_h": [float(v) for v in inside["crest_at_x_over_h"]],
+        "law_location": [float(v) for v in inside["law_location"]],
+        "wave_energy_share": [float(v) for v in inside["wave_energy_share"]],
+        "variants_preset_then_changed": variants,
+        "water_volume_max_departure": float(done["water_volume_max_departure"].max()) if len(done) else None,
+        "grains_kept": bool(table["particles_conserved"].fillna(False).all()),
+    }
+
+
+def impulse_plot(path: Path, table: pd.DataFrame) -> None:
+    from cfdemrun.post.plots import plt
+
+    done = table[(table["state"] == "done")]
+    if "P" in done:
+        done = done[done["P"].notna()]
+    fig, axes = plt.subplots(1, 2, figsize=(9, 3.8))
+    span = np.geomspace(0.1, 4, 60)
+    for ax, key, law, name in ((axes[0], "crest_over_h", "crest", r"$a_M / h$ (largest crest)"),
+                               (axes[1], "height_over_h", "height", r"$H_M / h$ (largest crest to trough)")):
+        curve = np.array([impulse.near_field(p)[law] for p in span])
+        ax.plot(span, curve, "k-", lw=1, label=f"Heller & Hager 2010: {'4/9' if law == 'crest' else '5/9'} P^(4/5)")
+        ax.fill_between(span, (1 - BAND) * curve, (1 + BAND) * curve, color="grey", alpha=0.2,
+                        label=f"+-{100 * BAND:.0f} % (our band)")
+        ax.axvspan(impulse.RANGE["P"][0], impulse.RANGE["P"][1], color="C2", alpha=0.05, label="the laws' range of P")
+        if len(done):
+            plain = main_points(done)
+            ax.plot(done[plain]["P"], done[plain][key], "o", color="C0", label="cfdemrun, 0.8 mm beads, 2.5 mm cells")
+            for (k, name), marker in zip(VARIANTS.items(), "s^D"):
+                if k in done:
+                    one = done[done[k].notna()]
+                    ax.plot(one["P"], one[key], marker, mfc="none", label=f"the same slide, {name}")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel(r"impulse product parameter $P = F S^{1/2} M^{1/4} \cos(6\alpha/7)^{1/2}$")
+        ax.set_ylabel(name)
+        ax.grid(alpha=0.3, which="both")
+    axes[0].legend(fontsize=6.5, loc="upper left")
+    fig.suptitle("granular slides (45 deg) into still water against the impulse product laws", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
