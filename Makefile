@@ -65,6 +65,7 @@ bench: setup
 	@$(VENV)/bin/cfdemrun bench balance
 	@$(VENV)/bin/cfdemrun bench scaling
 	@$(VENV)/bin/cfdemrun bench waves
+	@$(VENV)/bin/cfdemrun bench impulse_slides
 
 clean:
 	rm -rf runs .pytest_cache

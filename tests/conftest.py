@@ -174,6 +174,7 @@ SLOWEST_FIRST = [
     "test_dem_runs.py",          # 83
     "test_cfdem_solver.py",      # 70
     "test_regrid.py",            # 54, both cores
+    "test_slide_into_water.py",  # 50
     "test_into_water.py",        # 44, both cores
     "test_cfdem_suspension.py",  # 40
     "test_sweep.py",             # 37

@@ -158,10 +158,18 @@ def impulse_product(scene: Scene, plan: Plan, out: Path, runout: pd.DataFrame, x
                                   h0, scene.fluid.water_density)
 
     law = law_on(state)
-    seen = [r for r in gauges if "amplitude_m" in r]
+    # the gauges the grains never reach, as for A/h0: where they do, the level counts the water over and beside
+    # them, and it falls to the floor as they push the water out (bench impulse_slides, Dec 25)
+    seen = [r for r in gauges if "amplitude_m" in r and not r["grains_reached"]]
     crest = max(seen, key=lambda r: r["amplitude_m"]) if seen else None
-    measured = {"crest_over_h": crest["amplitude_m"] / h0, "at_x_over_h": (crest["x_m"] - x_entry) / h0,
-                "over_law": crest["amplitude_m"] / h0 / law.crest} if crest else None
+    measured = {"x_m": crest["x_m"], "crest_over_h": crest["amplitude_m"] / h0,
+                "at_x_over_h": (crest["x_m"] - x_entry) / h0, "over_law": crest["amplitude_m"] / h0 / law.crest,
+                "of": "the gauges the grains never reach"} if crest else None
+    heights = [r for r in seen if "height_m" in r]
+    if heights:
+        high = max(heights, key=lambda r: r["height_m"])
+        measured |= {"height_over_h": high["height_m"] / h0, "height_at_x_over_h": (high["x_m"] - x_entry) / h0,
+                     "height_over_law": high["height_m"] / h0 / law.height}
     front = {"law_at_front_arrival": law_on(state["front_arrival"]).as_dict()} if "front_arrival" in state else {}
     return {"slide_at_impact": state, "law": law.as_dict(), **front, "largest_gauge_crest": measured,
             "gauges_span_x_over_h": [(r["x_m"] - x_entry) / h0 for r in (gauges[0], gauges[-1])] if gauges else None}

@@ -1,12 +1,14 @@
 """Granular slides into still water against the impulse product laws (Heller 2007, Heller & Hager 2010):
-the preset slide_impulse over water depth, slide mass and drop height, six points that span the
-impulse product parameter P by more than 3 inside the laws' range, and one of them in 2 mm beads (the
-grain size's effect). Per point: the slide's F, S, M and P at impact (families/granular/impact.py), the
-laws' crest a_M / h, height H_M / h, location x_M / h and wave type, the largest crest and height the
-gauges saw (x / h 2 to 15 from the still-water line) and where, and the share of the slide's kinetic
-energy at impact that passes that gauge in the wave train. Results: impulse_slides.csv, .json, .png.
-Two points at a time on 1 rank each (the wall times are of shared cores), each a sweep point (its own
-hash directory, resumable).
+the preset slide_impulse over water depth, slide mass and drop height, six slides that span the
+impulse product parameter P by more than 3 inside the laws' range; and, each at one of them, 2 mm beads
+(the grain size's effect), cells of half the size (the mesh's, at two slides) and no surface tension
+(the capillary part at this small scale). Per slide: its F, S, M and P at impact
+(families/granular/impact.py), the laws' crest a_M / h, height H_M / h, location x_M / h and wave type,
+the largest crest and height of the gauges the grains never reach (at x / h 2 to 15 from the still-water
+line) and where, the largest crest before the grains of every gauge (the impact zone's), and the share of
+the slide's kinetic energy at impact that passes the largest crest's gauge in the wave train. Results:
+impulse_slides.csv, .json, .png. Two slides at a time on 1 rank each (the wall times are of shared
+cores), each a sweep point (its own hash directory, resumable).
 """
 from __future__ import annotations
 
@@ -45,7 +47,8 @@ SLIDES = (
     (0.03, 0.080, 0.025, 0.0008, 0.0025),   # the preset's depth, 2.25 times the mass
     (0.02, 0.090, 0.025, 0.0008, 0.0025),   # the preset's depth and mass, 2 cm more drop
     (0.03, 0.080, 0.025, 0.002, 0.0025),    # the heavier slide in 2 mm beads: the grain size's effect
-    (0.02, 0.060, 0.015, 0.0008, 0.00125),  # the second in cells of half the size: the mesh's effect
+    (0.02, 0.060, 0.015, 0.0008, 0.00125),  # the second and the preset in cells of half the size: the mesh's effect
+    (0.02, 0.070, 0.025, 0.0008, 0.00125),
 )
 # The preset without surface tension: the capillary part of the wave at this small scale (Weber number rho g h^2 /
 # sigma 88 at 2.5 cm of water, where Heller et al. 2008 found the scale effects negligible above 5,000)
@@ -102,32 +105,30 @@ def _wave_row(run: Path) -> dict:
         return {"impact": False}
     h0 = w["water_depth_m"]
     entry = w["gauges"][0]["x_m"] - w["gauges"][0]["distance_from_entry_m"]  # the still-water line
+    # the measured crest and height are summary.json's, of the gauges the grains never reach (waves.py); the
+    # largest crest of every gauge before the grains reach it is kept beside: the impact zone's, where the slide's
+    # front pushes the water up
+    measured = ip["largest_gauge_crest"]
     runout = pd.read_csv(run / "runout.csv")
-    seen = [g | {"X": (g["x_m"] - entry) / h0,
-                 # the grains' front had passed the gauge when its crest did: the level is over grains there
-                 "over_grains": bool(np.interp(g["crest_s"], runout["t"], runout["front_x"]) >= g["x_m"])}
-            for g in w["gauges"] if "amplitude_m" in g]
-    crest = max(seen, key=lambda g: g["amplitude_m"])
-    clear = [g for g in seen if not g["over_grains"]]
-    clear_crest = max(clear, key=lambda g: g["amplitude_m"]) if clear else None
-    heights = [g for g in seen if "height_m" in g]
-    height = max(heights, key=lambda g: g["height_m"]) if heights else None
+    arrived = [g | {"X": (g["x_m"] - entry) / h0} for g in w["gauges"] if "amplitude_m" in g]
+    crest = next(g for g in arrived if g["x_m"] == measured["x_m"])
+    near = max((g for g in arrived if np.interp(g["crest_s"], runout["t"], runout["front_x"]) < g["x_m"]),
+               key=lambda g: g["amplitude_m"])
+    seen = [g for g in arrived if not g["grains_reached"]]
     far = [g["amplitude_m"] / h0 / impulse.crest_decay(law["P"], g["X"]) for g in seen if 10 <= g["X"] <= 59]
     energy = _wave_energy(run, w, crest)
     kinetic = 0.5 * state["mass_kg"] * state["velocity_m_s"] ** 2
     front = ip.get("law_at_front_arrival") or law
     return {"F": law["F"], "S": law["S"], "M": law["M"], "P": law["P"], "outside_range": "; ".join(law["outside"]),
-            "P_at_front_arrival": front["P"], "crest_over_law_at_front_arrival": crest["amplitude_m"] / h0 / front["crest"],
-            "impact_centroid_z_over_h": state["centroid_z_m"] / h0,
+            "P_at_front_arrival": front["P"],
             "law_crest": law["crest"], "law_height": law["height"], "law_location": law["location"],
             "law_wave_type": law["wave_type"],
-            "crest_over_h": crest["amplitude_m"] / h0, "crest_at_x_over_h": crest["X"],
-            "crest_over_grains": crest["over_grains"],
-            "crest_over_law": crest["amplitude_m"] / h0 / law["crest"],
-            "clear_crest_over_law": clear_crest["amplitude_m"] / h0 / law["crest"] if clear_crest else math.nan,
-            "clear_crest_at_x_over_h": clear_crest["X"] if clear_crest else math.nan,
-            "height_over_h": height["height_m"] / h0 if height else math.nan,
-            "height_over_law": height["height_m"] / h0 / law["height"] if height else math.nan,
+            "crest_over_h": measured["crest_over_h"], "crest_at_x_over_h": measured["at_x_over_h"],
+            "crest_over_law": measured["over_law"],
+            "impact_zone_crest_over_law": near["amplitude_m"] / h0 / law["crest"], "impact_zone_crest_at_x_over_h": near["X"],
+            "gauges_reached_by_grains": sum(g["grains_reached"] for g in w["gauges"]),
+            "height_over_h": measured.get("height_over_h", math.nan),
+            "height_over_law": measured.get("height_over_law", math.nan),
             "crest_share_of_height": crest["amplitude_m"] / crest["height_m"] if "height_m" in crest else math.nan,
             "decay_over_law": float(np.mean(far)) if far else math.nan,
             "crests_over_h": " ".join(f"{g['X']:g}:{g['amplitude_m'] / h0:.3f}" for g in seen),
@@ -161,7 +162,8 @@ def _wave_energy(run: Path, w: dict, crest: dict) -> float:
     return impulse.wave_train_energy(t[inside], eta[inside], speed, fluid["water_density"], geometry["width"])
 
 
-VARIANTS = {"material.diameter": "2 mm beads", "fluid.cell": "cells of 1.25 mm", "fluid.surface_tension": "no surface tension"}
+VARIANTS = {"material.diameter": "2 mm beads", "fluid.cell": "cells of 1.25 mm",
+            "fluid.surface_tension": "no surface tension"}
 SAME_SLIDE = ("geometry.column_length", "geometry.slope_toe", "fluid.water_depth")
 
 
@@ -184,7 +186,7 @@ def _verdicts(table: pd.DataFrame) -> dict:
             twin = plain[(plain[list(SAME_SLIDE)] == r[list(SAME_SLIDE)]).all(axis=1)]
             if len(twin):
                 t = twin.iloc[0]
-                variants[name] = {c: [float(t[c]), float(r[c])] for c in
+                variants[f"{name}, h {1e3 * r['fluid.water_depth']:.0f} mm"] = {c: [float(t[c]), float(r[c])] for c in
                                   ("P", "crest_over_h", "crest_over_law", "height_over_law", "crest_at_x_over_h")}
     return {
         "points": int(len(plain)), "inside_range": int(len(inside)),
@@ -212,8 +214,8 @@ def impulse_plot(path: Path, table: pd.DataFrame) -> None:
         done = done[done["P"].notna()]
     fig, axes = plt.subplots(1, 2, figsize=(9, 3.8))
     span = np.geomspace(0.1, 4, 60)
-    for ax, key, law, name in ((axes[0], "crest_over_h", "crest", r"$a_M / h$ (largest crest)"),
-                               (axes[1], "height_over_h", "height", r"$H_M / h$ (largest crest to trough)")):
+    for ax, key, law, ylabel in ((axes[0], "crest_over_h", "crest", r"$a_M / h$ (largest crest)"),
+                                 (axes[1], "height_over_h", "height", r"$H_M / h$ (largest crest to trough)")):
         curve = np.array([impulse.near_field(p)[law] for p in span])
         ax.plot(span, curve, "k-", lw=1, label=f"Heller & Hager 2010: {'4/9' if law == 'crest' else '5/9'} P^(4/5)")
         ax.fill_between(span, (1 - BAND) * curve, (1 + BAND) * curve, color="grey", alpha=0.2,
@@ -222,16 +224,16 @@ def impulse_plot(path: Path, table: pd.DataFrame) -> None:
         if len(done):
             plain = main_points(done)
             ax.plot(done[plain]["P"], done[plain][key], "o", color="C0", label="cfdemrun, 0.8 mm beads, 2.5 mm cells")
-            for (k, name), marker in zip(VARIANTS.items(), "s^D"):
+            for (k, variant), marker in zip(VARIANTS.items(), "s^D"):
                 if k in done:
                     one = done[done[k].notna()]
-                    ax.plot(one["P"], one[key], marker, mfc="none", label=f"the same slide, {name}")
+                    ax.plot(one["P"], one[key], marker, mfc="none", label=f"the same slide, {variant}")
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel(r"impulse product parameter $P = F S^{1/2} M^{1/4} \cos(6\alpha/7)^{1/2}$")
-        ax.set_ylabel(name)
+        ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3, which="both")
-    axes[0].legend(fontsize=6.5, loc="upper left")
+    axes[0].legend(fontsize=6.5, loc="lower right")
     fig.suptitle("granular slides (45 deg) into still water against the impulse product laws", fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
