@@ -248,7 +248,7 @@ def test_a_slide_into_water_prints_the_impulse_product_laws_or_why_they_were_not
            "largest_gauge_crest": {"crest_over_h": 0.344, "at_x_over_h": 4.42, "over_law": 0.868}}
     lines = wave_lines(waves | {"impulse_product": hit})
     assert lines[1] == ("impulse product (Heller 2007): P 0.87, a_M/h 0.40 at x_M/h 5.1, cnoidal or solitary; "
-                        "the gauges' largest crest 0.34 at x/h 4.4")
+                        "the largest crest beyond the grains 0.34 at x/h 4.4")
     missed = {"impact": None, "why": "the front never reached the water at x = 0.035 m"}
     assert wave_lines(waves | {"impulse_product": missed})[1] == ("impulse product: not evaluated, the front never "
                                                                  "reached the water at x = 0.035 m")

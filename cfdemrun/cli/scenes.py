@@ -81,8 +81,8 @@ def wave_lines(w: dict) -> list[str]:
         law, seen = ip["law"], ip["largest_gauge_crest"]
         lines.append(f"impulse product (Heller 2007): P {law['P']:.2f}, a_M/h {law['crest']:.2f} at x_M/h "
                      f"{law['location']:.1f}, {law['wave_type']}"
-                     + (f"; the gauges' largest crest {seen['crest_over_h']:.2f} at x/h {seen['at_x_over_h']:.1f}"
-                        if seen else "")
+                     + (f"; the largest crest beyond the grains {seen['crest_over_h']:.2f} at x/h "
+                        f"{seen['at_x_over_h']:.1f}" if seen else "")
                      + (f"; outside the laws' range: {', '.join(law['outside'])}" if law["outside"] else ""))
     elif ip:
         lines.append(f"impulse product: not evaluated, {ip['why']}")

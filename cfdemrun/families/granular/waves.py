@@ -141,8 +141,8 @@ def impulse_product(scene: Scene, plan: Plan, out: Path, runout: pd.DataFrame, x
                     gauges: list[dict]) -> dict:
     """The slide's state at impact (impact.py: as its centroid comes down to the still-water level), the
     impulse product laws on it (post/impulse.py) and on the state at the front's arrival, and the largest
-    leading crest the gauges saw beside the law's a_M; the laws' x is from the still-water line on the
-    incline. The front is the runout table's, read from the same front dumps."""
+    leading crest and height of the gauges the grains never reach beside the law's; the laws' x is from the
+    still-water line on the incline. The front is the runout table's, read from the same front dumps."""
     g, m, h0 = scene.geometry, scene.material, scene.fluid.water_depth
     paths = frames(out / "front")
     front_at = dict(zip(np.round(runout["t"].to_numpy() / plan.timestep).astype(int), runout["front_x"]))

@@ -1,7 +1,8 @@
 """Granular slides into still water against the impulse product laws of Heller 2007 and Heller & Hager
 2010 (--full only): the largest crest and wave height at each slide inside the laws' range, the span of P,
-where the largest crest stands and the wave's type (studies/bench/impulse_slides.py: 8 small slides,
-about 30 min on 2 cores)."""
+where the largest crest stands and the wave's type (studies/bench/impulse_slides.py: six small slides and
+four variants of them, about 20 min on 2 cores). The variants (grain, cell, surface tension) are reported
+in docs/physics.md, not checked here."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -37,7 +38,7 @@ def _label(r) -> str:
 
 def impulse_slide(out: Path, quick: bool) -> list[Check]:
     table, info = bench_impulse_slides(out)
-    done = table[(table["state"] == "done") & main_points(table)]  # the grain, cell and liquid variants: docs only
+    done = table[(table["state"] == "done") & main_points(table)]
     checks = [Check(CASE, "P of the slides in the laws' range, largest / smallest", info["P_span"] or 0.0, MIN_P_SPAN,
                     MIN_P_SPAN, float("inf"), "-", "the issue's span (a factor of 3 at least)", FIGURE)]
     for _, r in done.iterrows():
