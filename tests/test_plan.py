@@ -101,3 +101,18 @@ def test_the_plan_names_the_rolling_resistance_model_the_engine_is_given(tmp_pat
         assert ("coefficientRollingViscousDamping peratomtypepair 3 0.3 " in text) == (model == "epsd")
     off = make_plan(collapse("material.rolling_friction=0"), 1)
     assert dict(off.rows())["contact"].endswith("rolling resistance none")
+
+
+def test_a_settling_too_short_for_the_fill_to_land_is_refused_with_the_time_it_needs():
+    from cfdemrun.errors import SceneError
+
+    # the collapse into water at twice its size (Dec 25): settled 0.2 s, the column stood 0.159 m of 0.2, loose
+    twice = ["geometry.column_length=0.1", "geometry.column_height=0.2", "geometry.tank_length=1.5",
+             "fluid.water_x=[0.1,1.5]", "fluid.water_depth=0.05", "fluid.tank_height=0.24",
+             "fluid.gauges_x=[0.44,0.54,0.64]"]
+    scene = build_scene(apply_sets(load_preset("collapse_into_water"), twice))
+    with pytest.raises(SceneError) as refused:
+        make_plan(scene, 2)
+    assert [p.split(" (allowed")[1] for p in refused.value.problems
+            if p.startswith("numerics.settle_time: 0.2 s ends before")] == [" >= 0.246 s)"]
+    make_plan(build_scene(apply_sets(load_preset("collapse_into_water"), twice + ["numerics.settle_time=0.3"])), 2)

@@ -27,6 +27,13 @@ BYTES_PER_PARTICLE = 2500
 # settling fall): the stress map lost grains at 2.31 and was stable at 2.44.
 MIN_STEPS_PER_CONTACT = 2.4
 RELAX_TIME = 0.02  # s of settling after the top is trimmed flat
+# The settling must last at least this share of the time the top of the loose fill takes to fall to the
+# mass's top (a free fall), or the grains still in the air are trimmed off and the column stands short and
+# loose. Measured on the collapse into water at twice its size (10 x 20 cm, 2 mm beads, its fill's top 35 cm
+# above the column's, a 0.267 s fall; Dec 25): settle_time 0.2 s (0.75 of it) left the column 0.159 m high
+# and its interior packed to 0.49, 0.24 s (0.90) 0.195 m and 0.60, 0.3 s (1.12) 0.202 m and 0.62; the
+# preset's column (1.04) settled to 0.63 and the quick validation's small one (0.94) to 0.62.
+MIN_SETTLE_OVER_LANDING = 0.92
 # Diameters between the raised gate's lower edge and the column top: the gate stops there
 # and stays (LIGGGHTS loses a mesh wall that is re-created mid-run, so it is never removed).
 GATE_CLEARANCE = 5
@@ -560,7 +567,7 @@ def check_scene(scene: Scene, nranks: int) -> None:
         if scene.slide_mass_height < 4 * d:
             problems.append("geometry.column_length: the mass must be at least 4 diameters high")
     if not problems:
-        problems += _collision_resolution(scene, t_r) + _fits_the_machine(scene)
+        problems += _collision_resolution(scene, t_r) + _settles_in_time(scene) + _fits_the_machine(scene)
     if problems:
         raise SceneError(problems)
 
@@ -580,6 +587,18 @@ def _fits_the_machine(scene: Scene) -> list[str]:
     return [f"material.diameter: {scene.material.diameter:.3g} m needs {inserted:.3g} particles "
             f"({inserted * BYTES_PER_PARTICLE / 1e6:.3g} MB); {limit:.3g} fit in half of this machine's "
             f"{machine.memory_mb() / 1e3:.0f} GB (material.diameter >= {d_min:.2g} m for this geometry)"]
+
+
+def _settles_in_time(scene: Scene) -> list[str]:
+    """The settling lasts long enough for the top of the loose fill to land on the mass (MIN_SETTLE_OVER_LANDING)."""
+    fall = insertion(scene)[2] - _mass_box(scene)[1][1]
+    landing = math.sqrt(2 * max(fall, 0.0) / physics.G)
+    settle = scene.numerics.settle_time
+    if settle >= MIN_SETTLE_OVER_LANDING * landing:
+        return []
+    return [f"numerics.settle_time: {settle:.3g} s ends before the top of the loose fill, {fall:.3g} m above the "
+            f"mass, has fallen onto it ({landing:.3g} s); the grains still in the air would be trimmed off, the "
+            f"column left short and loose (allowed >= {MIN_SETTLE_OVER_LANDING * landing:.3g} s)"]
 
 
 def _collision_resolution(scene: Scene, t_r: float) -> list[str]:
