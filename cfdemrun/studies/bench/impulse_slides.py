@@ -35,7 +35,6 @@ BAND = 0.30
 GAUGES_X_OVER_H = (2, 3, 4.5, 6, 8, 10, 12.5, 15)
 # s: the slide's drop to the water, then 21 sqrt(h / g) for the leading crest to pass the gauge at 15 h
 IMPACT_S, PASS_SQRT_H_G = 0.1, 21.0
-LABEL_KEYS = ("geometry.column_length", "geometry.slope_toe", "fluid.water_depth", "material.diameter")
 
 # (triangle base = mass height L, incline toe = the top of the mass, still-water depth h, grain diameter, fluid
 # cell); the foot of the mass lies L + its drop above the floor. The third is the preset.
@@ -53,6 +52,10 @@ SLIDES = (
 # The preset without surface tension: the capillary part of the wave at this small scale (Weber number rho g h^2 /
 # sigma 88 at 2.5 cm of water, where Heller et al. 2008 found the scale effects negligible above 5,000)
 NO_CAPILLARY = (SLIDES[2], {"fluid.surface_tension": 0.0})
+# what each variant changes, and the fields that make it the same slide as one of the six
+VARIANTS = {"material.diameter": "2 mm beads", "fluid.cell": "cells of 1.25 mm",
+            "fluid.surface_tension": "no surface tension"}
+SAME_SLIDE = ("geometry.column_length", "geometry.slope_toe", "fluid.water_depth")
 
 
 def point(length: float, toe: float, depth: float, diameter: float, cell: float) -> dict:
@@ -160,11 +163,6 @@ def _wave_energy(run: Path, w: dict, crest: dict) -> float:
     inside = (t >= crest["arrival_s"]) & (t <= crest["arrival_s"] + 2 * (geometry["tank_length"] - crest["x_m"])
                                           / math.sqrt(G * w["water_depth_m"]))
     return impulse.wave_train_energy(t[inside], eta[inside], speed, fluid["water_density"], geometry["width"])
-
-
-VARIANTS = {"material.diameter": "2 mm beads", "fluid.cell": "cells of 1.25 mm",
-            "fluid.surface_tension": "no surface tension"}
-SAME_SLIDE = ("geometry.column_length", "geometry.slope_toe", "fluid.water_depth")
 
 
 def main_points(table: pd.DataFrame) -> pd.Series:
