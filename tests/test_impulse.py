@@ -145,20 +145,21 @@ def test_the_leading_wave_s_height_runs_from_its_crest_to_the_trough_behind_it()
 
 def test_the_bench_s_slides_are_accepted_with_gauges_from_2_to_15_depths_past_the_still_water_line():
     from cfdemrun.families.granular.scene import load_preset
-    from cfdemrun.studies.bench.impulse_slides import GAUGES_X_OVER_H, SLIDES, point
+    from cfdemrun.studies.bench.impulse_slides import COARSE, GAUGES_X_OVER_H, PRESET, SLIDES, point, runs
     from cfdemrun.studies.sweep import resolve
 
-    points = resolve(load_preset("slide_impulse"), [point(*s) for s in SLIDES], 1)
-    assert [p.problems for p in points] == [[]] * len(SLIDES)
-    for p, (length, toe, depth, *_) in zip(points, SLIDES):
+    points = resolve(load_preset("slide_impulse"), runs(), 1)
+    assert [p.problems for p in points] == [[]] * len(points)
+    for p in points:
+        entry, depth = p.scene.geometry.slope_toe - p.scene.fluid.water_depth, p.scene.fluid.water_depth
         gauges = p.scene.fluid.gauges_x
-        assert [round((x - (toe - depth)) / depth, 6) for x in gauges] == list(GAUGES_X_OVER_H)
+        assert [round((x - entry) / depth, 6) for x in gauges] == list(GAUGES_X_OVER_H)
         assert p.scene.geometry.tank_length > gauges[-1] + 2 * depth
-    # the preset is the bench's third point, as its file says
-    preset = load_preset("slide_impulse")
-    assert point(*SLIDES[2]) == point(*SLIDES[2]) | {k: v for k, v in [
-        ("geometry.tank_length", preset["geometry"]["tank_length"]), ("fluid.tank_height", preset["fluid"]["tank_height"]),
-        ("fluid.gauges_x", preset["fluid"]["gauges_x"]), ("end_T", preset["end_T"])]}
+    # the preset is the bench's third slide on the coarse cells, as its file says
+    preset, coarse = load_preset("slide_impulse"), point(*SLIDES[PRESET], 0.0008, COARSE)
+    assert "fluid.cell" not in coarse and preset["fluid"]["cell"] == COARSE
+    assert [coarse[k] for k in ("geometry.tank_length", "fluid.tank_height", "fluid.gauges_x", "end_T")] == [
+        preset["geometry"]["tank_length"], preset["fluid"]["tank_height"], preset["fluid"]["gauges_x"], preset["end_T"]]
 
 
 def test_the_impact_is_taken_as_the_centroid_reaches_the_still_water_level_the_front_s_arrival_kept_beside():

@@ -36,26 +36,33 @@ GAUGES_X_OVER_H = (2, 3, 4.5, 6, 8, 10, 12.5, 15)
 # s: the slide's drop to the water, then 21 sqrt(h / g) for the leading crest to pass the gauge at 15 h
 IMPACT_S, PASS_SQRT_H_G = 0.1, 21.0
 
-# (triangle base = mass height L, incline toe = the top of the mass, still-water depth h, grain diameter, fluid
-# cell); the foot of the mass lies L + its drop above the floor. The third is the preset.
+# (triangle base = mass height L, incline toe = the top of the mass, still-water depth h): the foot of the mass
+# lies L + its drop above the floor
 SLIDES = (
-    (0.02, 0.055, 0.010, 0.0008, 0.0025),   # shallow: the largest P
-    (0.02, 0.060, 0.015, 0.0008, 0.0025),
-    (0.02, 0.070, 0.025, 0.0008, 0.0025),   # slide_impulse
-    (0.02, 0.080, 0.035, 0.0008, 0.0025),   # deep: the smallest P
-    (0.03, 0.080, 0.025, 0.0008, 0.0025),   # the preset's depth, 2.25 times the mass
-    (0.02, 0.090, 0.025, 0.0008, 0.0025),   # the preset's depth and mass, 2 cm more drop
-    (0.03, 0.080, 0.025, 0.002, 0.0025),    # the heavier slide in 2 mm beads: the grain size's effect
-    (0.02, 0.060, 0.015, 0.0008, 0.00125),  # the second and the preset in cells of half the size: the mesh's effect
-    (0.02, 0.070, 0.025, 0.0008, 0.00125),
+    (0.02, 0.055, 0.010),   # shallow: the largest P
+    (0.02, 0.060, 0.015),
+    (0.02, 0.070, 0.025),   # slide_impulse
+    (0.02, 0.080, 0.035),   # deep: the smallest P
+    (0.03, 0.080, 0.025),   # the preset's depth, 2.25 times the mass
+    (0.02, 0.090, 0.025),   # the preset's depth and mass, 2 cm more drop
 )
-# The preset without surface tension: the capillary part of the wave at this small scale (Weber number rho g h^2 /
-# sigma 88 at 2.5 cm of water, where Heller et al. 2008 found the scale effects negligible above 5,000)
-NO_CAPILLARY = (SLIDES[2], {"fluid.surface_tension": 0.0})
-# what each variant changes, and the fields that make it the same slide as one of the six
-VARIANTS = {"material.diameter": "2 mm beads", "fluid.cell": "cells of 1.25 mm",
-            "fluid.surface_tension": "no surface tension"}
-SAME_SLIDE = ("geometry.column_length", "geometry.slope_toe", "fluid.water_depth")
+PRESET, HEAVY = 2, 4
+# m: the cells of the checks, and the preset's, twice as large. Halving the preset's cells raised its crest by 19 %
+# and the second slide's by 11 % (Dec 25); cells under the grains' 0.8 mm are refused by the void fraction model
+FINE, COARSE = 0.00125, 0.0025
+# what each run other than the checks' changes, and the fields that make it the same slide
+VARIANTS = {"material.diameter": "2 mm beads", "fluid.surface_tension": "no surface tension"}
+SAME_SLIDE = ["geometry.column_length", "geometry.slope_toe", "fluid.water_depth"]
+
+
+def runs() -> list[dict]:
+    """The six slides on the fine cells (the checks) and on the preset's (the mesh's effect); on the preset's
+    cells also the heavier slide in 2 mm beads (the grain size's effect) and the preset without surface
+    tension (the capillary part of the wave at this small scale: Weber number rho g h^2 / sigma 88 at 2.5 cm
+    of water, where Heller et al. 2008 found the scale effects negligible above 5,000)."""
+    return ([point(*s, 0.0008, FINE) for s in SLIDES] + [point(*s, 0.0008, COARSE) for s in SLIDES]
+            + [point(*SLIDES[HEAVY], 0.002, COARSE),
+               point(*SLIDES[PRESET], 0.0008, COARSE) | {"fluid.surface_tension": 0.0}])
 
 
 def point(length: float, toe: float, depth: float, diameter: float, cell: float) -> dict:
@@ -67,7 +74,7 @@ def point(length: float, toe: float, depth: float, diameter: float, cell: float)
               "fluid.tank_height": round(toe + 0.01, 6),
               "fluid.gauges_x": [round(entry + k * depth, 6) for k in GAUGES_X_OVER_H],
               "end_T": float(math.ceil((IMPACT_S + PASS_SQRT_H_G * math.sqrt(depth / G)) / math.sqrt(length / G)))}
-    if cell != 0.0025:
+    if cell != COARSE:  # the preset's
         params["fluid.cell"] = cell
     if diameter != 0.0008:
         # the slab 3 grains wide, the kernel as wide in metres as the 0.8 mm beads' 4.5 d, and the void fraction
@@ -82,7 +89,7 @@ def point(length: float, toe: float, depth: float, diameter: float, cell: float)
 def bench_impulse_slides(out: Path, jobs: int = 2, echo=print) -> tuple[pd.DataFrame, dict]:
     base = load_preset("slide_impulse") | {"outputs": {**load_preset("slide_impulse")["outputs"], "vtk": False,
                                                         "profiles_T": []}}
-    points = resolve(base, [point(*s) for s in SLIDES] + [point(*NO_CAPILLARY[0]) | NO_CAPILLARY[1]], 1)
+    points = resolve(base, runs(), 1)
     refuse_bad(points)
     out.mkdir(parents=True, exist_ok=True)
     statuses = run_points(points, out, 1, jobs, echo)
@@ -165,27 +172,37 @@ def _wave_energy(run: Path, w: dict, crest: dict) -> float:
     return impulse.wave_train_energy(t[inside], eta[inside], speed, fluid["water_density"], geometry["width"])
 
 
+def variant(r) -> str:
+    """What a run changes against the checks' slides: '' (none), 'cells of 2.5 mm' or a VARIANTS name."""
+    for key, name in VARIANTS.items():
+        if key in r and pd.notna(r[key]):
+            return name
+    return "" if "fluid.cell" in r and r["fluid.cell"] == FINE else f"cells of {1e3 * COARSE:g} mm"
+
+
 def main_points(table: pd.DataFrame) -> pd.Series:
-    """The slides in the preset's beads, cells and liquid (the others each change one of them at one slide)."""
-    plain = pd.Series(True, index=table.index)
-    for key in VARIANTS:
-        if key in table:
-            plain &= table[key].isna()
-    return plain
+    """The slides of the checks: 0.8 mm beads in water on the fine cells."""
+    return table.apply(variant, axis=1) == "" if len(table) else pd.Series(dtype=bool)
 
 
 def _verdicts(table: pd.DataFrame) -> dict:
     done = table[(table["state"] == "done") & table["P"].notna()] if "P" in table else table.iloc[0:0]
-    plain = done[main_points(done)]
+    kinds = done.apply(variant, axis=1) if len(done) else pd.Series(dtype=str)
+    plain = done[kinds == ""]
     inside = plain[plain["outside_range"].fillna("") == ""]
-    variants = {}
-    for key, name in VARIANTS.items():
-        for _, r in done[done[key].notna()].iterrows() if key in done else ():
-            twin = plain[(plain[list(SAME_SLIDE)] == r[list(SAME_SLIDE)]).all(axis=1)]
-            if len(twin):
-                t = twin.iloc[0]
-                variants[f"{name}, h {1e3 * r['fluid.water_depth']:.0f} mm"] = {c: [float(t[c]), float(r[c])] for c in
-                                  ("P", "crest_over_h", "crest_over_law", "height_over_law", "crest_at_x_over_h")}
+    coarse = done[kinds == f"cells of {1e3 * COARSE:g} mm"]
+    variants = []
+    for (_, r), kind in zip(done.iterrows(), kinds):
+        if kind == "":
+            continue
+        against = plain if kind.startswith("cells") else coarse  # the fine cells' slide, or the same on the preset's
+        twin = against[(against[SAME_SLIDE] == r[SAME_SLIDE]).all(axis=1)]
+        if len(twin):
+            t = twin.iloc[0]
+            variants.append({"change": kind, "h_m": float(r["fluid.water_depth"]), "L_m": float(r["geometry.column_length"]),
+                             "toe_m": float(r["geometry.slope_toe"])}
+                            | {c: [float(t[c]), float(r[c])] for c in
+                               ("P", "crest_over_h", "crest_over_law", "height_over_h", "height_over_law")})
     return {
         "points": int(len(plain)), "inside_range": int(len(inside)),
         "P_span": float(inside["P"].max() / inside["P"].min()) if len(inside) > 1 else None,
@@ -198,7 +215,7 @@ def _verdicts(table: pd.DataFrame) -> dict:
         "crest_at_x_over_h": [float(v) for v in inside["crest_at_x_over_h"]],
         "law_location": [float(v) for v in inside["law_location"]],
         "wave_energy_share": [float(v) for v in inside["wave_energy_share"]],
-        "variants_preset_then_changed": variants,
+        "variants_checked_then_changed": variants,
         "water_volume_max_departure": float(done["water_volume_max_departure"].max()) if len(done) else None,
         "grains_kept": bool(table["particles_conserved"].fillna(False).all()),
     }
@@ -220,12 +237,14 @@ def impulse_plot(path: Path, table: pd.DataFrame) -> None:
                         label=f"+-{100 * BAND:.0f} % (our band)")
         ax.axvspan(impulse.RANGE["P"][0], impulse.RANGE["P"][1], color="C2", alpha=0.05, label="the laws' range of P")
         if len(done):
-            plain = main_points(done)
-            ax.plot(done[plain]["P"], done[plain][key], "o", color="C0", label="cfdemrun, 0.8 mm beads, 2.5 mm cells")
-            for (k, variant), marker in zip(VARIANTS.items(), "s^D"):
-                if k in done:
-                    one = done[done[k].notna()]
-                    ax.plot(one["P"], one[key], marker, mfc="none", label=f"the same slide, {variant}")
+            kinds = done.apply(variant, axis=1)
+            for kind, (marker, fill) in {"": ("o", None), f"cells of {1e3 * COARSE:g} mm": ("o", "none"),
+                                         "2 mm beads": ("s", "none"), "no surface tension": ("D", "none")}.items():
+                one = done[kinds == kind]
+                ax.plot(one["P"], one[key], marker, mfc=fill, color="C0" if kind == "" else None,
+                        label=f"cfdemrun, 0.8 mm beads, {1e3 * FINE:g} mm cells" if kind == ""
+                        else f"the same slides, {kind}" + (f" ({1e3 * COARSE:g} mm cells)" if kind in VARIANTS.values()
+                                                           else ""))
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel(r"impulse product parameter $P = F S^{1/2} M^{1/4} \cos(6\alpha/7)^{1/2}$")

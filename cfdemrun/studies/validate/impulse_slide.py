@@ -33,7 +33,7 @@ def measured_wave_type(crest_over_h: float, crest_share_of_height: float) -> str
 def _label(r) -> str:
     """'h 25 mm, mass 2 cm, toe 7 cm (P 0.46)'."""
     return (f"h {1e3 * r['fluid.water_depth']:.0f} mm, mass {1e2 * r['geometry.column_length']:.0f} cm, "
-            f"toe {1e2 * r['geometry.slope_toe']:.0f} cm (P {r['P']:.2f})")
+            f"toe {1e2 * r['geometry.slope_toe']:.3g} cm (P {r['P']:.2f})")
 
 
 def impulse_slide(out: Path, quick: bool) -> list[Check]:
