@@ -1,8 +1,8 @@
 """Granular slides into still water against the impulse product laws of Heller 2007 and Heller & Hager
 2010 (--full only): the largest crest and wave height at each slide inside the laws' range, the span of P,
-where the largest crest stands and the wave's type (studies/bench/impulse_slides.py: six small slides and
-four variants of them, about 20 min on 2 cores). The variants (grain, cell, surface tension) are reported
-in docs/physics.md, not checked here."""
+where the largest crest stands and the wave's type, on the six small slides of studies/bench/impulse_slides.py
+on cells of 1.25 mm (with its other eight runs, about 40 min on 2 cores). The other runs (the preset's
+2.5 mm cells, 2 mm beads, no surface tension) are reported in docs/physics.md, not checked here."""
 from __future__ import annotations
 
 from pathlib import Path

@@ -24,7 +24,8 @@ numerics:
 fluid:
   water_depth: 0.025       # meets the incline at x = 0.045 m
   tank_height: 0.08        # 1 cm over the mass's top
-  cell: 0.0025             # 10 cells per depth, 3-4 per crest (a_M = 0.3 h by the law here)
+  cell: 0.0025             # 10 cells per depth, 3 per crest: 2 minutes on 1 core; cells of 1.25 mm (the bench's
+                           # checks) raise the crest by 19 % and take 3-4 times as long
   pressure_tolerance: 1.0e-7
   averaging_length: 4.5
   coupling_interval: 10
