@@ -250,7 +250,7 @@ def impulse_plot(path: Path, table: pd.DataFrame) -> None:
         ax.set_xlabel(r"impulse product parameter $P = F S^{1/2} M^{1/4} \cos(6\alpha/7)^{1/2}$")
         ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3, which="both")
-    axes[0].legend(fontsize=6.5, loc="lower right")
+    axes[0].legend(fontsize=6, loc="upper left")
     fig.suptitle("granular slides (45 deg) into still water against the impulse product laws", fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
