@@ -122,7 +122,7 @@ def collapse(submerged, into_water, opts):
 @into_water_option
 @click.option("--impulse", is_flag=True,
               help="with --into-water: a small slide that enters inside the impulse product laws' range "
-                   "(preset slide_impulse: P about 0.6, gauges to 15 depths)")
+                   "(preset slide_impulse: P about 0.5, gauges to 15 depths)")
 @common_options
 def slide(submerged, into_water, impulse, opts):
     """Granular slide down a 45 degree incline: dry (2.4.2, DEM only), --submerged (4.4.3, CFD-DEM) or

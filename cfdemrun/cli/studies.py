@@ -161,9 +161,9 @@ def bench(scene, of, full_size, out, tolerance, jobs):
     2 ranks;
     waves: the column collapsing into water over 4 water depths (spanning the front Froude number) and
     lighter grains, the leading wave's A/h0 against the piston law, and the column dry (2 ranks);
-    impulse_slides: slides into water over depth, mass and drop (P 0.3-2, in the laws' range) and one in
-    2 mm beads, the largest crest and height at gauges to 15 depths against Heller & Hager's laws (1 rank,
-    2 at a time);
+    impulse_slides: six slides into water over depth, mass and drop (P 0.3-1.7, in the laws' range) on
+    cells of 1.25 and 2.5 mm, one in 2 mm beads and one without surface tension: the largest crest and
+    height at gauges to 15 depths against Heller & Hager's laws (1 rank, 2 at a time);
     loose_dense_viscosity: validate's loose and dense columns at 1, 10, 20 and 50 mPa s, 2 seeds each
     (1 rank, 2 at a time), the loose / dense runout ratio and the pore pressures against the regime;
     dem_step: the small dry collapse, dry slide and submerged collapse to rest in the cdt and epsd rolling

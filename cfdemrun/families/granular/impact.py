@@ -6,8 +6,8 @@ The instant is VAW 254's (Eq. 3.5 in shared/refdata/impulse_wave_laws.csv): its 
 the centroid's drop to the still-water line, so v_s is the centroid's velocity as the centroid itself
 reaches the water. The state at the front's arrival (the first dump in which the front of the connected
 mass, the runout table's, has reached the still-water line) is kept beside it: a slide released just
-above the water is still accelerating then, and its centroid entered 20-30 % faster (the bench
-impulse_slides, Dec 25). The velocity is the centroid's central difference over the dumps on either
+above the water is still piling up at it then, and at its centroid's instant it was 3-86 % thicker and
+its P 9-28 % larger (five of the six slides of the bench impulse_slides, Dec 25). The velocity is the centroid's central difference over the dumps on either
 side, the thickness the largest over the slide, each bin of BIN_DIAMETERS along the incline taking its
 highest grain's top. Heller (2007) measured v_s and s at impact; where along the slide he read the
 thickness could not be checked here (only the laws were read).
