@@ -1,9 +1,9 @@
 # A granular slide into still water inside the range of the impulse product laws (Heller 2007, Heller &
-# Hager 2010: shared/refdata/impulse_wave_laws.csv), the point of `cfdemrun bench impulse_slides` in the
-# middle of its P: a 2 cm triangle of the thesis's 0.8 mm glass beads on its 45 degree incline, the
+# Hager 2010: shared/refdata/impulse_wave_laws.csv), the third slide of `cfdemrun bench impulse_slides`, in
+# the middle of its P: a 2 cm triangle of the thesis's 0.8 mm glass beads on its 45 degree incline, the
 # mass's foot 2.5 cm above 2.5 cm of still water, dry above it, air over all; coupled CFD-DEM
 # (cfdemSolverVOF). slide_into_water (Pilvar et al.'s transitional slide) enters at F 0.66, below the
-# laws' F >= 0.86: this one falls twice its depth before the water and enters at about F 1.1.
+# laws' F >= 0.86: this one drops as far as the water is deep before it and enters at F 1.13 (P 0.51).
 name: slide_impulse
 geometry:
   kind: slide
