@@ -75,7 +75,7 @@ def test_quick_validation_passes_every_case_and_writes_the_report(quick_out, one
     assert contact.loc["restitution", "measured"] == pytest.approx(0.9, rel=0.03)
     report = (quick_out / "report.md").read_text()
     assert f"{len(table)} of {len(table)} checks pass" in report and "commit" in report
-    assert ("run by --full only: dry_slide, heap_at_rest, fluidisation, dambreak_lobovsky, submerged_collapse, submerged_slide, impulse_slide" in report
+    assert ("run by --full only: dry_slide, heap_at_rest, fluidisation, dambreak_lobovsky, submerged_collapse, submerged_slide, static_bed, loose_dense, impulse_slide" in report
             and "hindered_settling: PASS (4/4)" in report)
     assert "still_water: PASS (3/3)" in report
     for figure in table["figure"].dropna():
