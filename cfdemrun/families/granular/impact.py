@@ -14,6 +14,7 @@ thickness could not be checked here (only the laws were read).
 """
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 
@@ -38,7 +39,7 @@ def slide_at_impact(times: np.ndarray, fronts: np.ndarray, frame: Callable[[int]
     if not reached.size:
         return {"impact": None, "why": f"the front never reached the water at x = {x_water:.4g} m"}
     first = int(reached[0])
-    read = _Frames(frame)
+    read = functools.cache(frame)  # each dump read once
     i = first
     if z_water is not None:
         while i < len(times) and read(i)["z"].mean() > z_water:
@@ -55,19 +56,7 @@ def slide_at_impact(times: np.ndarray, fronts: np.ndarray, frame: Callable[[int]
     return state
 
 
-class _Frames:
-    """frame(i), each read once."""
-
-    def __init__(self, frame: Callable[[int], dict]):
-        self.frame, self.cache = frame, {}
-
-    def __call__(self, i: int) -> dict:
-        if i not in self.cache:
-            self.cache[i] = self.frame(i)
-        return self.cache[i]
-
-
-def _state(times: np.ndarray, read: _Frames, i: int, diameter: float, density: float, slope_deg: float,
+def _state(times: np.ndarray, read: Callable[[int], dict], i: int, diameter: float, density: float, slope_deg: float,
            slide_top: float, toe: float) -> dict:
     """The slide at dump i: the centroid velocity over the dumps on either side, thickness and mass."""
     before, frame_i, after = read(i - 1), read(i), read(i + 1)

@@ -109,24 +109,27 @@ def _wave_row(run: Path) -> dict:
         return {}
     s = json.loads(summary_file.read_text())
     w = s.get("waves") or {}
-    ip = _impulse_product_again(run, w)
+    # read again with today's definition of the impact (impact.py), whenever the run was made
+    scene = build_scene(yaml.safe_load((run / "scene.yaml").read_text()))
+    plan = make_plan(scene, 1)
+    runout = pd.read_csv(run / "runout.csv")
+    entry = water_edge(scene, plan)  # the still-water line
+    ip = impulse_product(scene, plan, run, runout, entry, w["gauges"])
     law, state = ip.get("law"), ip.get("slide_at_impact")
     if not law or not state:
         return {"impact": False}
     h0 = w["water_depth_m"]
-    entry = w["gauges"][0]["x_m"] - w["gauges"][0]["distance_from_entry_m"]  # the still-water line
     # the measured crest and height are summary.json's, of the gauges the grains never reach (waves.py); the
     # largest crest of every gauge before the grains reach it is kept beside: the impact zone's, where the slide's
     # front pushes the water up
     measured = ip["largest_gauge_crest"]
-    runout = pd.read_csv(run / "runout.csv")
     arrived = [g | {"X": (g["x_m"] - entry) / h0} for g in w["gauges"] if "amplitude_m" in g]
     crest = next(g for g in arrived if g["x_m"] == measured["x_m"])
     near = max((g for g in arrived if np.interp(g["crest_s"], runout["t"], runout["front_x"]) < g["x_m"]),
                key=lambda g: g["amplitude_m"])
     seen = [g for g in arrived if not g["grains_reached"]]
     far = [g["amplitude_m"] / h0 / impulse.crest_decay(law["P"], g["X"]) for g in seen if 10 <= g["X"] <= 59]
-    energy = _wave_energy(run, w, crest)
+    energy = _wave_energy(run, w, crest, scene)
     kinetic = 0.5 * state["mass_kg"] * state["velocity_m_s"] ** 2
     front = ip.get("law_at_front_arrival") or law
     return {"F": law["F"], "S": law["S"], "M": law["M"], "P": law["P"], "outside_range": "; ".join(law["outside"]),
@@ -148,28 +151,19 @@ def _wave_row(run: Path) -> dict:
             "water_volume_max_departure": ((s.get("fluid") or {}).get("water_volume") or {}).get("max_relative_departure")}
 
 
-def _impulse_product_again(run: Path, w: dict) -> dict:
-    """The impulse product of a finished run from its dumps, so that every point is read with today's
-    definition of the impact (impact.py), whenever it ran."""
-    scene = build_scene(yaml.safe_load((run / "scene.yaml").read_text()))
-    plan = make_plan(scene, 1)
-    return impulse_product(scene, plan, run, pd.read_csv(run / "runout.csv"), water_edge(scene, plan), w["gauges"])
-
-
-def _wave_energy(run: Path, w: dict, crest: dict) -> float:
+def _wave_energy(run: Path, w: dict, crest: dict, scene) -> float:
     """The energy of the wave train passing the gauge of the largest crest [J], from the leading wave's
     arrival to the time its reflection from the end wall can be back, at the crests' measured speed."""
     levels = pd.read_csv(run / "waves.csv")
     k = next(i for i, g in enumerate(w["gauges"]) if g["x_m"] == crest["x_m"])
-    scene = yaml.safe_load((run / "scene.yaml").read_text())
-    geometry, fluid = scene["geometry"], scene["fluid"]
+    geometry, fluid = scene.geometry, scene.fluid
     speed = w.get("crest_speed_m_s")
     if not isinstance(speed, (int, float)) or not math.isfinite(speed):
         speed = math.sqrt(G * (w["water_depth_m"] + crest["amplitude_m"]))
     t, eta = levels["t"].to_numpy(), levels[f"eta_{k}"].to_numpy()
-    inside = (t >= crest["arrival_s"]) & (t <= crest["arrival_s"] + 2 * (geometry["tank_length"] - crest["x_m"])
+    inside = (t >= crest["arrival_s"]) & (t <= crest["arrival_s"] + 2 * (geometry.tank_length - crest["x_m"])
                                           / math.sqrt(G * w["water_depth_m"]))
-    return impulse.wave_train_energy(t[inside], eta[inside], speed, fluid["water_density"], geometry["width"])
+    return impulse.wave_train_energy(t[inside], eta[inside], speed, fluid.water_density, geometry.width)
 
 
 def variant(r) -> str:
