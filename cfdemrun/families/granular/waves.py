@@ -115,7 +115,7 @@ def wave_summary(scene: Scene, plan: Plan, out: Path, runout: pd.DataFrame) -> t
     for row in gauges:
         if "crest_duration_s" in row and math.isfinite(speed):
             row["crest_length_m"] = speed * row["crest_duration_s"]
-    clear = [r for r in gauges if "A_over_h0" in r and not r["grains_reached"]]
+    clear = clear_of_grains(gauges)
     head = clear[0] if clear else None
     summary = {
         "water_depth_m": h0,
@@ -158,9 +158,7 @@ def impulse_product(scene: Scene, plan: Plan, out: Path, runout: pd.DataFrame, x
                                   h0, scene.fluid.water_density)
 
     law = law_on(state)
-    # the gauges the grains never reach, as for A/h0: where they do, the level counts the water over and beside
-    # them, and it falls to the floor as they push the water out (bench impulse_slides, Dec 25)
-    seen = [r for r in gauges if "amplitude_m" in r and not r["grains_reached"]]
+    seen = clear_of_grains(gauges)
     crest = max(seen, key=lambda r: r["amplitude_m"]) if seen else None
     measured = {"x_m": crest["x_m"], "crest_over_h": crest["amplitude_m"] / h0,
                 "at_x_over_h": (crest["x_m"] - x_entry) / h0, "over_law": crest["amplitude_m"] / h0 / law.crest,
@@ -173,6 +171,13 @@ def impulse_product(scene: Scene, plan: Plan, out: Path, runout: pd.DataFrame, x
     front = {"law_at_front_arrival": law_on(state["front_arrival"]).as_dict()} if "front_arrival" in state else {}
     return {"slide_at_impact": state, "law": law.as_dict(), **front, "largest_gauge_crest": measured,
             "gauges_span_x_over_h": [(r["x_m"] - x_entry) / h0 for r in (gauges[0], gauges[-1])] if gauges else None}
+
+
+def clear_of_grains(gauges: list[dict]) -> list[dict]:
+    """The gauges whose leading wave arrived and that the grains never reach, the only ones the headline A/h0
+    and the impulse record read: where the grains do reach a gauge its level counts the water over and beside
+    them, and it falls to the floor as they push the water out (bench impulse_slides, Dec 25)."""
+    return [r for r in gauges if "amplitude_m" in r and not r["grains_reached"]]
 
 
 def _speed(gauges: list[dict], key: str) -> float:

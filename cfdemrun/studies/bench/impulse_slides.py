@@ -22,7 +22,7 @@ import yaml
 
 from cfdemrun.families.granular.plan import make_plan
 from cfdemrun.families.granular.scene import build_scene, load_preset
-from cfdemrun.families.granular.waves import impulse_product, water_edge
+from cfdemrun.families.granular.waves import clear_of_grains, impulse_product, water_edge
 from cfdemrun.physics import G
 from cfdemrun.post import impulse
 
@@ -127,7 +127,7 @@ def _wave_row(run: Path) -> dict:
     crest = next(g for g in arrived if g["x_m"] == measured["x_m"])
     near = max((g for g in arrived if np.interp(g["crest_s"], runout["t"], runout["front_x"]) < g["x_m"]),
                key=lambda g: g["amplitude_m"])
-    seen = [g for g in arrived if not g["grains_reached"]]
+    seen = [g | {"X": (g["x_m"] - entry) / h0} for g in clear_of_grains(w["gauges"])]
     far = [g["amplitude_m"] / h0 / impulse.crest_decay(law["P"], g["X"]) for g in seen if 10 <= g["X"] <= 59]
     energy = _wave_energy(run, w, crest, scene)
     kinetic = 0.5 * state["mass_kg"] * state["velocity_m_s"] ** 2
