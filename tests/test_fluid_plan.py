@@ -135,21 +135,62 @@ def test_a_viscous_liquid_is_refused_the_cfd_steps_whose_pore_pressure_diverged_
     plan = make_plan(water, 2)
     assert plan.fluid.exchanges_per_cfd_step == 4 and not any("pore pressure" in w for w in plan.warnings)
     assert pore_pressure_coupling_number(water, plan.fluid.dt) < AUTO_PORE_PRESSURE_COUPLING
-    # 10 mPa s: 'auto' falls to one exchange per CFD step, still above its limit: a warning, not a refusal
-    plan = make_plan(submerged("collapse", "fluid.water_viscosity=0.01"), 2)
+    # 10 mPa s at the presets' exchange of 10 DEM steps: one exchange per CFD step is still above 'auto's
+    # limit: a warning, not a refusal, naming the remedy
+    plan = make_plan(submerged("collapse", "fluid.water_viscosity=0.01", "fluid.coupling_interval=10"), 2)
     assert plan.fluid.exchanges_per_cfd_step == 1
-    assert any(w.startswith("fluid.coupling_interval: the pore pressure coupling number 0.05") for w in plan.warnings)
+    (line,) = [w for w in plan.warnings if w.startswith("fluid.coupling_interval: the pore pressure coupling number")]
+    assert "number 0.05 " in line and line.endswith("fluid.coupling_interval=auto and fluid.exchanges_per_cfd_step=auto "
+                                                    "keep within it")
     # ... and its rest check stops a creeping column: the plan says so, unless the end is a time
     assert any(w.startswith("end_T: 'auto' in the viscous regime (St 0.54)") for w in plan.warnings)
     assert not any(w.startswith("end_T") for w in make_plan(submerged("collapse", "fluid.water_viscosity=0.01",
                                                                        "end_T=20"), 2).warnings)
     assert not any(w.startswith("end_T") for w in make_plan(water, 2).warnings)
-    # 50 mPa s at the preset's exchange of 10 DEM steps runs (P 0.22 on the small column), two exchanges not
-    assert "0.25" in make_plan(submerged("collapse", "fluid.water_viscosity=0.05"), 2).warnings[-1]
-    (line,) = refused("fluid.water_viscosity=0.05", "fluid.exchanges_per_cfd_step=2")
+    # 50 mPa s at an exchange of 10 DEM steps runs (P 0.22 on the small column), two exchanges not
+    ten = "fluid.coupling_interval=10"
+    assert "0.25" in make_plan(submerged("collapse", "fluid.water_viscosity=0.05", ten), 2).warnings[-1]
+    (line,) = refused("fluid.water_viscosity=0.05", "fluid.exchanges_per_cfd_step=2", ten)
     assert line.startswith("fluid.exchanges_per_cfd_step: the pore pressure coupling number 0.946") and "<= 1 " in line
-    (line,) = refused("fluid.water_viscosity=0.01", "fluid.exchanges_per_cfd_step=4")
+    (line,) = refused("fluid.water_viscosity=0.01", "fluid.exchanges_per_cfd_step=4", ten)
     assert line.startswith("fluid.exchanges_per_cfd_step: the pore pressure coupling number 0.689") and "<= 3 " in line
+
+
+def test_auto_coupling_interval_keeps_a_viscous_liquids_cfd_step_within_the_pore_pressure_limit():
+    from cfdemrun.families.granular.fluid_plan import (AUTO_COUPLING_INTERVAL, AUTO_PORE_PRESSURE_COUPLING,
+                                                       pore_pressure_coupling_number)
+
+    # water: the presets' 10 DEM steps, as before 'auto' (the error budget's)
+    for kind in ("collapse", "slide"):
+        assert make_plan(submerged(kind), 1).fluid.coupling_interval == AUTO_COUPLING_INTERVAL
+    # viscous: the longest exchange whose CFD step keeps P within 0.03, and no warning
+    for mu, steps in ((0.01, 7), (0.02, 5), (0.05, 3)):
+        scene = submerged("collapse", f"fluid.water_viscosity={mu}")
+        plan = make_plan(scene, 1)
+        f = plan.fluid
+        assert (f.coupling_interval, f.exchanges_per_cfd_step) == (steps, 1)
+        assert pore_pressure_coupling_number(scene, f.dt) <= AUTO_PORE_PRESSURE_COUPLING
+        assert pore_pressure_coupling_number(scene, f.dt * (steps + 1) / steps) > AUTO_PORE_PRESSURE_COUPLING
+        assert not any("pore pressure" in w for w in plan.warnings)
+        assert f"one every {steps} DEM steps (auto: fewer than 10, to keep the pore pressure coupling number of a " \
+               f"{mu:g} Pa s liquid within 0.03)" in dict(plan.rows())["CFD step"]
+    # with a fixed number of exchanges per CFD step, 'auto' shortens the exchange under it
+    fixed = make_plan(submerged("collapse", "fluid.water_viscosity=0.01", "fluid.exchanges_per_cfd_step=2"), 1).fluid
+    assert fixed.coupling_interval == 3
+    # a liquid so viscous that one DEM step per CFD step is above the limit: the DEM step is the limit, said so
+    plan = make_plan(submerged("collapse", "fluid.water_viscosity=0.7", "end_T=20"), 1)
+    assert plan.fluid.coupling_interval == 1
+    assert any(w.endswith("the DEM step is the limit") for w in plan.warnings)
+    # refused as before: neither a number outside [1, 100000] nor another word
+    for bad in ("0", "2.5", "fast"):
+        assert any(p.startswith("fluid.coupling_interval:") and "'auto' or a whole number in [1, 100000]" in p
+                   for p in _build_problems(f"fluid.coupling_interval={bad}"))
+
+
+def _build_problems(*sets) -> list[str]:
+    with pytest.raises(SceneError) as err:
+        submerged("collapse", *sets)
+    return err.value.problems
 
 
 def test_auto_exchanges_per_cfd_step_follow_the_fluids_limits():

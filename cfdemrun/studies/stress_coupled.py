@@ -38,8 +38,9 @@ def coupled_stress_points() -> list[tuple[str, str, float, dict]]:
         pts.append(("cell [mm]", f"cell={c:g} mm", c, {"fluid.cell": c * 1e-3}))
     for f in (0.05, 0.3, 0.4, 0.5):
         pts.append(("void_fraction_min", f"void_fraction_min={f}", f, {"fluid.void_fraction_min": f}))
-    for mu in (1e-4, 1e-2, 1e-1):
-        pts.append(("water_viscosity [Pa s]", f"water_viscosity={mu:g}", mu, {"fluid.water_viscosity": mu}))
+    for mu in (1e-4, 1e-2, 1e-1):  # at the exchange of water ('auto' would shorten it in the viscous liquids)
+        pts.append(("water_viscosity [Pa s]", f"water_viscosity={mu:g}", mu,
+                    {"fluid.water_viscosity": mu, "fluid.coupling_interval": 10}))
     # the viscous regime: viscosity x CFD step (the value: their product, which sets the pore pressure
     # coupling number at a given packing), dense as the base and loose (settled at the material's
     # friction, ~0.56)

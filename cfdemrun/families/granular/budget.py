@@ -12,6 +12,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from .fluid_plan import coupling_interval
+from .plan import dem_timestep
 from .scene import Scene
 
 BUDGETS = Path(__file__).with_name("budgets")
@@ -25,10 +27,13 @@ COVERED = ("geometry.kind", "fluid.water_x", "fluid.water_viscosity", "fluid.fac
 
 
 def setting(scene: Scene, dotted: str):
-    """A scene's value at a dotted key, as JSON writes it (a tuple as a list)."""
+    """A scene's value at a dotted key, as JSON writes it (a tuple as a list); an 'auto' coupling interval as
+    the DEM steps it comes to (a budget measures DEM steps, and 'auto' is 10 of them in water)."""
     value = scene
     for part in dotted.split("."):
         value = getattr(value, part)
+    if dotted == "fluid.coupling_interval" and value == "auto":
+        return coupling_interval(scene, dem_timestep(scene))
     return list(value) if isinstance(value, tuple) else value
 
 

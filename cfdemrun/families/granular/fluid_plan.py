@@ -51,6 +51,13 @@ MAX_BED_COUPLING = 0.008
 # at 0.15, 12 % at 0.06 and equal at 0.025. The water presets' 4e-4 s is 0.025.
 MAX_PORE_PRESSURE_COUPLING = 0.5
 AUTO_PORE_PRESSURE_COUPLING = 0.03
+# 'auto' coupling interval: an exchange every this many DEM steps (1e-4 s with the presets' 0.8 mm beads:
+# the error budget puts 5 within its seeds' scatter), fewer where a CFD step of one exchange would carry
+# the pore pressure coupling number above AUTO_PORE_PRESSURE_COUPLING. With one exchange of 10 steps per
+# CFD step the small column's runout at T = 8 ran 7 % long at 20 mPa s (0.075 against 0.070 at the
+# converged step, docs/physics.md) and the submerged slide's 22-25 % long at 50 mPa s; at the intervals
+# this gives (5 and 2 DEM steps there) the runout is the finest step's.
+AUTO_COUPLING_INTERVAL = 10
 # The densest a bed of monodisperse spheres packs (random close packing): a void fraction
 # floor above 1 - this clips every cell of a settled bed.
 RANDOM_CLOSE_PACKING = 0.64
@@ -115,6 +122,7 @@ class FluidPlan:
     cells: tuple[int, int, int]
     dt: float
     coupling_interval: int
+    coupling_text: str  # the exchange interval in DEM steps and what set it, in words
     exchanges_per_cfd_step: int
     exchange_dt: float
     end_time: float
@@ -173,7 +181,8 @@ def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: f
         problems.append(f"fluid.tank_height: {f.tank_height:.4g} m must exceed the top of the granular mass by "
                         f"4 diameters (>= {mass_top + 4 * m.diameter:.4g} m): grains above the mesh feel no fluid")
 
-    exchange_dt = f.coupling_interval * dt_dem
+    interval = coupling_interval(scene, dt_dem)
+    exchange_dt = interval * dt_dem
     k = exchanges_per_cfd_step(scene, dt_dem)
     dt = k * exchange_dt
     # which key makes the CFD step too long: the exchange's when there is one per step
@@ -181,7 +190,7 @@ def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: f
 
     def fewer(limit_ratio: float) -> str:
         """The largest setting of step_key within a limit the CFD step exceeds by limit_ratio."""
-        now = k if k > 1 else f.coupling_interval
+        now = k if k > 1 else interval
         return f"{step_key} <= {max(1, int(now / limit_ratio))}"
 
     u_scale = velocity_scale(scene)
@@ -194,7 +203,7 @@ def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: f
     if dt > capillary:
         problems.append(f"{step_key}: the CFD step {dt:.3g} s exceeds the capillary limit "
                         f"{capillary:.3g} s of {f.cell:.4g} m cells (Brackbill; {fewer(dt / capillary)})")
-    tau = m.density * m.diameter**2 / (18 * f.water_viscosity)
+    tau = grain_relaxation_time(scene)
     if exchange_dt > MAX_COUPLING_OVER_RELAXATION * tau:
         problems.append(f"fluid.coupling_interval: the exchange interval {exchange_dt:.3g} s must stay below "
                         f"{MAX_COUPLING_OVER_RELAXATION} x the grains' relaxation time {tau:.3g} s")
@@ -244,7 +253,8 @@ def make_fluid_plan(scene: Scene, dt_dem: float, release_steps: int, mass_top: f
         cell=f.cell,
         cells=(nx, 1, nz),
         dt=dt,
-        coupling_interval=f.coupling_interval,
+        coupling_interval=interval,
+        coupling_text=_coupling_text(scene, interval),
         exchanges_per_cfd_step=k,
         exchange_dt=exchange_dt,
         end_time=release_steps * dt_dem,
@@ -480,6 +490,40 @@ def capillary_dt(scene: Scene) -> float:
     return math.sqrt(0.5 * (f.water_density + f.air_density) * f.cell**3 / (2 * math.pi * f.surface_tension))
 
 
+def coupling_interval(scene: Scene, dt_dem: float) -> int:
+    """The scene's DEM steps per exchange, or for 'auto' the most, up to AUTO_COUPLING_INTERVAL and within
+    MAX_COUPLING_OVER_RELAXATION of the grains' relaxation time, whose CFD
+    step (one exchange, or the scene's fixed number of them) keeps the pore pressure coupling number
+    within AUTO_PORE_PRESSURE_COUPLING (1 if none does: the DEM step is then the limit, and the plan warns).
+    The limit was measured with the void fraction filter on; with it off, 'auto' is AUTO_COUPLING_INTERVAL and
+    the bed coupling number's refusal applies as to any interval."""
+    f = scene.fluid
+    if f.coupling_interval != "auto":
+        return f.coupling_interval
+    # never an exchange the preflight refuses against the grains' response time
+    most = min(AUTO_COUPLING_INTERVAL, max(1, math.floor(MAX_COUPLING_OVER_RELAXATION * grain_relaxation_time(scene)
+                                                         / dt_dem)))
+    if void_fraction_relaxation_time(scene) == 0:
+        return most
+    per_step = 1 if f.exchanges_per_cfd_step == "auto" else f.exchanges_per_cfd_step
+    return _largest_within(scene, per_step * dt_dem, most, AUTO_PORE_PRESSURE_COUPLING)
+
+
+def grain_relaxation_time(scene: Scene) -> float:
+    """A grain's Stokes response time to the liquid, rho_p d^2 / (18 mu) [s]."""
+    m = scene.material
+    return m.density * m.diameter**2 / (18 * scene.fluid.water_viscosity)
+
+
+def _coupling_text(scene: Scene, interval: int) -> str:
+    if scene.fluid.coupling_interval != "auto":
+        return f"{interval} DEM steps"
+    if interval == AUTO_COUPLING_INTERVAL:
+        return f"{interval} DEM steps (auto)"
+    return (f"{interval} DEM steps (auto: fewer than {AUTO_COUPLING_INTERVAL}, to keep the pore pressure coupling "
+            f"number of a {scene.fluid.water_viscosity:.3g} Pa s liquid within {AUTO_PORE_PRESSURE_COUPLING})")
+
+
 def exchanges_per_cfd_step(scene: Scene, dt_dem: float) -> int:
     """The scene's exchanges per CFD step, or for 'auto' the most that keep the CFD step within
     AUTO_COURANT (or fluid.max_courant if lower) at the velocity scale, the capillary limit and,
@@ -487,7 +531,7 @@ def exchanges_per_cfd_step(scene: Scene, dt_dem: float) -> int:
     f = scene.fluid
     if f.exchanges_per_cfd_step != "auto":
         return f.exchanges_per_cfd_step
-    exchange_dt = f.coupling_interval * dt_dem
+    exchange_dt = coupling_interval(scene, dt_dem) * dt_dem
     limits = [AUTO_MAX_EXCHANGES,
               min(AUTO_COURANT, f.max_courant) * f.cell / (velocity_scale(scene) * exchange_dt),
               capillary_dt(scene) / exchange_dt]
@@ -509,11 +553,11 @@ def pore_pressure_coupling_number(scene: Scene, dt: float) -> float:
 
 def _within_pore_pressure_limit(scene: Scene, dt_dem: float, step_key: str, limit: float) -> str:
     """The largest setting of step_key whose CFD step keeps the pore pressure coupling number within limit."""
-    f = scene.fluid
+    interval = coupling_interval(scene, dt_dem)
     if step_key == "fluid.exchanges_per_cfd_step":
-        unit, now = f.coupling_interval * dt_dem, exchanges_per_cfd_step(scene, dt_dem)
+        unit, now = interval * dt_dem, exchanges_per_cfd_step(scene, dt_dem)
     else:
-        unit, now = dt_dem, f.coupling_interval
+        unit, now = dt_dem, interval
     return f"{step_key} <= {_largest_within(scene, unit, now, limit)}"
 
 

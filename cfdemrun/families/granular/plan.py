@@ -14,8 +14,8 @@ from cfdemrun import machine, physics
 from cfdemrun.disk import OutputSize, human
 from cfdemrun.errors import SceneError
 
-from .fluid_plan import (AUTO_PORE_PRESSURE_COUPLING, FluidPlan, contact_time, exchanges_per_cfd_step,
-                         make_fluid_plan, pore_pressure_coupling_number, runs_into_water)
+from .fluid_plan import (AUTO_PORE_PRESSURE_COUPLING, FluidPlan, contact_time, coupling_interval,
+                         exchanges_per_cfd_step, make_fluid_plan, pore_pressure_coupling_number, runs_into_water)
 from .packing import preparation, settle_friction
 from .packing import problems as packing_problems
 from .scene import Scene
@@ -189,8 +189,8 @@ class Plan:
                         f"{1e3 * (x1 - x0) / n:.3g} mm beyond")
             rows += [("fluid mesh", mesh),
                      ("CFD step", f"{f.dt:.3g} s (Courant {f.courant:.2f}; capillary limit {f.capillary_dt:.2g} s), "
-                                  f"{f.exchanges_per_cfd_step} exchanges per CFD step, one every "
-                                  f"{f.coupling_interval} DEM steps"),
+                                  f"{f.exchanges_per_cfd_step} exchange{'s' if f.exchanges_per_cfd_step > 1 else ''} "
+                                  f"per CFD step, one every {f.coupling_text}"),
                      ("models", ", ".join(f"{k.replace('_', ' ')} {v}" for k, v in f.models.items()
                                           if not isinstance(v, bool))),
                      ("averaging", _averaging(f.averaging, f.models["void_fraction"])),
@@ -356,13 +356,21 @@ def settle_fall_height(scene: Scene) -> float:
     return insertion(scene)[2] - _mass_box(scene)[1][0]
 
 
+def dem_timestep(scene: Scene) -> float:
+    """The DEM step [s]: numerics.timestep, else numerics.rayleigh_fraction of the Rayleigh time."""
+    m, num = scene.material, scene.numerics
+    if num.timestep is not None:
+        return num.timestep
+    return num.rayleigh_fraction * physics.rayleigh_time(m.diameter, m.density, m.youngs_modulus, m.poisson_ratio)
+
+
 def make_plan(scene: Scene, nranks: int = 1, regrid: bool | None = None) -> Plan:
     """regrid: force a dry release's re-gridding on or off (None: on from REGRID_MIN_RANKS)."""
     check_scene(scene, nranks)
     m, g, num = scene.material, scene.geometry, scene.numerics
     d = m.diameter
     t_r = physics.rayleigh_time(d, m.density, m.youngs_modulus, m.poisson_ratio)
-    dt = num.timestep if num.timestep is not None else num.rayleigh_fraction * t_r
+    dt = dem_timestep(scene)
     t_unit = physics.time_unit(scene.height_scale)
     v_impact = math.sqrt(2 * physics.G * scene.height_scale)
     t_c = contact_time(scene)
@@ -389,7 +397,7 @@ def make_plan(scene: Scene, nranks: int = 1, regrid: bool | None = None) -> Plan
                                                             cutoff, shift_x=g.kind == "collapse")
     settle_steps = int(math.ceil((num.settle_time + RELAX_TIME) / dt))
     # A submerged release is driven by the CFD: DEM events fall on CFD steps.
-    quantum = scene.fluid.coupling_interval * exchanges_per_cfd_step(scene, dt) if scene.fluid else 1
+    quantum = coupling_interval(scene, dt) * exchanges_per_cfd_step(scene, dt) if scene.fluid else 1
     release_steps = int(math.ceil(release_time / dt / quantum)) * quantum
     fluid = make_fluid_plan(scene, dt, release_steps, mz1, t_unit, nranks) if scene.fluid else None
     stages = [
@@ -426,7 +434,10 @@ def make_plan(scene: Scene, nranks: int = 1, regrid: bool | None = None) -> Plan
             warnings.append(f"fluid.coupling_interval: the pore pressure coupling number {pore:.2g} of the CFD step "
                             f"exceeds {AUTO_PORE_PRESSURE_COUPLING}: the runout depends on the step (at 0.15 it was "
                             "12 % above the converged one at 10 mPa s, 33 % at 20 mPa s; docs/physics.md, the viscous "
-                            "regime)")
+                            "regime); " + ("at one exchange a DEM step and one exchange a CFD step the DEM step is the limit"
+                                           if fluid.coupling_interval * fluid.exchanges_per_cfd_step == 1
+                                           else "fluid.coupling_interval=auto and fluid.exchanges_per_cfd_step=auto "
+                                                "keep within it"))
 
     return Plan(
         engines=["dem", "cfd"] if fluid else ["dem"],
@@ -604,7 +615,7 @@ def _settles_in_time(scene: Scene) -> list[str]:
 def _collision_resolution(scene: Scene, t_r: float) -> list[str]:
     """A step must resolve the fastest collision, not only the Rayleigh wave."""
     m, num = scene.material, scene.numerics
-    dt = num.timestep if num.timestep is not None else num.rayleigh_fraction * t_r
+    dt = dem_timestep(scene)
     fall = settle_fall_height(scene)
     t_c = physics.hertz_contact_time(m.diameter, m.density, m.youngs_modulus, m.poisson_ratio,
                                      math.sqrt(2 * physics.G * fall))

@@ -154,7 +154,10 @@ class Fluid(Strict):
         description="largest cell in x [m] of a collapse's tank beyond the grains' reach and the last gauge, where "
                     "the cells grow from `cell` by at most 10 % a cell (fluid_plan.x_blocks); None: `cell` "
                     "throughout")
-    coupling_interval: int = Field(20, ge=1, le=100000, description="DEM steps per exchange")
+    coupling_interval: int | Literal["auto"] = Field(
+        20,
+        description="DEM steps per exchange; 'auto': 10, fewer where a viscous liquid's pore pressure needs a "
+                    "shorter CFD step to converge (fluid_plan.coupling_interval)")
     exchanges_per_cfd_step: int | Literal["auto"] = Field(
         "auto",
         description="exchanges per CFD step: the CFD step is this many coupling intervals, the fluid solved "
@@ -217,13 +220,14 @@ class Fluid(Strict):
                              "(4.5 is the former one-cell smoothing of 2.5 mm cells, 0 no smoothing)")
         return data
 
-    @field_validator("exchanges_per_cfd_step", mode="before")
+    @field_validator("coupling_interval", "exchanges_per_cfd_step", mode="before")
     @classmethod
-    def _exchanges(cls, value):
+    def _auto_or_count(cls, value, info):
         if value == "auto":
             return value
-        if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= 100:
-            raise ValueError("must be 'auto' or a whole number in [1, 100]")
+        top = 100_000 if info.field_name == "coupling_interval" else 100
+        if isinstance(value, bool) or not isinstance(value, int) or not 1 <= value <= top:
+            raise ValueError(f"must be 'auto' or a whole number in [1, {top}]")
         return value
 
 

@@ -21,6 +21,7 @@ from pathlib import Path
 import pandas as pd
 
 from cfdemrun.errors import SceneError
+from cfdemrun.families.granular.fluid_plan import AUTO_COUPLING_INTERVAL
 from cfdemrun.families.granular.scene import load_preset
 from cfdemrun.scenefile import apply_sets
 
@@ -54,6 +55,8 @@ def points_params(scene: str) -> list[dict]:
     """Every point of one scene: model x step x seed; a coupled scene's exchange interval in DEM steps
     scaled with the step so that the exchange's interval in time stays the preset's."""
     interval = load_preset(SCENES[scene]["preset"]).get("fluid", {}).get("coupling_interval")
+    if interval == "auto":  # in water: the DEM steps it comes to, scaled below as a number
+        interval = AUTO_COUPLING_INTERVAL
     return [{"material.rolling_model": model, "numerics.seed": seed, "numerics.rayleigh_fraction": fraction}
             | ({"fluid.coupling_interval": round(interval * PRESET_FRACTION / fraction)} if interval else {})
             for model in ROLLING_MODELS for seed in SEEDS for fraction in RAYLEIGH_FRACTIONS]

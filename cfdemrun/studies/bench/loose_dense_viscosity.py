@@ -23,9 +23,10 @@ from ..sweep import RUN, refuse_bad, resolve, run_points
 from ..validate.checks import NO_PICTURES, SMALL_SUBMERGED, _pyplot, _save
 from ..validate.loose_dense import END_T, PACKINGS, floor_excess, floor_table, runout_at
 
-# viscosity [Pa s] -> DEM steps per exchange (the CFD step is one exchange or two): loose_dense's 5 at
-# 20 mPa s (a pore pressure coupling number of 0.03 for the dense column) and at 10 mPa s (the plan's
-# 'auto' gives 1e-4 s there, 0.06, which it warns of), 2 at 50 mPa s (0.03); None: the preset's (water)
+# viscosity [Pa s] -> DEM steps per exchange (the CFD step is one exchange or two), the same for both
+# packings: loose_dense's 5 at 20 mPa s (a pore pressure coupling number of 0.03 for the dense column)
+# and at 10 mPa s, 2 at 50 mPa s (0.03); None: the preset's 'auto' (10 in water). 'auto' in the viscous
+# liquids would give each packing its own (dense / loose: 6 / 10, 4 / 7 and 3 / 4 DEM steps).
 VISCOSITIES = {0.001: None, 0.01: 5, 0.02: 5, 0.05: 2}
 SEEDS = (5731, 1234)  # two: the sixteen runs took 14 min on the 2 cores (Dec 24)
 RUNOUT_T = (4.0, END_T)

@@ -23,8 +23,9 @@ CASE = "loose_dense"
 # against -14.1 Pa at 0.58 (the five seeds' means): less negative, not positive.
 PACKINGS = {"loose": LOOSEST, "dense": 0.63}
 # 20 mPa s: Stokes number 0.5 with these 0.8 mm beads, the viscous regime of Rondon's experiments
-# (Courrech du Pont et al. 2003's diagram). A CFD step of 5e-5 s (pore pressure coupling number 0.04):
-# the plan's 'auto' 1e-4 s sits at 0.07, where the runout already depends on the step.
+# (Courrech du Pont et al. 2003's diagram). A CFD step of 5e-5 s for both columns (pore pressure coupling
+# number 0.03 dense, 0.015 loose): one discretisation for the pair. 'auto' would give each its own, 4 and 7
+# DEM steps; before it, the plan's 1e-4 s sat at 0.06, where the runout already depends on the step.
 VISCOUS = ["fluid.water_viscosity=0.02", "fluid.coupling_interval=5"]
 # Not at rest by then in the liquid (its columns creep on for tens of T; docs/physics.md), at rest dry.
 END_T = 20.0

@@ -24,7 +24,8 @@ fluid:
   averaging_length: 4.5      # grain diameters, the kernel's standard deviation: on 2.5 mm cells the former
                             # one-cell smoothing; without any the packed bed is fluidised by cell-scale noise
   cell: 0.0025             # cell / particle = 3.125, 'divided' void fraction
-  coupling_interval: 10    # an exchange every 1e-4 s: the error budget puts 5 within its seeds' scatter (+4 % final runout)
+  coupling_interval: auto  # 10 DEM steps in water, an exchange every 1e-4 s: the error budget puts 5 within its seeds' scatter (+4 % final
+                           # runout); fewer in a viscous liquid, 5 at 20 mPa s (fluid_plan.coupling_interval)
   exchanges_per_cfd_step: auto  # 4 here: a CFD step of 4e-4 s, Courant 0.16 at the gate speed
 end_T: auto                # until the mass is at rest (rest), at most T = rest.max_T
 rest:

@@ -28,7 +28,7 @@ fluid:
                            # checks) raise the crest by 19 % and take 3-4 times as long
   pressure_tolerance: 1.0e-7
   averaging_length: 4.5
-  coupling_interval: 10
+  coupling_interval: auto  # 10 DEM steps in water; fewer in a viscous liquid
   # x / h = 2, 3, 4.5, 6, 8, 10, 12.5 and 15 from the still-water line: the law's x_M (5.5 P^0.5 h) among them
   gauges_x: [0.095, 0.12, 0.1575, 0.195, 0.245, 0.295, 0.3575, 0.42]
   gauge_every_T: 0.01

@@ -25,7 +25,7 @@ fluid:
   # GAMG rows, Dec 25; docs/physics.md, the pressure solve); the packed bed stays within issue 11's bound
   pressure_tolerance: 1.0e-7
   averaging_length: 4.5
-  coupling_interval: 10
+  coupling_interval: auto  # 10 DEM steps in water; fewer in a viscous liquid
   gauges_x: [0.35, 0.45, 0.55]
   gauge_every_T: 0.01
   write_every_T: 2.0

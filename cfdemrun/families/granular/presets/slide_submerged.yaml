@@ -29,7 +29,7 @@ fluid:
   # solver 0.73 (submerged) / 0.81 (into water) of the time to T = 0.5 (bench pressure_solver's
   # GAMG rows, Dec 25; docs/physics.md, the pressure solve); the packed bed stays within issue 11's bound
   pressure_tolerance: 1.0e-7
-  coupling_interval: 10    # an exchange every 1e-4 s
+  coupling_interval: auto  # 10 DEM steps in water, an exchange every 1e-4 s; fewer in a viscous liquid
   exchanges_per_cfd_step: auto  # 2 here: a CFD step of 2e-4 s, Courant 0.16 at sqrt(2 g h)
 end_T: auto                # until the mass is at rest (rest), at most T = rest.max_T
 rest:
