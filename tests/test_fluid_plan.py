@@ -172,8 +172,8 @@ def test_auto_coupling_interval_keeps_a_viscous_liquids_cfd_step_within_the_pore
         assert pore_pressure_coupling_number(scene, f.dt) <= AUTO_PORE_PRESSURE_COUPLING
         assert pore_pressure_coupling_number(scene, f.dt * (steps + 1) / steps) > AUTO_PORE_PRESSURE_COUPLING
         assert not any("pore pressure" in w for w in plan.warnings)
-        assert f"one every {steps} DEM steps (auto: fewer than 10, to keep the pore pressure coupling number of a " \
-               f"{mu:g} Pa s liquid within 0.03)" in dict(plan.rows())["CFD step"]
+        assert f"one every {steps} DEM steps (auto: fewer than 10 in a {mu:g} Pa s liquid, its pore pressure coupling " \
+               "number within 0.03" in dict(plan.rows())["CFD step"]
     # with a fixed number of exchanges per CFD step, 'auto' shortens the exchange under it
     fixed = make_plan(submerged("collapse", "fluid.water_viscosity=0.01", "fluid.exchanges_per_cfd_step=2"), 1).fluid
     assert fixed.coupling_interval == 3

@@ -520,8 +520,9 @@ def _coupling_text(scene: Scene, interval: int) -> str:
         return f"{interval} DEM steps"
     if interval == AUTO_COUPLING_INTERVAL:
         return f"{interval} DEM steps (auto)"
-    return (f"{interval} DEM steps (auto: fewer than {AUTO_COUPLING_INTERVAL}, to keep the pore pressure coupling "
-            f"number of a {scene.fluid.water_viscosity:.3g} Pa s liquid within {AUTO_PORE_PRESSURE_COUPLING})")
+    return (f"{interval} DEM steps (auto: fewer than {AUTO_COUPLING_INTERVAL} in a {scene.fluid.water_viscosity:.3g} "
+            f"Pa s liquid, its pore pressure coupling number within {AUTO_PORE_PRESSURE_COUPLING} and the exchange "
+            f"within {MAX_COUPLING_OVER_RELAXATION} of the grains' relaxation time)")
 
 
 def exchanges_per_cfd_step(scene: Scene, dt_dem: float) -> int:
