@@ -53,10 +53,10 @@ MAX_PORE_PRESSURE_COUPLING = 0.5
 AUTO_PORE_PRESSURE_COUPLING = 0.03
 # 'auto' coupling interval: an exchange every this many DEM steps (1e-4 s with the presets' 0.8 mm beads:
 # the error budget puts 5 within its seeds' scatter), fewer where a CFD step of one exchange would carry
-# the pore pressure coupling number above AUTO_PORE_PRESSURE_COUPLING. With one exchange of 10 steps per
-# CFD step the small column's runout at T = 8 ran 7 % long at 20 mPa s (0.075 against 0.070 at the
-# converged step, docs/physics.md) and the submerged slide's 22-25 % long at 50 mPa s; at the intervals
-# this gives (5 and 2 DEM steps there) the runout is the finest step's.
+# the pore pressure coupling number above AUTO_PORE_PRESSURE_COUPLING. Measured at 20 mPa s on the small
+# column to T = 8, two seeds (docs/sweeps/coupling_auto_viscous.yaml): 10 DEM steps ran 6.5 % longer than
+# a CFD step of 2e-5 s, the 5 that this gives 1.0 %, for 1.3 times the wall time; the small submerged
+# slide at 50 mPa s ran 22-25 % long at 10 DEM steps against 2 (docs/physics.md, the viscous regime).
 AUTO_COUPLING_INTERVAL = 10
 # The densest a bed of monodisperse spheres packs (random close packing): a void fraction
 # floor above 1 - this clips every cell of a settled bed.
