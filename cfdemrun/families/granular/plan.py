@@ -434,8 +434,8 @@ def make_plan(scene: Scene, nranks: int = 1, regrid: bool | None = None) -> Plan
             warnings.append(f"fluid.coupling_interval: the pore pressure coupling number {pore:.2g} of the CFD step "
                             f"exceeds {AUTO_PORE_PRESSURE_COUPLING}: the runout depends on the step (at 0.15 it was "
                             "12 % above the converged one at 10 mPa s, 33 % at 20 mPa s; docs/physics.md, the viscous "
-                            "regime); " + ("at one exchange a DEM step and one exchange a CFD step the DEM step is the limit"
-                                           if fluid.coupling_interval * fluid.exchanges_per_cfd_step == 1
+                            "regime); " + ("at one exchange a DEM step and one exchange a CFD step the DEM step is "
+                                           "the limit" if fluid.coupling_interval * fluid.exchanges_per_cfd_step == 1
                                            else "fluid.coupling_interval=auto and fluid.exchanges_per_cfd_step=auto "
                                                 "keep within it"))
 
