@@ -268,6 +268,29 @@ def test_a_run_whose_tank_lost_water_through_its_open_top_is_warned_of():
     assert len(fluid_lines(run)) == 1
 
 
+def test_grains_that_lay_outside_the_fluid_mesh_are_counted_over_resumed_logs_and_warned_of(tmp_path):
+    # the solver's line at an exchange (particleCloud.C); the small submerged slide on 2.5 mm cells printed
+    # 31 to 58 at every exchange (Dec 25), on 1 mm cells none
+    from cfdemrun.cli.scenes import fluid_lines
+    from cfdemrun.families.granular.fluid_case import grains_outside
+
+    line = "Coupling: {} particle(s) outside the CFD mesh feel no fluid force\n"
+    (tmp_path / "log.release.until_2").write_text("Time = 0.1\n" + line.format(31) + line.format(58))
+    (tmp_path / "log.release").write_text("Time = 0.2\n" + line.format(45))
+    assert grains_outside(tmp_path) == {"exchanges": 3, "max": 58}
+    (tmp_path / "none").mkdir()
+    (tmp_path / "none" / "log.release").write_text("Time = 0.1\n")
+    assert grains_outside(tmp_path / "none") == {"exchanges": 0, "max": 0}
+    run = {"regime": {"St": 5.4, "r": 0.2, "regime": "inertial"},
+           "fluid": {"water_volume": {"relative_change": 2e-14, "max_relative_departure": 2e-14},
+                     "grains_outside_fluid": {"exchanges": 3, "max": 58, "of": 1062},
+                     "mesh": {"grains_stayed_on_fine_cells": True}}}
+    warned = fluid_lines(run)
+    assert len(warned) == 2 and warned[1].startswith("warning: up to 58 of the 1062 grains lay in cells cut out")
+    run["fluid"]["grains_outside_fluid"] = {"exchanges": 0, "max": 0, "of": 1062}
+    assert len(fluid_lines(run)) == 1
+
+
 def test_the_impulse_slide_is_the_into_water_slide_inside_the_laws_range_and_needs_into_water(tmp_path):
     res = invoke("slide", "--into-water", "--impulse", "--dry-run", "--out", str(tmp_path / "r"))
     assert res.exit_code == 0, res.output

@@ -270,6 +270,10 @@ def test_submerged_slide_with_k_epsilon_writes_its_end_off_the_write_interval(tm
     assert s["final_runout"] > 0.2
     # cells under the incline were removed: fewer than the 120 x 32 box
     assert s["fluid"]["cells"] < 120 * 32
+    # and on 2.5 mm cells the staircase leaves the lowest grains in cut-out cells, which the summary counts
+    # (docs/physics.md, the slide's error budget)
+    outside = s["fluid"]["grains_outside_fluid"]
+    assert 0 < outside["max"] < 0.1 * outside["of"] and outside["exchanges"] > 0
 
 
 @pytest.mark.cores(2)

@@ -62,6 +62,12 @@ def fluid_lines(s: dict) -> list[str]:
         lines.append(f"warning: the tank's water changed by up to {change:.1e} of its volume: water left through "
                      "the open top (at 50 mPa s the gate lifted a film up the small slide's 1 cm of air; "
                      "docs/physics.md, the viscous regime); give it more air with fluid.tank_height")
+    outside = s["fluid"].get("grains_outside_fluid", {})
+    if outside.get("max"):
+        lines.append(f"warning: up to {outside['max']} of the {outside['of']} grains lay in cells cut out of the "
+                     f"fluid mesh ({outside['exchanges']} exchanges) and felt no fluid force there: the lowest "
+                     "grains on a slide's staircase incline; finer cells leave fewer (none on 1 mm cells for the "
+                     "small slide; docs/physics.md, the slide's error budget)")
     mesh = s["fluid"]["mesh"]
     if not mesh["grains_stayed_on_fine_cells"]:
         lines.append(f"warning: grains reached x = {mesh['grains_furthest_m']:.3g} m, beyond the fine cells "

@@ -1,7 +1,9 @@
 """Where a submerged run keeps its fluid case (<run>/cfd), and what its time directories and
-solver logs hold: written times, water volumes, steps that clipped the void fraction."""
+solver logs hold: written times, water volumes, steps that clipped the void fraction, grains
+outside the fluid."""
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 from cfdemrun.io import logs
@@ -19,6 +21,19 @@ def release_logs(out: Path) -> list[Path]:
 def clipped_steps(out: Path) -> int:
     """CFD steps in which the void fraction floor clipped particle volume."""
     return sum(log.read_text(errors="replace").count("Coupling: void fraction floor") for log in release_logs(out))
+
+
+# The solver's line at every exchange that finds grains whose centre lies in no fluid cell (particleCloud.C)
+OUTSIDE_LINE = re.compile(r"Coupling: (\d+) particle\(s\) outside the CFD mesh")
+
+
+def grains_outside(out: Path) -> dict:
+    """Exchanges at which grains lay outside the fluid mesh, and the most at once. A slide's are its
+    lowest grains on the incline in cells that the staircase cut out (31 to 58 of the small slide's
+    1,062 on 2.5 mm cells, none on 1 mm; docs/physics.md, the slide's error budget): they feel no
+    buoyancy and no drag."""
+    counts = [int(n) for log in release_logs(out) for n in OUTSIDE_LINE.findall(log.read_text(errors="replace"))]
+    return {"exchanges": len(counts), "max": max(counts, default=0)}
 
 
 def water_volumes(out: Path) -> list[float]:

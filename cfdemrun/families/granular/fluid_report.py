@@ -15,7 +15,7 @@ from cfdemrun.io.foam import field_file, read_internal_scalar, read_internal_vec
 from cfdemrun.io.logs import rank_timing, read_timing
 from cfdemrun.post import plots
 
-from .fluid_case import CFD_DIR, clipped_steps, water_volumes, written_times
+from .fluid_case import CFD_DIR, clipped_steps, grains_outside, water_volumes, written_times
 from .shape import floor_height
 
 WET = 0.5  # alpha.water above this: the cell counts as water for the velocity field
@@ -121,6 +121,7 @@ def report_fluid(scene, plan, out: Path, summary: dict, profiles: pd.DataFrame,
         "water_depth_m": scene.fluid.water_depth,
         "water_volume": water_volume_change(out),
         "void_fraction_floor_clipped_steps": clipped_steps(out),
+        "grains_outside_fluid": grains_outside(out) | {"of": summary["particles"]["initial"]},
         "max_fluid_speed_m_s": {f"T{T:g}": float(g["speed"].max()) for T, g in velocity.groupby("T")},
         "solver_timing": timing,
         "solver_timing_over_ranks": rank_timing(out / "log.release"),
