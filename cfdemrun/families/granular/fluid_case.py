@@ -23,7 +23,8 @@ def clipped_steps(out: Path) -> int:
     return sum(log.read_text(errors="replace").count("Coupling: void fraction floor") for log in release_logs(out))
 
 
-# The solver's line at every exchange that finds grains whose centre lies in no fluid cell (particleCloud.C)
+# The solver's line at every exchange that finds grains lying wholly outside the fluid cells (particleCloud.C:
+# none of the void fraction model's points of the grain in a cell)
 OUTSIDE_LINE = re.compile(r"Coupling: (\d+) particle\(s\) outside the CFD mesh")
 
 
@@ -31,7 +32,7 @@ def grains_outside(out: Path) -> dict:
     """Exchanges at which grains lay outside the fluid mesh, and the most at once. A slide's are its
     lowest grains on the incline in cells that the staircase cut out (31 to 58 of the small slide's
     1,062 on 2.5 mm cells, none on 1 mm; docs/physics.md, the slide's error budget): they feel no
-    buoyancy and no drag."""
+    buoyancy and no drag, and the void fraction does not hold their volume."""
     counts = [int(n) for log in release_logs(out) for n in OUTSIDE_LINE.findall(log.read_text(errors="replace"))]
     return {"exchanges": len(counts), "max": max(counts, default=0)}
 
