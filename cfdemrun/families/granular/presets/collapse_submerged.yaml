@@ -29,7 +29,7 @@ fluid:
   exchanges_per_cfd_step: auto  # 4 here: a CFD step of 4e-4 s, Courant 0.16 at the gate speed
 end_T: auto                # until the mass is at rest (rest), at most T = rest.max_T
 rest:
-  max_T: 50.0              # with the wall friction 0.1 the block on the floor stops at T = 40.6
+  max_T: 50.0              # wall friction 0.1: at rest from T = 17.9 in epsd (Dec 25); cdt crept on to T = 40.6
 outputs:
   profiles_T: [0, 2, 5, 8]
   velocity_T: [2, 4, 6]
