@@ -492,11 +492,11 @@ def capillary_dt(scene: Scene) -> float:
 
 def coupling_interval(scene: Scene, dt_dem: float) -> int:
     """The scene's DEM steps per exchange, or for 'auto' the most, up to AUTO_COUPLING_INTERVAL and within
-    MAX_COUPLING_OVER_RELAXATION of the grains' relaxation time, whose CFD
-    step (one exchange, or the scene's fixed number of them) keeps the pore pressure coupling number
-    within AUTO_PORE_PRESSURE_COUPLING (1 if none does: the DEM step is then the limit, and the plan warns).
-    The limit was measured with the void fraction filter on; with it off, 'auto' is AUTO_COUPLING_INTERVAL and
-    the bed coupling number's refusal applies as to any interval."""
+    MAX_COUPLING_OVER_RELAXATION of the grains' relaxation time, whose CFD step (one exchange, or the
+    scene's fixed number of them) keeps the pore pressure coupling number within
+    AUTO_PORE_PRESSURE_COUPLING (1 if none does: the DEM step is then the limit, and the plan warns). The
+    limit was measured with the void fraction filter on; with it off, 'auto' is AUTO_COUPLING_INTERVAL
+    and the bed coupling number's refusal applies as to any interval."""
     f = scene.fluid
     if f.coupling_interval != "auto":
         return f.coupling_interval

@@ -127,7 +127,7 @@ def _wave_row(run: Path) -> dict:
     crest = next(g for g in arrived if g["x_m"] == measured["x_m"])
     near = max((g for g in arrived if np.interp(g["crest_s"], runout["t"], runout["front_x"]) < g["x_m"]),
                key=lambda g: g["amplitude_m"])
-    seen = [g | {"X": (g["x_m"] - entry) / h0} for g in clear_of_grains(w["gauges"])]
+    seen = clear_of_grains(arrived)
     far = [g["amplitude_m"] / h0 / impulse.crest_decay(law["P"], g["X"]) for g in seen if 10 <= g["X"] <= 59]
     energy = _wave_energy(run, w, crest, scene)
     kinetic = 0.5 * state["mass_kg"] * state["velocity_m_s"] ** 2
