@@ -86,6 +86,27 @@ def test_settle_friction_applies_to_the_settling_stage_only(tmp_path):
     assert "coefficientFriction peratomtypepair 3 0.4 0.4 0.6" in release
 
 
+def test_settle_rolling_friction_applies_to_the_settling_stage_only_even_for_free_rolling_grains(tmp_path):
+    from cfdemrun.families.granular import case as render
+
+    scene = collapse("material.rolling_friction=0", "numerics.settle_friction=1",
+                     "numerics.settle_rolling_friction=0.45")
+    plan = make_plan(scene, 1)
+    assert dict(plan.rows())["packing"] == ("settled at sliding friction 1 (numerics.settle_friction) and rolling "
+                                            "resistance 0.45 (numerics.settle_rolling_friction), relaxed at the "
+                                            "material's frictions before the release")
+    settle = render.render_settle(scene, plan, tmp_path).read_text()
+    release = render.render_release(scene, plan, tmp_path).read_text()
+    rough, free = (f"coefficientRollingFriction peratomtypepair 3 {' '.join([mu] * 9)}" for mu in ("0.45", "0.0"))
+    # rough while the grains settle, free-rolling from the relaxation on
+    assert settle.index(rough) < settle.index("run", settle.index(rough)) < settle.index("delete_atoms") \
+        < settle.rindex(free)
+    assert rough not in release and free in release
+    # the contact law keeps its rolling model in both stages: the restart carries each contact's rolling spring
+    for text in (settle, release):
+        assert "pair_style      gran model hertz tangential history rolling_friction epsd\n" in text
+
+
 @pytest.mark.parametrize("model, named", [("cdt", "cdt 0.45"), ("epsd", "epsd 0.45, damping 0.3"),
                                            ("epsd2", "epsd2 0.45")])
 def test_the_plan_names_the_rolling_resistance_model_the_engine_is_given(tmp_path, model, named):

@@ -23,7 +23,8 @@ COVERED = ("geometry.kind", "fluid.water_x", "fluid.water_viscosity", "fluid.fac
            "fluid.coupling_interval", "fluid.exchanges_per_cfd_step", "numerics.rayleigh_fraction",
            "fluid.averaging_length", "fluid.void_fraction_model", "geometry.width", "fluid.drag",
            "material.friction_particle", "material.friction_wall", "material.rolling_friction",
-           "material.rolling_model", "numerics.packing", "numerics.settle_friction")
+           "material.rolling_model", "numerics.packing", "numerics.settle_friction",
+           "numerics.settle_rolling_friction")
 
 
 def setting(scene: Scene, dotted: str):

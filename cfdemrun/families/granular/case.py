@@ -40,6 +40,9 @@ def gate_after_stop(meshes: dict[str, str], static_meshes: list[dict]) -> str:
 
 def common_context(scene: Scene, plan: Plan) -> dict:
     m = scene.material
+    # the contact law carries the rolling model in every stage where any stage has a coefficient: the
+    # settling's may differ from the material's, and the restart holds each contact's rolling spring
+    rolling = m.rolling_friction > 0 or bool(scene.numerics.settle_rolling_friction)
     return {
         "scene_name": scene.name,
         "skin": m.diameter * scene.numerics.skin_fraction,
@@ -47,10 +50,10 @@ def common_context(scene: Scene, plan: Plan) -> dict:
         "poisson": m.poisson_ratio,
         "restitution_matrix": _matrix(m.restitution, m.restitution, m.restitution),
         "friction_matrix": _matrix(m.friction_particle, m.friction_wall, m.friction_gate),
+        "rolling": rolling,
         "rolling_friction": m.rolling_friction,
-        "rolling_damping": m.rolling_damping if m.rolling_model == "epsd" and m.rolling_friction > 0 else None,
-        "contact_model": "model hertz tangential history"
-                         + (f" rolling_friction {m.rolling_model}" if m.rolling_friction > 0 else ""),
+        "rolling_damping": m.rolling_damping if m.rolling_model == "epsd" and rolling else None,
+        "contact_model": "model hertz tangential history" + (f" rolling_friction {m.rolling_model}" if rolling else ""),
         "dt": plan.timestep,
         "gravity": G,
         "thermo_every": max(1, int(round(0.005 / plan.timestep))),
@@ -80,6 +83,7 @@ def render_settle(scene: Scene, plan: Plan, case: Path) -> Path:
     }
     mu = plan.settle_friction
     ctx["release_friction_matrix"] = ctx["friction_matrix"] if mu is not None else ""
+    ctx["settle_rolling_friction"] = scene.numerics.settle_rolling_friction
     if mu is not None:
         ctx["friction_matrix"] = _matrix(mu, mu, mu)
     return _write(case / "in.settle", environment().get_template("liggghts/in.settle.j2").render(ctx))

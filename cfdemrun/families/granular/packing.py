@@ -48,14 +48,16 @@ def settle_friction(scene: Scene) -> float | None:
 
 def preparation(scene: Scene) -> str:
     """The preparation in words, as the plan names it."""
-    mu = settle_friction(scene)
+    mu, rolling = settle_friction(scene), scene.numerics.settle_rolling_friction
     relaxed = "relaxed at the material's frictions before the release"
     if scene.numerics.packing is not None:
         return (f"settled at sliding friction {mu:.3f} for packing {scene.numerics.packing:g} (calibrated on "
                 f"{CALIBRATED_ON}), {relaxed}")
-    if mu is None:
+    rolled = "" if rolling is None else f" and rolling resistance {rolling:g} (numerics.settle_rolling_friction)"
+    if mu is None and rolling is None:
         return "settled at the material's frictions"
-    return f"settled at sliding friction {mu:g} (numerics.settle_friction), {relaxed}"
+    sliding = "the material's sliding friction" if mu is None else f"sliding friction {mu:g} (numerics.settle_friction)"
+    return f"settled at {sliding}{rolled}, {relaxed}"
 
 
 def interior_fraction(scene: Scene, x: np.ndarray, y: np.ndarray, z: np.ndarray, top: float) -> float:
@@ -88,6 +90,10 @@ def problems(scene: Scene) -> list[str]:
     if num.packing is not None and num.settle_friction is not None:
         found.append("numerics.packing: set either packing or settle_friction (its preparation), not both "
                      "(--set numerics.settle_friction=null)")
+    if num.packing is not None and num.settle_rolling_friction is not None:
+        found.append("numerics.settle_rolling_friction: the packing's calibration settles at the material's rolling "
+                     "resistance; with a rolling resistance of its own set settle_friction, not packing "
+                     "(--set numerics.packing=null)")
     if num.packing is not None and not LOOSEST <= num.packing <= DENSEST:
         found.append(f"numerics.packing: {num.packing:g} is beyond what settling reaches with these beads: "
                      f"{LOOSEST:.4f} to {DENSEST:.4f} in the interior (sliding friction {CALIBRATION[-1][0]:g} "

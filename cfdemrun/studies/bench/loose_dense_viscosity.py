@@ -21,7 +21,7 @@ from cfdemrun.scenefile import apply_sets
 
 from ..sweep import RUN, refuse_bad, resolve, run_points
 from ..validate.checks import NO_PICTURES, SMALL_SUBMERGED, _pyplot, _save
-from ..validate.loose_dense import END_T, PACKINGS, floor_excess, floor_table, runout_at
+from ..validate.loose_dense import END_T, GRAINS, PACKINGS, floor_excess, floor_table, runout_at
 
 # viscosity [Pa s] -> DEM steps per exchange (the CFD step is one exchange or two), the same for both
 # packings: loose_dense's 5 at 20 mPa s (a pore pressure coupling number of 0.03 for the dense column)
@@ -34,16 +34,16 @@ RUNOUT_T = (4.0, END_T)
 
 def bench_loose_dense_viscosity(out: Path, jobs: int = 2, echo=print) -> pd.DataFrame:
     base = apply_sets(load_preset("collapse_submerged"),
-                      NO_PICTURES + SMALL_SUBMERGED + [f"end_T={END_T}", "numerics.settle_friction=null",
-                                                       "outputs.velocity_T=[]", "outputs.forces_T=[]"])
-    params = [{"fluid.water_viscosity": mu, "numerics.packing": packing, "numerics.seed": seed}
+                      NO_PICTURES + SMALL_SUBMERGED + [f"end_T={END_T}", "outputs.velocity_T=[]",
+                                                       "outputs.forces_T=[]"])
+    params = [GRAINS | preparation | {"fluid.water_viscosity": mu, "numerics.seed": seed}
               | ({"fluid.coupling_interval": interval} if interval else {})
-              for mu, interval in VISCOSITIES.items() for packing in PACKINGS.values() for seed in SEEDS]
+              for mu, interval in VISCOSITIES.items() for preparation in PACKINGS.values() for seed in SEEDS]
     points = resolve(base, params, 1)
     refuse_bad(points)
     out.mkdir(parents=True, exist_ok=True)
     statuses = run_points(points, out, 1, jobs, echo)
-    kind_of = {packing: kind for kind, packing in PACKINGS.items()}
+    kind_of = {preparation["numerics.settle_friction"]: kind for kind, preparation in PACKINGS.items()}
     records = []
     for p, status in zip(points, statuses):
         if status.get("state") not in ("done", "stale"):
@@ -53,7 +53,7 @@ def bench_loose_dense_viscosity(out: Path, jobs: int = 2, echo=print) -> pd.Data
         summary = json.loads((run / "summary.json").read_text())
         runout = pd.read_csv(run / "runout.csv")
         records.append({"viscosity_Pa_s": p.params["fluid.water_viscosity"],
-                        "kind": kind_of[p.params["numerics.packing"]], "seed": p.params["numerics.seed"],
+                        "kind": kind_of[p.params["numerics.settle_friction"]], "seed": p.params["numerics.seed"],
                         "packing": summary["initial_packing_fraction"], "St": summary["regime"]["St"],
                         "drainage_over_sqrt_gh0": summary["regime"].get("drainage_over_sqrt_gh0"),
                         **{f"runout_T{T:g}": runout_at(runout, T) for T in RUNOUT_T},

@@ -9,27 +9,35 @@ from pathlib import Path
 import pandas as pd
 
 from cfdemrun.families.granular import stages as granular
-from cfdemrun.families.granular.packing import LOOSEST
 from cfdemrun.families.granular.scene import build_scene, load_preset
 from cfdemrun.scenefile import apply_sets
 
 from .checks import NO_PICTURES, SMALL_COLUMN, SMALL_SUBMERGED, Check, _pyplot, _save
 
 CASE = "loose_dense"
-# The small column at the two ends of what its preparation reaches (docs/physics.md, the packing:
-# 0.560-0.655 in the interior by the settling friction): Rondon's columns were 0.55 and 0.60; the
-# contrast fits, the loose end lies just short of theirs. Until Dec 25 the loose column asked for
-# 0.58 (settled at friction 0.4); at 0.56 (friction 1) the floor under it reads -7.0 Pa over T = 0-3
-# against -14.1 Pa at 0.58 (the five seeds' means): less negative, not positive.
-PACKINGS = {"loose": LOOSEST, "dense": 0.63}
+# Rondon's grains were glass spheres, which roll freely: the presets' rolling resistance of 0.45 is the
+# thesis's dry calibration of its beads' deposit angle, and with it the critical state lies below the
+# loosest packing a settling reaches (until Dec 25 that column, 0.56 in its interior, dilated as it
+# failed, read -7 Pa on the floor and ran out 1.37 times as far as dense). Free-rolling grains of the
+# same sliding friction (0.4) have theirs between the two packings below. Small column at 20 mPa s, seed
+# 5731, to T = 3, loose / dense (docs/physics.md): rolling resistance 0: floor +1.9 / -29 Pa over T = 0-3,
+# runout 1.91 times; 0.02: -3.7 / -30 Pa, 1.85; 0.05: -5.9 / -27 Pa, 1.41.
+GRAINS = {"material.rolling_friction": 0.0}
+# The two preparations (docs/physics.md, the packing): loose settled rough (sliding friction 1 and the
+# presets' rolling resistance 0.45, then relaxed free-rolling: 0.535 in bulk, 0.577 in the interior) and
+# dense settled at sliding friction 0.1 (0.604 in bulk, 0.623 in the interior); Rondon's were 0.55 and
+# 0.60, each the column's mass over its volume, which the bulk fraction is.
+PACKINGS = {"loose": {"numerics.settle_friction": 1.0, "numerics.settle_rolling_friction": 0.45},
+            "dense": {"numerics.settle_friction": 0.1}}
 # 20 mPa s: Stokes number 0.5 with these 0.8 mm beads, the viscous regime of Rondon's experiments
 # (Courrech du Pont et al. 2003's diagram). A CFD step of 5e-5 s for both columns (pore pressure coupling
 # number 0.03 dense, 0.015 loose): one discretisation for the pair. 'auto' would give each its own, 4 and 7
 # DEM steps; before it, the plan's 1e-4 s sat at 0.06, where the runout already depends on the step.
 VISCOUS = ["fluid.water_viscosity=0.02", "fluid.coupling_interval=5"]
-# Not at rest by then in the liquid (its columns creep on for tens of T; docs/physics.md), at rest dry.
+# Not at rest by then in the liquid (its columns creep on for tens of T; docs/physics.md), nor dry: free-rolling
+# grains roll on along the floor (the dry pair was still moving at T = 50), so both pairs are compared at T = 20
 END_T = 20.0
-DRY_TANK = ["geometry.tank_length=0.15"]  # 5 l0: room for the dry runout (about 1.55 at this wall friction)
+DRY_TANK = ["geometry.tank_length=0.15"]  # 5 l0: room for the dry runout (1.8-2.3 at T = 20)
 EARLY_T = (2.0, 4.0)
 # The insertion seeds (the preset's first): at T = 20 the loose / dense ratio was 1.62, 1.45, 1.49, 1.32 and 1.40
 # (sd 0.11); the first three alone put the mean above 1.5, all five below it.
@@ -37,24 +45,18 @@ SEEDS = (5731, 1234, 4242, 98765, 777)
 PORE_WINDOW_T = (0.0, 3.0)  # the first part of the collapse, where Rondon read the sign
 PLOT_SMOOTHING_T = 0.5      # the figure's running mean: the contacts' jitter is +-20 Pa step to step
 RONDON = "Rondon et al. 2011 (refdata impulse_wave_laboratory_statements.csv): the loose column runs about twice as far"
-# Measured (docs/physics.md): the failing wedge of the loosest column dilates (its solid fraction falls by
-# 0.001-0.004 from T = 0 to 2, the dense column's by 0.003-0.004): it lies at or above the critical state,
-# not in the contracting loose state of Rondon's 0.55, which this preparation does not reach.
-NOT_LOOSE_ENOUGH = ("the loosest packing the settling reaches with these beads is 0.560 in the interior, near the critical "
-                    "state; Rondon's loose columns (0.55) contract and run on a positive pore pressure, this one does "
-                    "not (docs/physics.md, the packing)")
 
 
 def loose_dense(out: Path, quick: bool) -> list[Check]:
     """Each packing in the liquid and dry, at every seed; the checks on the means over the seeds."""
     runs = {}
-    for kind, packing in PACKINGS.items():
-        packed = [f"numerics.packing={packing}", "numerics.settle_friction=null"]
+    for kind, preparation in PACKINGS.items():
+        packed = [f"{key}={value}" for key, value in (GRAINS | preparation).items()]
         for wet in (True, False):
             for seed in SEEDS:
                 name = _name(kind, wet, seed)
                 sets = NO_PICTURES + packed + [f"numerics.seed={seed}"]
-                sets += SMALL_SUBMERGED + VISCOUS + [f"end_T={END_T}"] if wet else SMALL_COLUMN + DRY_TANK
+                sets += (SMALL_SUBMERGED + VISCOUS if wet else SMALL_COLUMN + DRY_TANK) + [f"end_T={END_T}"]
                 sets += ["outputs.velocity_T=[]", "outputs.forces_T=[]"]
                 data = apply_sets(load_preset("collapse_submerged"), sets)
                 scene = build_scene(data if wet else data | {"fluid": None})  # dry: the same grains and frictions
@@ -64,17 +66,17 @@ def loose_dense(out: Path, quick: bool) -> list[Check]:
     def mean(kind: str, wet: bool, of) -> float:
         return sum(of(_name(kind, wet, seed)) for seed in SEEDS) / len(SEEDS)
 
-    def final(kind: str, wet: bool) -> float:
+    def at_end(kind: str, wet: bool) -> float:
         return mean(kind, wet, lambda name: runs[name]["final_runout"])
 
-    wet_ratio, dry_ratio = (final("loose", wet) / final("dense", wet) for wet in (True, False))
+    wet_ratio, dry_ratio = (at_end("loose", wet) / at_end("dense", wet) for wet in (True, False))
     floor = {name: floor_table(out / name) for name in runs if "_viscous_" in name}
     pore = {kind: mean(kind, True, lambda name: floor_excess(floor[name])) for kind in PACKINGS}
     st = runs[_name("loose", True, SEEDS[0])]["regime"]["St"]
     figure = "loose_dense.png"
     over = f"mean of {len(SEEDS)} seeds"
     checks = [Check(CASE, f"runout at T = {END_T:g}, loose / dense, 20 mPa s (St {st:.2g}; {over})", wet_ratio, 2.0,
-                    1.5, math.inf, "-", RONDON, figure, known_failure=NOT_LOOSE_ENOUGH)]
+                    1.5, math.inf, "-", RONDON, figure)]
     checks += [Check(CASE, f"runout at T = {T:g}, loose / dense, 20 mPa s (the loose column ahead early; {over})",
                      mean("loose", True, lambda name: runout_at(runout[name], T))
                      / mean("dense", True, lambda name: runout_at(runout[name], T)), 2.0, 1.0, math.inf, "-",
@@ -82,11 +84,10 @@ def loose_dense(out: Path, quick: bool) -> list[Check]:
     lo, hi = PORE_WINDOW_T
     checks += [
         Check(CASE, f"excess pore pressure on the floor under the loose column, T = {lo:g}-{hi:g} ({over}, Pa)",
-              pore["loose"], 0.0, 0.0, math.inf, "Pa", "Rondon et al. 2011: positive under a loose column", figure,
-              known_failure=NOT_LOOSE_ENOUGH),
+              pore["loose"], 0.0, 0.0, math.inf, "Pa", "Rondon et al. 2011: positive under a loose column", figure),
         Check(CASE, f"excess pore pressure on the floor under the dense column, T = {lo:g}-{hi:g} ({over}, Pa)",
               pore["dense"], 0.0, -math.inf, 0.0, "Pa", "Rondon et al. 2011: negative under a dense column", figure),
-        Check(CASE, f"|loose / dense - 1| at T = {END_T:g} in the liquid less that of the final runouts dry ({over})",
+        Check(CASE, f"|loose / dense - 1| of the runouts at T = {END_T:g}, in the liquid less dry ({over})",
               abs(wet_ratio - 1) - abs(dry_ratio - 1), 0.0, 0.0, math.inf, "-",
               "Rondon et al. 2011: the packing controls the deposit under a liquid, the aspect ratio dry", figure),
     ]
