@@ -39,11 +39,19 @@ VISCOUS = ["fluid.water_viscosity=0.02", "fluid.coupling_interval=5"]
 END_T = 20.0
 DRY_TANK = ["geometry.tank_length=0.15"]  # 5 l0: room for the dry runout (1.8-2.3 at T = 20)
 EARLY_T = (2.0, 4.0)
-# The insertion seeds (the preset's first): at T = 20 the loose / dense ratio was 1.62, 1.45, 1.49, 1.32 and 1.40
-# (sd 0.11); the first three alone put the mean above 1.5, all five below it.
+# The insertion seeds (the preset's first). Free-rolling (Dec 25), at T = 20 the loose / dense ratio was 1.36, 1.40,
+# 1.37, 1.47 and 1.33 (sd 0.05); on the presets' rolling beads 1.62, 1.45, 1.49, 1.32 and 1.40
+# (loose 0.58).
 SEEDS = (5731, 1234, 4242, 98765, 777)
 PORE_WINDOW_T = (0.0, 3.0)  # the first part of the collapse, where Rondon read the sign
 PLOT_SMOOTHING_T = 0.5      # the figure's running mean: the contacts' jitter is +-20 Pa step to step
+# Measured (Dec 25, docs/physics.md): the loose column leads by 1.7 from T = 2 to 8, while its floor is positive
+# and the dense one's negative; once the loose column's excess pressure has drained (T = 8) both spread alike, at
+# 0.014-0.016 l0 per T, and the ratio falls to 1.38 by T = 20, neither at rest. A floor of friction 0.4 instead
+# of 0.1 gave 1.28 (two seeds): not the floor's sliding.
+BOTH_CREEP = ("free-rolling, the loose column leads by 1.7 while the pore pressures differ (to T = 8); then both "
+              "spread alike, 0.014-0.016 l0 per T, and the ratio falls: neither is at rest by T = 20 "
+              "(docs/physics.md, Rondon's grains)")
 RONDON = "Rondon et al. 2011 (refdata impulse_wave_laboratory_statements.csv): the loose column runs about twice as far"
 
 
@@ -76,7 +84,7 @@ def loose_dense(out: Path, quick: bool) -> list[Check]:
     figure = "loose_dense.png"
     over = f"mean of {len(SEEDS)} seeds"
     checks = [Check(CASE, f"runout at T = {END_T:g}, loose / dense, 20 mPa s (St {st:.2g}; {over})", wet_ratio, 2.0,
-                    1.5, math.inf, "-", RONDON, figure)]
+                    1.5, math.inf, "-", RONDON, figure, known_failure=BOTH_CREEP)]
     checks += [Check(CASE, f"runout at T = {T:g}, loose / dense, 20 mPa s (the loose column ahead early; {over})",
                      mean("loose", True, lambda name: runout_at(runout[name], T))
                      / mean("dense", True, lambda name: runout_at(runout[name], T)), 2.0, 1.0, math.inf, "-",
