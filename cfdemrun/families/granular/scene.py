@@ -101,8 +101,9 @@ class Numerics(Strict):
     settle_rolling_friction: float | None = Field(
         None, ge=0, le=1,
         description="rolling resistance of every contact while the column settles (None: the material's); with "
-        "settle_friction 1, 0.45 packs the loosest the settling reaches (0.560 in the interior), also for grains "
-        "that roll freely once released; the relaxation and the release use the material's")
+        "settle_friction 1 the presets' 0.45 packs the loosest the settling reaches, from which grains that roll "
+        "freely once released relax to 0.58 in the interior (0.60 settled at their own); the relaxation and the "
+        "release use the material's")
     seed: int = Field(5731, gt=0, lt=2**31)
 
 

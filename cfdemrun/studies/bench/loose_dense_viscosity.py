@@ -1,6 +1,6 @@
 """The loose / dense contrast from the inertial to the viscous regime: validate's loose_dense pair (the
-small submerged column of free-rolling grains settled loose and dense) at 1, 10, 20 and 50 mPa s, SEEDS insertion seeds each,
-to T = END_T, one rank a point, two points at a time. The CFD step shrinks with the viscosity so that
+small submerged column of free-rolling grains settled loose and dense) at 1, 10, 20 and 50 mPa s, SEEDS
+insertion seeds each, to T = END_T, one rank a point, two points at a time. The CFD step shrinks with the viscosity so that
 the pore pressure coupling number stays near the 0.03 below which the plan does not warn (water keeps
 the preset's step).
 

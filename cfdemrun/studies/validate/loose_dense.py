@@ -24,12 +24,12 @@ CASE = "loose_dense"
 # runout 1.91 times; 0.02: -3.7 / -30 Pa, 1.85; 0.05: -5.9 / -27 Pa, 1.41.
 GRAINS = {"material.rolling_friction": 0.0}
 # The two preparations (docs/physics.md, the packing): loose settled rough (sliding friction 1 and the
-# presets' rolling resistance 0.45, then relaxed free-rolling: 0.535 in bulk, 0.577 in the interior) and
-# dense settled at sliding friction 0.1 (0.604 in bulk, 0.623 in the interior); Rondon's were 0.55 and
-# 0.60, each the column's mass over its volume, which the bulk fraction is.
+# presets' rolling resistance 0.45, then relaxed free-rolling: 0.536-0.539 in bulk, 0.580-0.582 in the
+# interior on the case's 2 ranks) and dense settled at sliding friction 0.1 (0.601-0.606 in bulk,
+# 0.627-0.629); Rondon's were 0.55 and 0.60, each the column's mass over its volume, as the bulk is.
 PACKINGS = {"loose": {"numerics.settle_friction": 1.0, "numerics.settle_rolling_friction": 0.45},
             "dense": {"numerics.settle_friction": 0.1}}
-# 20 mPa s: Stokes number 0.5 with these 0.8 mm beads, the viscous regime of Rondon's experiments
+# 20 mPa s: Stokes number 0.27 with these 0.8 mm beads, the viscous regime of Rondon's experiments
 # (Courrech du Pont et al. 2003's diagram). A CFD step of 5e-5 s for both columns (pore pressure coupling
 # number 0.03 dense, 0.015 loose): one discretisation for the pair. 'auto' would give each its own, 4 and 7
 # DEM steps; before it, the plan's 1e-4 s sat at 0.06, where the runout already depends on the step.
