@@ -48,10 +48,11 @@ PLOT_SMOOTHING_T = 0.5      # the figure's running mean: the contacts' jitter is
 # Measured (Dec 25, docs/physics.md): the loose column leads by 1.7 from T = 2 to 8, while its floor is positive
 # and the dense one's negative; once the loose column's excess pressure has drained (T = 8) both spread alike, at
 # 0.014-0.016 l0 per T, and the ratio falls to 1.38 by T = 20, neither at rest. A floor of friction 0.4 instead
-# of 0.1 gave 1.28 (two seeds): not the floor's sliding.
+# of 0.1 gave 1.28 (two seeds). Run on to T = 100 (seed 5731) the ratio fell to 1.21 at T = 50 and 1.03 at 100,
+# both fronts still creeping (0.1-0.3 d per T): the packing sets how fast, not where the deposit ends.
 BOTH_CREEP = ("free-rolling, the loose column leads by 1.7 while the pore pressures differ (to T = 8); then both "
-              "spread alike, 0.014-0.016 l0 per T, and the ratio falls: neither is at rest by T = 20 "
-              "(docs/physics.md, Rondon's grains)")
+              "spread alike and the ratio falls, neither at rest: 1.03 at T = 100 (one seed; docs/physics.md, "
+              "Rondon's grains)")
 RONDON = "Rondon et al. 2011 (refdata impulse_wave_laboratory_statements.csv): the loose column runs about twice as far"
 
 
