@@ -83,7 +83,8 @@ def render_settle(scene: Scene, plan: Plan, case: Path) -> Path:
     }
     mu = plan.settle_friction
     ctx["release_friction_matrix"] = ctx["friction_matrix"] if mu is not None else ""
-    ctx["settle_rolling_friction"] = scene.numerics.settle_rolling_friction
+    # a contact law without the rolling model (every stage's coefficient 0) has no coefficient to switch
+    ctx["settle_rolling_friction"] = scene.numerics.settle_rolling_friction if ctx["rolling"] else None
     if mu is not None:
         ctx["friction_matrix"] = _matrix(mu, mu, mu)
     return _write(case / "in.settle", environment().get_template("liggghts/in.settle.j2").render(ctx))
